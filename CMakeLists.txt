@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(pdrd VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(PDR_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(PDR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PDR_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+add_compile_options(-Wall -Wextra)
+if(PDR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PDR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+
+# Datasets live beside the project, never inside it (see README).
+set(PDR_DATASETS_DIR "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH "Shared real recordings")
+
+# core: the PDR library. Pure computation: no I/O, threads or global state.
+file(GLOB PDR_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(pdr_core STATIC ${PDR_CORE_SOURCES})
+target_include_directories(pdr_core PUBLIC ${CMAKE_SOURCE_DIR} ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(pdr_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY})
+
+# protocol: wire and file formats, parsed from bytes, no I/O.
+file(GLOB PDR_PROTOCOL_SOURCES CONFIGURE_DEPENDS protocol/*.cpp)
+add_library(pdr_protocol STATIC ${PDR_PROTOCOL_SOURCES})
+target_link_libraries(pdr_protocol PUBLIC pdr_core)
+
+# clients/io: reading recordings and models from disk for the command-line tools.
+file(GLOB PDR_IO_SOURCES CONFIGURE_DEPENDS clients/io/*.cpp)
+add_library(pdr_io STATIC ${PDR_IO_SOURCES})
+target_link_libraries(pdr_io PUBLIC pdr_protocol)
+target_compile_definitions(pdr_io PRIVATE PDR_DEFAULT_DATASETS_DIR="${PDR_DATASETS_DIR}"
+                                          PDR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# pdr: the offline tool; its subcommands are a library so that tests can call them.
+file(GLOB PDR_CLI_SOURCES CONFIGURE_DEPENDS clients/pdr/*.cpp)
+list(REMOVE_ITEM PDR_CLI_SOURCES ${CMAKE_SOURCE_DIR}/clients/pdr/main.cpp)
+add_library(pdr_cli STATIC ${PDR_CLI_SOURCES})
+target_link_libraries(pdr_cli PUBLIC pdr_io)
+add_executable(pdr clients/pdr/main.cpp)
+target_link_libraries(pdr PRIVATE pdr_cli)
+
+enable_testing()
+include(GoogleTest)
+file(GLOB PDR_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+add_executable(pdr_tests ${PDR_TEST_SOURCES})
+target_link_libraries(pdr_tests PRIVATE pdr_cli GTest::gtest_main)
+gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "PDR_DATASETS=${PDR_DATASETS_DIR};PDR_CLI=$<TARGET_FILE:pdr>")
+
+if(PDR_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB PDR_BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*_bench.cpp)
+  if(PDR_BENCH_SOURCES)
+    add_executable(pdr_bench ${PDR_BENCH_SOURCES})
+    target_link_libraries(pdr_bench PRIVATE pdr_io benchmark::benchmark_main)
+  endif()
+endif()

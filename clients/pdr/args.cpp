@@ -1,0 +1,52 @@
+#include "clients/pdr/args.hpp"
+
+#include <charconv>
+
+namespace pdr::cli {
+
+Args::Args(const std::vector<std::string>& words, const std::set<std::string>& valued) {
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    if (w.size() > 2 && w.rfind("--", 0) == 0) {
+      std::string name = w.substr(2);
+      if (auto eq = name.find('='); eq != std::string::npos) {
+        options_[name.substr(0, eq)] = name.substr(eq + 1);
+      } else if (valued.count(name)) {
+        if (i + 1 >= words.size()) throw UsageError("option --" + name + " needs a value");
+        options_[name] = words[++i];
+      } else {
+        flags_.insert(name);
+      }
+    } else {
+      positionals_.push_back(w);
+    }
+  }
+}
+
+std::optional<std::string> Args::option(const std::string& name) const {
+  auto it = options_.find(name);
+  if (it == options_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string Args::option_or(const std::string& name, const std::string& fallback) const {
+  return option(name).value_or(fallback);
+}
+
+std::optional<double> Args::number(const std::string& name) const {
+  auto text = option(name);
+  if (!text) return std::nullopt;
+  double value = 0;
+  const char* end = text->data() + text->size();
+  auto [ptr, ec] = std::from_chars(text->data(), end, value);
+  if (ec != std::errc() || ptr != end) {
+    throw UsageError("option --" + name + " is not a number: '" + *text + "'");
+  }
+  return value;
+}
+
+void Args::expect_positionals(std::size_t min, std::size_t max, const std::string& usage) const {
+  if (positionals_.size() < min || positionals_.size() > max) throw UsageError("usage: " + usage);
+}
+
+}  // namespace pdr::cli

@@ -1,0 +1,50 @@
+// pdr: the offline tool. Thin dispatcher: one subcommand per cmd_<name>.cpp.
+#include <cstring>
+#include <exception>
+#include <iostream>
+
+#include "clients/pdr/args.hpp"
+#include "clients/pdr/commands.hpp"
+
+namespace pdr::cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table{
+      {"info", "PATH [--json]: format, sensors, rates, duration, gaps, problems", cmd_info},
+  };
+  return table;
+}
+
+}  // namespace pdr::cli
+
+namespace {
+
+void print_help() {
+  std::cout << "usage: pdr COMMAND [ARGS...] [--json]\n\ncommands:\n";
+  for (const auto& c : pdr::cli::commands()) std::cout << "  " << c.name << " " << c.summary << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    print_help();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  const pdr::cli::Words words(argv + 2, argv + argc);
+  for (const auto& c : pdr::cli::commands()) {
+    if (name != c.name) continue;
+    try {
+      return c.run(words);
+    } catch (const pdr::cli::UsageError& e) {
+      std::cerr << "pdr " << name << ": " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "pdr " << name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "pdr: unknown command '" << name << "' (see pdr --help)\n";
+  return 2;
+}

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every Debian package pdrd needs to build, test and run. Idempotent, no prompts:
+# when everything is already installed it does nothing (no apt-get update).
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libboost1.74-dev libboost-program-options1.74-dev
+  libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+echo "installing: ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything and runs all tests; then builds the unit tests
+# once more under AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+deploy/install-deps.sh
+jobs=$(nproc)
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPDR_WERROR=$werror > /dev/null
+cmake --build build -j "$jobs"
+(cd build && ctest --output-on-failure -j "$jobs" --timeout 600)
+
+# Sanitizers: unit tests only (suites named *DatasetTest read ../shared and are slow here).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DPDR_SANITIZE=ON -DPDR_BENCHMARKS=OFF \
+      -DPDR_WERROR=$werror > /dev/null
+cmake --build build-asan -j "$jobs" --target pdr_tests pdr
+(cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 600 -E 'DatasetTest')
