@@ -1,0 +1,15 @@
+#pragma once
+// A recording as the stream a phone would have sent: every sample of every sensor, in time order.
+
+#include <vector>
+
+#include "core/pipeline.hpp"
+#include "core/recording.hpp"
+
+namespace pdr {
+
+/// All accelerometer, gyroscope, magnetometer and pressure samples merged by sensor time
+/// (stable: equal times keep the order accelerometer, gyroscope, magnetometer, pressure).
+std::vector<RawSample> interleave_samples(const Recording& recording);
+
+}  // namespace pdr

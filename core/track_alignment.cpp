@@ -1,0 +1,35 @@
+#include "core/track_alignment.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pdr {
+
+Eigen::Vector2d position_at(const std::vector<TimedPoint>& track, double t_s) {
+  if (t_s <= track.front().t_s) return track.front().xy;
+  if (t_s >= track.back().t_s) return track.back().xy;
+  auto hi = std::upper_bound(track.begin(), track.end(), t_s,
+                             [](double t, const TimedPoint& p) { return t < p.t_s; });
+  auto lo = hi - 1;
+  const double span = hi->t_s - lo->t_s;
+  const double frac = span > 0 ? (t_s - lo->t_s) / span : 0.0;
+  return lo->xy + frac * (hi->xy - lo->xy);
+}
+
+double fit_rotation(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to) {
+  // Orthogonal Procrustes in 2-D: maximise sum(to . R from) -> angle = atan2(sum cross, sum dot).
+  double dot = 0, cross = 0;
+  const std::size_t n = std::min(from.size(), to.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    dot += from[i].dot(to[i]);
+    cross += from[i].x() * to[i].y() - from[i].y() * to[i].x();
+  }
+  return (dot == 0 && cross == 0) ? 0.0 : std::atan2(cross, dot);
+}
+
+Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+}  // namespace pdr
