@@ -15,4 +15,14 @@ std::vector<RawSample> interleave_samples(const Recording& r) {
   return out;
 }
 
+std::vector<PipelineEvent> run_recording(Pipeline& pipeline, const Recording& recording) {
+  std::vector<PipelineEvent> events;
+  for (const RawSample& s : interleave_samples(recording)) {
+    pipeline.push(s);
+    pipeline.poll(events);
+  }
+  pipeline.poll(events);
+  return events;
+}
+
 }  // namespace pdr

@@ -12,4 +12,8 @@ namespace pdr {
 /// (stable: equal times keep the order accelerometer, gyroscope, magnetometer, pressure).
 std::vector<RawSample> interleave_samples(const Recording& recording);
 
+/// Feeds the whole recording through `pipeline`, as a phone streaming it would, and returns
+/// every event it produced, in order.
+std::vector<PipelineEvent> run_recording(Pipeline& pipeline, const Recording& recording);
+
 }  // namespace pdr

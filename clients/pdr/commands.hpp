@@ -16,6 +16,7 @@ struct Command {
 };
 
 int cmd_info(const Words& args);
+int cmd_run(const Words& args);
 
 /// Every subcommand, in the order `pdr --help` lists them.
 const std::vector<Command>& commands();

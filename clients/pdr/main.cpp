@@ -11,6 +11,7 @@ namespace pdr::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table{
       {"info", "PATH [--json]: format, sensors, rates, duration, gaps, problems", cmd_info},
+      {"run", "RECORDING [--calibration FILE] --out TRACK.csv [--geojson FILE]: the PDR track", cmd_run},
   };
   return table;
 }

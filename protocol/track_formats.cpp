@@ -1,0 +1,46 @@
+#include "protocol/track_formats.hpp"
+
+#include <cstdio>
+
+namespace pdr::protocol {
+
+std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s) {
+  std::string out = std::string(kTrackCsvHeader) + "\n";
+  char line[256];
+  for (const PositionEvent& e : track) {
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s\n", e.t_s + clock_offset_s, e.east_m,
+                  e.north_m, e.heading_deg, e.length_m, e.steps, std::string(to_string(e.mode.state)).c_str(),
+                  std::string(to_string(e.mode.pose)).c_str());
+    out += line;
+  }
+  return out;
+}
+
+nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin,
+                             double clock_offset_s) {
+  nlohmann::json line = nlohmann::json::array();
+  nlohmann::json features = nlohmann::json::array();
+  for (const PositionEvent& e : track) {
+    const GeoPoint g = to_geographic(origin, {e.east_m, e.north_m});
+    const nlohmann::json coordinates = {g.lon_deg, g.lat_deg};
+    line.push_back(coordinates);
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "Point"}, {"coordinates", coordinates}}},
+                        {"properties",
+                         {{"t_s", e.t_s + clock_offset_s},
+                          {"x_m", e.east_m},
+                          {"y_m", e.north_m},
+                          {"heading_deg", e.heading_deg},
+                          {"length_m", e.length_m},
+                          {"steps", e.steps},
+                          {"state", to_string(e.mode.state)},
+                          {"pose", to_string(e.mode.pose)}}}});
+  }
+  nlohmann::json whole_track = {{"type", "Feature"},
+                                {"geometry", {{"type", "LineString"}, {"coordinates", line}}},
+                                {"properties", {{"name", "track"}}}};
+  features.insert(features.begin(), std::move(whole_track));
+  return {{"type", "FeatureCollection"}, {"features", features}};
+}
+
+}  // namespace pdr::protocol

@@ -1,0 +1,48 @@
+#include "protocol/track_formats.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace pdr;
+
+namespace {
+
+std::vector<PositionEvent> two_strides() {
+  PositionEvent a;
+  a.t_s = 1.0;
+  a.east_m = 0.5;
+  a.north_m = 1.25;
+  a.heading_deg = 21.8;
+  a.length_m = 1.346;
+  a.steps = 2;
+  a.mode = {MovementState::Walking, Pose::Pocket};
+  PositionEvent b = a;
+  b.t_s = 2.1;
+  b.east_m = 1.0;
+  b.north_m = 2.5;
+  return {a, b};
+}
+
+}  // namespace
+
+TEST(TrackFormatsTest, CsvHasHeaderAndOneRowPerEventOnTheCommonClock) {
+  const std::string csv = protocol::track_csv(two_strides(), 10.0);
+  EXPECT_EQ(csv,
+            "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose\n"
+            "11.000,0.500,1.250,21.8,1.346,2,Walking,Pocket\n"
+            "12.100,1.000,2.500,21.8,1.346,2,Walking,Pocket\n");
+}
+
+TEST(TrackFormatsTest, GeoJsonPlacesPointsAroundTheOrigin) {
+  const GeoPoint origin{49.46, 11.11};
+  const auto j = protocol::track_geojson(two_strides(), origin, 0.0);
+  EXPECT_EQ(j["type"], "FeatureCollection");
+  ASSERT_EQ(j["features"].size(), 3u);
+  EXPECT_EQ(j["features"][0]["geometry"]["type"], "LineString");
+  EXPECT_EQ(j["features"][0]["geometry"]["coordinates"].size(), 2u);
+  const double lon = j["features"][2]["geometry"]["coordinates"][0];
+  const double lat = j["features"][2]["geometry"]["coordinates"][1];
+  const Eigen::Vector2d en = to_local(origin, {lat, lon});
+  EXPECT_NEAR(en.x(), 1.0, 1e-6);
+  EXPECT_NEAR(en.y(), 2.5, 1e-6);
+  EXPECT_EQ(j["features"][1]["properties"]["pose"], "Pocket");
+}
