@@ -18,6 +18,9 @@ struct Command {
 int cmd_info(const Words& args);
 int cmd_run(const Words& args);
 
+/// `pdr eval track`: trajectory errors on tyrex-attitude and ipin2023-track3.
+int eval_track(const Words& args);
+
 /// Every subcommand, in the order `pdr --help` lists them.
 const std::vector<Command>& commands();
 

@@ -1,0 +1,219 @@
+// `pdr eval track`: trajectory accuracy on the shared recordings with ground truth, like the
+// paper's Table 7: tyrex-attitude (motion capture) and ipin2023-track3 (surveyed landmarks).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "clients/io/dataset_names.hpp"
+#include "clients/io/datasets.hpp"
+#include "clients/io/files.hpp"
+#include "clients/io/load_recording.hpp"
+#include "clients/io/svg_plot.hpp"
+#include "clients/pdr/args.hpp"
+#include "clients/pdr/commands.hpp"
+#include "core/error_stats.hpp"
+#include "core/recording_replay.hpp"
+#include "core/track_alignment.hpp"
+
+namespace pdr::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrackResult {
+  std::string recording;
+  std::string dataset;  // "tyrex" or "ipin"
+  std::string alignment;  // "fitted rotation" or "absolute heading"
+  std::string group;      // movement state / pose
+  double distance_m = 0;
+  std::vector<double> errors_m;
+  std::vector<Eigen::Vector2d> estimated, truth;  // aligned, for the plot
+};
+
+std::vector<TimedPoint> estimated_track(const Recording& recording, const std::string& calibration) {
+  Pipeline pipeline;
+  if (!calibration.empty()) pipeline.apply_calibration(nlohmann::json::parse(io::read_file(calibration)));
+  std::vector<TimedPoint> track;
+  const double t0 = recording.accelerometer.empty() ? 0.0 : recording.accelerometer.front().t_s;
+  track.push_back({t0, {0, 0}});
+  for (const auto& event : run_recording(pipeline, recording)) {
+    if (const auto* p = std::get_if<PositionEvent>(&event)) track.push_back({p->t_s, {p->east_m, p->north_m}});
+  }
+  return track;
+}
+
+// Motion capture: start on the truth at the first event, fit one rotation, error at each event.
+TrackResult evaluate_tyrex(const Recording& recording, const std::vector<TimedPoint>& est, const std::string& group) {
+  TrackResult r{recording.name, "tyrex", "fitted rotation", group, 0, {}, {}, {}};
+  std::vector<TimedPoint> truth;
+  for (const auto& m : recording.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
+  if (truth.size() < 2) return r;
+  const double t_start = std::max(est.front().t_s, truth.front().t_s);
+  const Eigen::Vector2d est0 = position_at(est, t_start), true0 = position_at(truth, t_start);
+  std::vector<Eigen::Vector2d> d_est, d_true;
+  Eigen::Vector2d previous = true0;
+  for (const auto& p : est) {
+    if (p.t_s <= t_start || p.t_s > truth.back().t_s) continue;
+    d_est.push_back(p.xy - est0);
+    const Eigen::Vector2d t = position_at(truth, p.t_s);
+    d_true.push_back(t - true0);
+    r.distance_m += (t - previous).norm();
+    previous = t;
+  }
+  const double angle = fit_rotation(d_est, d_true);
+  for (std::size_t i = 0; i < d_est.size(); ++i) {
+    const Eigen::Vector2d aligned = rotate(d_est[i], angle);
+    r.errors_m.push_back((aligned - d_true[i]).norm());
+    r.estimated.push_back(aligned + true0);
+  }
+  for (const auto& t : truth) r.truth.push_back(t.xy);
+  return r;
+}
+
+// Landmarks: start on the first one; errors at the others, with the absolute heading or one fitted rotation.
+std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::vector<TimedPoint>& est) {
+  std::vector<TrackResult> results;
+  const auto& marks = recording.landmarks;
+  if (marks.size() < 2) return results;
+  auto sensor_time = [&](const Landmark& l) { return l.t_s - recording.common_minus_sensor_s; };
+  const Eigen::Vector2d est0 = position_at(est, sensor_time(marks[0]));
+  const Eigen::Vector2d true0(marks[0].east_m, marks[0].north_m);
+  std::vector<Eigen::Vector2d> d_est, d_true;
+  double distance = 0;
+  for (std::size_t k = 1; k < marks.size(); ++k) {
+    d_est.push_back(position_at(est, sensor_time(marks[k])) - est0);
+    d_true.push_back(Eigen::Vector2d(marks[k].east_m, marks[k].north_m) - true0);
+    distance += (Eigen::Vector2d(marks[k].east_m - marks[k - 1].east_m, marks[k].north_m - marks[k - 1].north_m)).norm();
+  }
+  for (bool fitted : {false, true}) {
+    TrackResult r{recording.name, "ipin", fitted ? "fitted rotation" : "absolute heading", "Walking/Holding",
+                  distance, {}, {}, {}};
+    const double angle = fitted ? fit_rotation(d_est, d_true) : 0.0;
+    for (std::size_t i = 0; i < d_est.size(); ++i) {
+      r.errors_m.push_back((rotate(d_est[i], angle) - d_true[i]).norm());
+    }
+    for (const auto& p : est) r.estimated.push_back(rotate(p.xy - est0, angle) + true0);
+    r.truth.push_back(true0);
+    for (std::size_t i = 0; i < d_true.size(); ++i) r.truth.push_back(d_true[i] + true0);
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+double mean_percent(const TrackResult& r) {
+  const ErrorStats s = error_stats(r.errors_m);
+  return r.distance_m > 0 ? 100.0 * s.mean / r.distance_m : 0.0;
+}
+
+void print_row(const std::string& label, const std::string& alignment, double distance, const ErrorStats& s,
+               double pct) {
+  std::printf("%-44s %-17s %7.1f %5zu %6.2f %6.2f %6.2f %6.2f %6.1f%%\n", label.c_str(), alignment.c_str(), distance,
+              s.count, s.mean, s.p50, s.p75, s.p95, pct);
+}
+
+void write_plot(const fs::path& dir, const TrackResult& r) {
+  io::Plot plot;
+  plot.title = r.recording + " (" + r.alignment + ")";
+  plot.x_label = r.dataset == "tyrex" ? "room x (m)" : "east (m)";
+  plot.y_label = r.dataset == "tyrex" ? "room y (m)" : "north (m)";
+  plot.equal_aspect = true;
+  plot.series.push_back({"estimated", r.estimated, io::series_color(0), false});
+  plot.series.push_back({r.dataset == "tyrex" ? "motion capture" : "landmarks", r.truth, io::series_color(1), true});
+  const std::string suffix = r.alignment == "absolute heading" ? "_absolute" : "";
+  io::write_file(dir / (r.recording + suffix + ".svg"), io::render_svg(plot));
+}
+
+}  // namespace
+
+int eval_track(const Words& words) {
+  Args args(words, {"datasets", "plot-dir", "calibration"});
+  args.expect_positionals(0, 0, "pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE] [--json]");
+  const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
+  if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
+  const std::string calibration = args.option_or("calibration", "");
+
+  std::vector<TrackResult> results;
+  std::vector<fs::path> tyrex;
+  for (const auto& entry : fs::directory_iterator(*datasets / "tyrex-attitude")) tyrex.push_back(entry.path());
+  std::sort(tyrex.begin(), tyrex.end());
+  for (const auto& path : tyrex) {
+    const auto name = io::parse_tyrex_name(path.filename().string());
+    if (!name || !name->mode) continue;
+    const Recording rec = io::load_recording(path);
+    const std::string group = std::string(to_string(name->mode->state)) + "/" + std::string(to_string(name->mode->pose)) +
+                              (name->disturbed ? " Dist" : " NoDist");
+    results.push_back(evaluate_tyrex(rec, estimated_track(rec, calibration), group));
+  }
+  std::vector<fs::path> ipin;
+  for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) ipin.push_back(entry.path());
+  std::sort(ipin.begin(), ipin.end());
+  for (const auto& path : ipin) {
+    const Recording rec = io::load_recording(path);
+    for (auto& r : evaluate_ipin(rec, estimated_track(rec, calibration))) results.push_back(std::move(r));
+  }
+
+  if (auto dir = args.option("plot-dir")) {
+    fs::create_directories(*dir);
+    for (const auto& r : results) write_plot(*dir, r);
+  }
+
+  // Pooled per group (pose and state) and the summary figures the targets name.
+  std::map<std::string, std::vector<const TrackResult*>> groups;
+  for (const auto& r : results) groups[r.dataset + " " + r.group + " / " + r.alignment].push_back(&r);
+  std::vector<double> ipin_fitted_pct, ipin_absolute_errors, tyrex_walking_pct;
+  for (const auto& r : results) {
+    if (r.dataset == "ipin" && r.alignment == "fitted rotation") ipin_fitted_pct.push_back(mean_percent(r));
+    if (r.dataset == "ipin" && r.alignment == "absolute heading") {
+      ipin_absolute_errors.insert(ipin_absolute_errors.end(), r.errors_m.begin(), r.errors_m.end());
+    }
+    if (r.dataset == "tyrex" && r.group.rfind("Walking", 0) == 0) tyrex_walking_pct.push_back(mean_percent(r));
+  }
+  const double ipin_median_pct = percentile(ipin_fitted_pct, 50);
+  const double ipin_abs_p75 = percentile(ipin_absolute_errors, 75);
+  const double tyrex_mean_pct = error_stats(tyrex_walking_pct).mean;
+
+  if (args.flag("json")) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : results) {
+      const ErrorStats s = error_stats(r.errors_m);
+      rows.push_back({{"recording", r.recording}, {"dataset", r.dataset}, {"alignment", r.alignment},
+                      {"group", r.group}, {"distance_m", r.distance_m}, {"points", s.count}, {"mean_m", s.mean},
+                      {"p50_m", s.p50}, {"p75_m", s.p75}, {"p95_m", s.p95}, {"mean_pct_distance", mean_percent(r)}});
+    }
+    std::cout << nlohmann::json{{"recordings", rows},
+                                {"ipin_median_mean_pct_fitted", ipin_median_pct},
+                                {"ipin_p75_m_absolute", ipin_abs_p75},
+                                {"tyrex_walking_mean_pct", tyrex_mean_pct}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("%-44s %-17s %7s %5s %6s %6s %6s %6s %7s\n", "recording", "alignment", "dist_m", "n", "mean", "p50",
+              "p75", "p95", "mean/d");
+  for (const auto& r : results) {
+    print_row(r.recording + " [" + r.group + "]", r.alignment, r.distance_m, error_stats(r.errors_m), mean_percent(r));
+  }
+  std::printf("\npooled by group (errors in m; mean/d = pooled mean error / mean distance)\n");
+  for (const auto& [group, members] : groups) {
+    std::vector<double> errors;
+    double distance = 0;
+    for (const auto* r : members) {
+      errors.insert(errors.end(), r->errors_m.begin(), r->errors_m.end());
+      distance += r->distance_m;
+    }
+    const ErrorStats s = error_stats(errors);
+    const double mean_distance = distance / static_cast<double>(members.size());
+    print_row(group, std::to_string(members.size()) + " recordings", mean_distance, s,
+              mean_distance > 0 ? 100.0 * s.mean / mean_distance : 0.0);
+  }
+  std::printf("\nipin2023-track3, fitted rotation: median over recordings of mean error / distance = %.1f%%\n",
+              ipin_median_pct);
+  std::printf("ipin2023-track3, absolute heading: 75%% landmark error = %.1f m\n", ipin_abs_p75);
+  std::printf("tyrex-attitude walking: mean of (mean error / distance) = %.1f%%\n", tyrex_mean_pct);
+  return 0;
+}
+
+}  // namespace pdr::cli
