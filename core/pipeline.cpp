@@ -3,50 +3,333 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/magnetometer_calibration_json.hpp"
+
 namespace pdr {
 
-// First cut: validates and counts input; the conditioning, mode, step, stride and heading stages
-// are composed here as they land.
-Pipeline::Pipeline() = default;
+namespace {
 
-void Pipeline::push(const RawSample& sample) {
-  ++diagnostics_.samples_in;
-  if (!std::isfinite(sample.t_s) || !sample.value.allFinite()) {
-    ++diagnostics_.samples_dropped;
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr std::size_t kRecentFrames = 400;  // 4 s at 100 Hz: longer than any stride we accept
+constexpr double kLengthSigmaFraction = 0.05;  // 1-sigma stride length error, fraction of L
+
+double wrap_deg(double deg) {
+  deg = std::fmod(deg, 360.0);
+  return deg < 0 ? deg + 360.0 : deg;
+}
+
+// Barometric height difference (international standard atmosphere), metres.
+double height_above(double pressure_hpa, double reference_hpa) {
+  return 44330.0 * (1.0 - std::pow(pressure_hpa / reference_hpa, 1.0 / 5.255));
+}
+
+}  // namespace
+
+UserCalibration parse_user_calibration(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("calibration: must be a JSON object");
+  UserCalibration c;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "stride") {
+      c.stride.apply_json(value);
+    } else if (key == "magnetometer") {
+      if (!value.is_null()) {
+        MagCalibration m;
+        from_json(value, m);
+        c.magnetometer = m;
+      }
+    } else if (key == "declination_deg") {
+      if (!value.is_number() || !std::isfinite(value.get<double>()) || std::abs(value.get<double>()) > 180) {
+        throw std::invalid_argument("declination_deg: must be a number of degrees in [-180, 180]");
+      }
+      c.declination_deg = value.get<double>();
+    } else if (key == "height_m") {
+      if (!value.is_number() || !(value.get<double>() > 0.5 && value.get<double>() < 2.5)) {
+        throw std::invalid_argument("height_m: must be a number of metres between 0.5 and 2.5");
+      }
+      c.height_m = value.get<double>();
+    } else {
+      throw std::invalid_argument(key + ": unknown calibration field");
+    }
+  }
+  return c;
+}
+
+nlohmann::json to_json(const UserCalibration& c) {
+  nlohmann::json j = {{"stride", c.stride.to_json()}, {"declination_deg", c.declination_deg}};
+  if (c.magnetometer) j["magnetometer"] = *c.magnetometer;
+  if (c.height_m) j["height_m"] = *c.height_m;
+  return j;
+}
+
+Pipeline::Pipeline(const PipelineSettings& settings)
+    : settings_(settings),
+      conditioner_(settings.conditioning),
+      step_detector_(settings.steps),
+      recent_frames_(kRecentFrames) {
+  stride_scratch_.reserve(kRecentFrames);
+  restart_stages();
+}
+
+void Pipeline::restart_stages() {
+  conditioner_.reset();
+  online_mag_.reset();
+  recognizer_.reset();
+  if (settings_.mode_model && !settings_.forced_mode) recognizer_.emplace(settings_.mode_model);
+  mode_ = settings_.forced_mode.value_or(settings_.initial_mode);
+  step_detector_.reset();
+  step_detector_.set_mode(mode_);
+  HeadingEstimator::Settings heading_settings;
+  heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
+  heading_ = HeadingEstimator(heading_settings);
+  recent_frames_.clear();
+  last_step_t_s_.reset();
+  disturbed_ = false;
+  gyro_missing_since_s_.reset();
+  mag_missing_since_s_.reset();
+  gyro_notice_sent_ = mag_notice_sent_ = false;
+}
+
+void Pipeline::push(const RawSample& s) {
+  ++counters_.samples_in;
+  if (!std::isfinite(s.t_s) || !s.value.allFinite()) {
+    ++counters_.samples_dropped;
     return;
   }
+  switch (s.sensor) {
+    case SensorType::Accelerometer: conditioner_.push_accelerometer(s.t_s, s.value); break;
+    case SensorType::Gyroscope: conditioner_.push_gyroscope(s.t_s, s.value); break;
+    case SensorType::Magnetometer: conditioner_.push_magnetometer(s.t_s, s.value); break;
+    case SensorType::Pressure: {
+      const double hpa = s.value.x();
+      if (!(hpa > 300 && hpa < 1100)) {
+        ++counters_.samples_dropped;
+        return;
+      }
+      if (!reference_pressure_hpa_) reference_pressure_hpa_ = hpa;
+      height_m_ = height_above(hpa, *reference_pressure_hpa_);
+      return;
+    }
+    default: ++counters_.samples_dropped; return;
+  }
+  drain_conditioner();
+}
+
+void Pipeline::finish() {
+  conditioner_.finish();
+  drain_conditioner();
+  for (const StepEvent& step : step_detector_.finish()) on_step(step);
+}
+
+void Pipeline::drain_conditioner() {
+  Gap gap;
+  while (conditioner_.pop_gap(gap)) {
+    notice(gap.end_s, "gap",
+           std::string(to_string(gap.stream)) + " stream had no samples for " +
+               std::to_string(gap.end_s - gap.start_s) + " s");
+  }
+  ImuFrame frame;
+  while (conditioner_.pop(frame)) on_frame(frame);
+}
+
+void Pipeline::on_frame(ImuFrame frame) {
+  ++counters_.frames;
+  counters_.has_gyro = frame.has_gyro;
+  counters_.has_mag = frame.has_mag;
+
+  // Missing sensors: say so once, after a while, and again when they come back.
+  auto track_missing = [&](bool present, std::optional<double>& since, bool& sent, const char* code,
+                           const char* what) {
+    if (present) {
+      if (sent) notice(frame.t_s, std::string(code) + "_back", std::string(what) + " is streaming again");
+      since.reset();
+      sent = false;
+      return;
+    }
+    if (!since) since = frame.t_s;
+    if (!sent && frame.t_s - *since >= settings_.missing_sensor_notice_s) {
+      sent = true;
+      notice(frame.t_s, code, std::string("no ") + what + ": " +
+                                  (std::string(what) == "gyroscope" ? "heading changes come from the magnetometer alone"
+                                                                    : "heading is relative, from the gyroscope"));
+    }
+  };
+  track_missing(frame.has_gyro, gyro_missing_since_s_, gyro_notice_sent_, "no_gyroscope", "gyroscope");
+  track_missing(frame.has_mag, mag_missing_since_s_, mag_notice_sent_, "no_magnetometer", "magnetometer");
+
+  if (frame.has_mag) {
+    if (calibration_.magnetometer) {
+      frame.mag = apply(*calibration_.magnetometer, frame.mag);
+    } else {
+      const Eigen::Vector3d raw = frame.mag;
+      if (online_mag_.update(raw)) {
+        const MagCalibration& c = online_mag_.calibration();
+        notice(frame.t_s, "mag_calibrated",
+               std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
+                   std::to_string(c.coverage));
+      }
+      frame.mag = apply(online_mag_.calibration(), raw);
+    }
+  }
+
+  if (recognizer_) {
+    if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, decision->smoothed);
+  }
+  recent_frames_.push_back(frame);
+  if (auto step = step_detector_.update(frame)) on_step(*step);
+}
+
+void Pipeline::set_mode(double t_s, MotionMode mode) {
+  if (mode == mode_) return;
+  pending_.push_back(ModeChangeEvent{t_s, mode_, mode});
+  mode_ = mode;
+  step_detector_.set_mode(mode);
+}
+
+void Pipeline::on_step(const StepEvent& step) {
+  // The frames of this step or stride: from the previous event (or one period back) to now.
+  const double t0 = last_step_t_s_ ? std::max(*last_step_t_s_, step.t_s - step.period_s) : step.t_s - step.period_s;
+  last_step_t_s_ = step.t_s;
+  stride_scratch_.clear();
+  for (std::size_t i = 0; i < recent_frames_.size(); ++i) {
+    const ImuFrame& f = recent_frames_[i];
+    if (f.t_s > t0 && f.t_s <= step.t_s) stride_scratch_.push_back(f);
+  }
+  const HeadingEstimate h = heading_.update(stride_scratch_, mode_.pose);
+
+  double heading_deg = std::isfinite(h.heading_rad) ? h.heading_rad * kRadToDeg : NAN;
+  if (std::isfinite(heading_deg) && heading_offset_pending_) {
+    heading_offset_rad_ = (start_.heading_deg - heading_deg) * kDegToRad;
+    heading_offset_pending_ = false;
+  }
+  // Nothing usable (no magnetometer yet, too few frames): hold the last direction.
+  heading_deg = std::isfinite(heading_deg) ? wrap_deg(heading_deg + heading_offset_rad_ * kRadToDeg) : last_heading_deg_;
+  last_heading_deg_ = heading_deg;
+  if (h.magnetically_disturbed != disturbed_) {
+    disturbed_ = h.magnetically_disturbed;
+    notice(step.t_s, disturbed_ ? "mag_disturbed" : "mag_clean",
+           disturbed_ ? "magnetic field disturbed: heading carried by the gyroscope"
+                      : "magnetic field clean again: heading pulled back to magnetic");
+  }
+
+  const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
+  PositionEvent e;
+  e.t_s = step.t_s;
+  e.heading_deg = heading_deg;
+  const double psi = e.heading_deg * kDegToRad;
+  east_m_ += length_m * std::sin(psi);
+  north_m_ += length_m * std::cos(psi);
+  const double heading_sigma = std::isfinite(h.uncertainty_rad) ? h.uncertainty_rad : M_PI;
+  position_variance_m2_ += std::pow(length_m * std::min(heading_sigma, 1.0), 2) +
+                           std::pow(kLengthSigmaFraction * length_m, 2);
+  e.east_m = east_m_;
+  e.north_m = north_m_;
+  e.length_m = length_m;
+  e.steps = step.steps;
+  e.mode = mode_;
+  e.position_sigma_m = std::sqrt(position_variance_m2_);
+  e.heading_sigma_deg = heading_sigma * kRadToDeg;
+  e.height_m = height_m_;
+  ++counters_.positions_out;
+  counters_.steps += static_cast<std::size_t>(step.steps);
+  counters_.distance_m += length_m;
+  pending_.push_back(e);
+}
+
+void Pipeline::notice(double t_s, std::string code, std::string text) {
+  pending_.push_back(NoticeEvent{t_s, std::move(code), std::move(text)});
 }
 
 void Pipeline::poll(std::vector<PipelineEvent>& out) {
-  out.insert(out.end(), pending_.begin(), pending_.end());
+  out.insert(out.end(), std::make_move_iterator(pending_.begin()), std::make_move_iterator(pending_.end()));
   pending_.clear();
 }
 
 void Pipeline::apply_calibration(const nlohmann::json& calibration) {
-  if (!calibration.is_object()) throw std::invalid_argument("calibration: must be a JSON object");
-  calibration_ = calibration;
+  UserCalibration parsed = parse_user_calibration(calibration);
+  const bool declination_changed = parsed.declination_deg != calibration_.declination_deg;
+  calibration_ = std::move(parsed);
+  if (declination_changed) {
+    HeadingEstimator::Settings heading_settings;
+    heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
+    heading_ = HeadingEstimator(heading_settings);
+  }
+}
+
+void Pipeline::force_mode(std::optional<MotionMode> mode) {
+  settings_.forced_mode = mode;
+  recognizer_.reset();
+  if (settings_.mode_model && !mode) recognizer_.emplace(settings_.mode_model);
+  if (mode) set_mode(recent_frames_.empty() ? 0.0 : recent_frames_.back().t_s, *mode);
 }
 
 void Pipeline::reset(const StartState& start) {
   start_ = start;
+  east_m_ = start.east_m;
+  north_m_ = start.north_m;
+  position_variance_m2_ = 0;
+  heading_offset_rad_ = 0;
+  heading_offset_pending_ = start.heading_known;
+  last_heading_deg_ = start.heading_deg;
   pending_.clear();
+  restart_stages();
+}
+
+Pipeline::Diagnostics Pipeline::diagnostics() const {
+  Diagnostics d = counters_;
+  const ConditionerDiagnostics c = conditioner_.diagnostics();
+  for (const StreamDiagnostics* s : {&c.accelerometer, &c.gyroscope, &c.magnetometer}) {
+    d.samples_dropped += s->invalid_dropped + s->out_of_order_dropped;
+  }
+  d.mode = mode_;
+  d.mag_model = calibration_.magnetometer ? calibration_.magnetometer->model : online_mag_.calibration().model;
+  return d;
 }
 
 nlohmann::json Pipeline::snapshot() const {
   return {{"version", 1},
-          {"start", {{"east_m", start_.east_m}, {"north_m", start_.north_m},
-                     {"heading_deg", start_.heading_deg}, {"heading_known", start_.heading_known}}},
-          {"calibration", calibration_}};
+          {"start", {{"east_m", start_.east_m}, {"north_m", start_.north_m}, {"heading_deg", start_.heading_deg},
+                     {"heading_known", start_.heading_known}}},
+          {"position", {{"east_m", east_m_}, {"north_m", north_m_}, {"variance_m2", position_variance_m2_}}},
+          {"heading_offset_rad", heading_offset_rad_},
+          {"heading_offset_pending", heading_offset_pending_},
+          {"last_heading_deg", last_heading_deg_},
+          {"mode", {{"state", to_string(mode_.state)}, {"pose", to_string(mode_.pose)}}},
+          {"counters", {{"positions", counters_.positions_out}, {"steps", counters_.steps},
+                        {"distance_m", counters_.distance_m}}},
+          {"calibration", to_json(calibration_)}};
 }
 
 void Pipeline::restore(const nlohmann::json& snapshot) {
-  if (!snapshot.is_object() || snapshot.value("version", 0) != 1) {
-    throw std::invalid_argument("snapshot: unknown version");
+  try {
+    if (!snapshot.is_object() || snapshot.value("version", 0) != 1) {
+      throw std::invalid_argument("snapshot: unknown version");
+    }
+    UserCalibration calibration = parse_user_calibration(snapshot.at("calibration"));
+    const auto& s = snapshot.at("start");
+    const auto& p = snapshot.at("position");
+    const auto state = parse_movement_state(snapshot.at("mode").at("state").get<std::string>());
+    const auto pose = parse_pose(snapshot.at("mode").at("pose").get<std::string>());
+    if (!state || !pose) throw std::invalid_argument("snapshot: mode: unknown state or pose");
+    StartState start{s.at("east_m").get<double>(), s.at("north_m").get<double>(), s.at("heading_deg").get<double>(),
+                     s.at("heading_known").get<bool>()};
+    calibration_ = std::move(calibration);
+    reset(start);
+    east_m_ = p.at("east_m").get<double>();
+    north_m_ = p.at("north_m").get<double>();
+    position_variance_m2_ = p.at("variance_m2").get<double>();
+    heading_offset_rad_ = snapshot.at("heading_offset_rad").get<double>();
+    heading_offset_pending_ = snapshot.at("heading_offset_pending").get<bool>();
+    last_heading_deg_ = snapshot.at("last_heading_deg").get<double>();
+    const auto& c = snapshot.at("counters");
+    counters_.positions_out = c.at("positions").get<std::size_t>();
+    counters_.steps = c.at("steps").get<std::size_t>();
+    counters_.distance_m = c.at("distance_m").get<double>();
+    if (!settings_.forced_mode) mode_ = {*state, *pose};
+    step_detector_.set_mode(mode_);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("snapshot: ") + e.what());
   }
-  const auto& s = snapshot.at("start");
-  start_ = {s.at("east_m").get<double>(), s.at("north_m").get<double>(),
-            s.at("heading_deg").get<double>(), s.at("heading_known").get<bool>()};
-  calibration_ = snapshot.at("calibration");
 }
 
 }  // namespace pdr

@@ -1,14 +1,33 @@
 #pragma once
 // The per-user streaming PDR pipeline: raw samples in (any sensor, any interleaving, the phone's
 // own timestamps), events out. The offline tool and the daemon run exactly this.
+//
+//   raw samples -> Conditioner (100 Hz grid, 15 Hz low-pass, smoothing)
+//               -> magnetometer calibration (the user's, else learnt online)
+//               -> ModeRecognizer (state x pose; or a forced mode)
+//               -> StepDetector (steps, or strides of two in Swinging/Pocket)
+//               -> stride length (L = a f + b var + c per pose) and HeadingEstimator
+//               -> position: east += L sin(psi), north += L cos(psi)
+//
+// Memory is bounded: every stage keeps fixed-size buffers, whatever the length of the walk.
 
 #include <Eigen/Core>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "core/conditioning.hpp"
+#include "core/heading_estimator.hpp"
+#include "core/magnetometer_calibration.hpp"
+#include "core/mode_model.hpp"
+#include "core/mode_recognizer.hpp"
 #include "core/motion_mode.hpp"
+#include "core/ring_buffer.hpp"
+#include "core/step_detector.hpp"
+#include "core/stride_length.hpp"
 
 namespace pdr {
 
@@ -22,15 +41,16 @@ struct RawSample {
 
 /// One step or stride: where the walker is after it.
 struct PositionEvent {
-  double t_s = 0;         // sensor clock of the event
-  double east_m = 0;      // position, metres east of the start
-  double north_m = 0;     // position, metres north of the start
-  double heading_deg = 0; // walking direction, clockwise from north
-  double length_m = 0;    // horizontal length of this step or stride
-  int steps = 0;          // 1 or 2
+  double t_s = 0;          // sensor clock of the event
+  double east_m = 0;       // position, metres east of the origin
+  double north_m = 0;      // position, metres north of the origin
+  double heading_deg = 0;  // walking direction, clockwise from north
+  double length_m = 0;     // horizontal length of this step or stride
+  int steps = 0;           // 1 or 2
   MotionMode mode;
-  double position_sigma_m = 0;  // 1-sigma horizontal position uncertainty
-  double heading_sigma_deg = 0; // 1-sigma heading uncertainty
+  double position_sigma_m = 0;   // 1-sigma horizontal position uncertainty
+  double heading_sigma_deg = 0;  // 1-sigma heading uncertainty
+  double height_m = 0;     // barometric height above the start (0 without a barometer)
 };
 
 struct ModeChangeEvent {
@@ -42,7 +62,7 @@ struct ModeChangeEvent {
 /// Calibration, disturbance, missing sensor, gap... A short code and a sentence.
 struct NoticeEvent {
   double t_s = 0;
-  std::string code;  // e.g. "mag_disturbed", "no_gyroscope", "gap"
+  std::string code;  // "gap", "no_gyroscope", "no_magnetometer", "mag_calibrated", "mag_disturbed", "mag_clean"
   std::string text;
 };
 
@@ -53,44 +73,115 @@ struct StartState {
   double east_m = 0;
   double north_m = 0;
   double heading_deg = 0;
-  bool heading_known = false;  // false: the magnetometer gives the heading
+  bool heading_known = false;  // false: the magnetometer gives the absolute heading
+};
+
+/// A user's calibration, as the daemon's REST API and `pdr run --calibration` carry it:
+///   {"stride": {"Holding": {"a":..,"b":..,"c":..}, ...},   (any subset of poses)
+///    "magnetometer": { see core/magnetometer_calibration_json.hpp },
+///    "declination_deg": 2.5,
+///    "height_m": 1.75}
+/// Every key is optional; absent ones keep their defaults.
+struct UserCalibration {
+  StrideModel stride;
+  std::optional<MagCalibration> magnetometer;  // nullopt: learnt online from the stream
+  double declination_deg = 0;                  // true minus magnetic north, east positive
+  std::optional<double> height_m;              // the walker's height, for the stride defaults
+};
+
+/// Throws std::invalid_argument naming the offending field.
+UserCalibration parse_user_calibration(const nlohmann::json& j);
+nlohmann::json to_json(const UserCalibration& calibration);
+
+struct PipelineSettings {
+  ConditioningSettings conditioning = kDefaultConditioningSettings;
+  StepDetectorSettings steps = kDefaultStepDetectorSettings;
+  std::shared_ptr<const ModeModel> mode_model;  // null: no recognition, the mode stays `initial_mode`
+  std::optional<MotionMode> forced_mode;        // set: recognition is not used
+  MotionMode initial_mode{MovementState::Walking, Pose::Holding};
+  double missing_sensor_notice_s = 3.0;  // seconds without gyroscope/magnetometer before saying so
 };
 
 class Pipeline {
  public:
-  Pipeline();
+  explicit Pipeline(const PipelineSettings& settings = {});
 
   /// Feeds one raw sample. Never throws on bad data: NaN, duplicates, time going backwards
   /// are dropped and counted (see diagnostics()).
   void push(const RawSample& sample);
 
+  /// The end of the input: whatever is still waiting in the filters goes out.
+  void finish();
+
   /// Moves the events produced so far into `out` (appends).
   void poll(std::vector<PipelineEvent>& out);
 
-  /// Applies a user's calibration (stride parameters per pose, magnetometer calibration,
-  /// declination, height), as the daemon's REST API carries it. Throws std::invalid_argument
-  /// naming the offending field; on a throw nothing is changed.
+  /// Applies a user's calibration (see UserCalibration). Throws std::invalid_argument naming
+  /// the offending field; on a throw nothing is changed.
   void apply_calibration(const nlohmann::json& calibration);
+  const UserCalibration& calibration() const { return calibration_; }
+
+  /// Forces the mode (nullopt: back to recognition).
+  void force_mode(std::optional<MotionMode> mode);
 
   /// Starts over from `start`, keeping the calibration.
   void reset(const StartState& start);
 
-  /// The whole state (bounded in size), to persist and restore a session.
+  /// The walk's state (position, heading, counts, mode, calibration), bounded in size, to
+  /// persist and restore a session. The signal filters are not part of it: after a restore
+  /// they warm up again for about a second.
   nlohmann::json snapshot() const;
   /// Throws std::invalid_argument for a snapshot that does not fit.
   void restore(const nlohmann::json& snapshot);
 
   struct Diagnostics {
     std::size_t samples_in = 0;
-    std::size_t samples_dropped = 0;
+    std::size_t samples_dropped = 0;  // invalid, out of order, or unknown (conditioner's counts included)
+    std::size_t frames = 0;
     std::size_t positions_out = 0;
+    std::size_t steps = 0;
+    double distance_m = 0;
+    MotionMode mode;
+    bool has_gyro = false;
+    bool has_mag = false;
+    MagModel mag_model = MagModel::None;
   };
-  Diagnostics diagnostics() const { return diagnostics_; }
+  Diagnostics diagnostics() const;
 
  private:
-  Diagnostics diagnostics_;
+  void drain_conditioner();
+  void on_frame(ImuFrame frame);
+  void on_step(const StepEvent& step);
+  void set_mode(double t_s, MotionMode mode);
+  void notice(double t_s, std::string code, std::string text);
+  void restart_stages();
+
+  PipelineSettings settings_;
+  UserCalibration calibration_;
   StartState start_;
-  nlohmann::json calibration_ = nlohmann::json::object();
+
+  Conditioner conditioner_;
+  OnlineMagCalibrator online_mag_;
+  std::optional<ModeRecognizer> recognizer_;
+  StepDetector step_detector_;
+  HeadingEstimator heading_;
+  RingBuffer<ImuFrame> recent_frames_;  // the last few seconds, for the stride's heading
+  std::vector<ImuFrame> stride_scratch_;  // reserved once
+
+  MotionMode mode_;
+  double east_m_ = 0, north_m_ = 0;
+  double position_variance_m2_ = 0;
+  double heading_offset_rad_ = 0;  // added to the estimated heading (known start heading)
+  bool heading_offset_pending_ = false;
+  double last_heading_deg_ = 0;  // held while no heading estimate is usable
+  std::optional<double> last_step_t_s_;
+  bool disturbed_ = false;
+  std::optional<double> reference_pressure_hpa_;
+  double height_m_ = 0;
+  std::optional<double> gyro_missing_since_s_, mag_missing_since_s_;
+  bool gyro_notice_sent_ = false, mag_notice_sent_ = false;
+
+  Diagnostics counters_;
   std::vector<PipelineEvent> pending_;
 };
 

@@ -21,6 +21,7 @@ std::vector<PipelineEvent> run_recording(Pipeline& pipeline, const Recording& re
     pipeline.push(s);
     pipeline.poll(events);
   }
+  pipeline.finish();
   pipeline.poll(events);
   return events;
 }

@@ -123,7 +123,7 @@ void write_plot(const fs::path& dir, const TrackResult& r) {
   plot.series.push_back({"estimated", r.estimated, io::series_color(0), false});
   plot.series.push_back({r.dataset == "tyrex" ? "motion capture" : "landmarks", r.truth, io::series_color(1), true});
   const std::string suffix = r.alignment == "absolute heading" ? "_absolute" : "";
-  io::write_file(dir / (r.recording + suffix + ".svg"), io::render_svg(plot));
+  io::write_file(dir / (fs::path(r.recording).stem().string() + suffix + ".svg"), io::render_svg(plot));
 }
 
 }  // namespace
