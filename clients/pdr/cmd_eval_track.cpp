@@ -14,6 +14,7 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "core/error_stats.hpp"
+#include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
 #include "core/track_alignment.hpp"
 
@@ -33,9 +34,35 @@ struct TrackResult {
   std::vector<Eigen::Vector2d> estimated, truth;  // aligned, for the plot
 };
 
-std::vector<TimedPoint> estimated_track(const Recording& recording, const std::string& calibration) {
+// The tyrex phone's magnetometer calibration, as its user would make it from the
+// calib_mag_Nexus5_* sessions (the phone turned slowly in all directions). The hard iron moves
+// between sessions by up to 20 microtesla, so one session is chosen robustly: the accepted fit
+// whose offset is nearest the per-axis median of all sessions' offsets.
+nlohmann::json tyrex_phone_calibration(const fs::path& tyrex_dir) {
+  std::vector<MagCalibration> fits;
+  for (const auto& entry : fs::directory_iterator(tyrex_dir)) {
+    if (entry.path().filename().string().rfind("calib_mag_", 0) != 0) continue;
+    std::vector<Eigen::Vector3d> raw;
+    for (const auto& s : io::load_recording(entry.path()).magnetometer) raw.push_back(s.value);
+    const MagCalibration fit = fit_mag_calibration(raw);
+    if (fit.model != MagModel::None) fits.push_back(fit);
+  }
+  if (fits.empty()) throw std::runtime_error("tyrex-attitude: the calib_mag recordings give no calibration");
+  Eigen::Vector3d median;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> values;
+    for (const auto& f : fits) values.push_back(f.offset_ut[axis]);
+    median[axis] = percentile(values, 50);
+  }
+  const auto nearest = std::min_element(fits.begin(), fits.end(), [&](const MagCalibration& a, const MagCalibration& b) {
+    return (a.offset_ut - median).norm() < (b.offset_ut - median).norm();
+  });
+  return {{"magnetometer", *nearest}};
+}
+
+std::vector<TimedPoint> estimated_track(const Recording& recording, const nlohmann::json& calibration) {
   Pipeline pipeline;
-  if (!calibration.empty()) pipeline.apply_calibration(nlohmann::json::parse(io::read_file(calibration)));
+  if (!calibration.is_null()) pipeline.apply_calibration(calibration);
   std::vector<TimedPoint> track;
   const double t0 = recording.accelerometer.empty() ? 0.0 : recording.accelerometer.front().t_s;
   track.push_back({t0, {0, 0}});
@@ -133,7 +160,13 @@ int eval_track(const Words& words) {
   args.expect_positionals(0, 0, "pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE] [--json]");
   const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
-  const std::string calibration = args.option_or("calibration", "");
+  // A given calibration applies to every recording; by default tyrex uses its phone's own
+  // calibration sessions and IPIN (other phones) learns it online from the stream.
+  const nlohmann::json given = args.option("calibration")
+                                   ? nlohmann::json::parse(io::read_file(*args.option("calibration")))
+                                   : nlohmann::json();
+  const nlohmann::json tyrex_calibration =
+      given.is_null() ? tyrex_phone_calibration(*datasets / "tyrex-attitude") : given;
 
   std::vector<TrackResult> results;
   std::vector<fs::path> tyrex;
@@ -145,14 +178,14 @@ int eval_track(const Words& words) {
     const Recording rec = io::load_recording(path);
     const std::string group = std::string(to_string(name->mode->state)) + "/" + std::string(to_string(name->mode->pose)) +
                               (name->disturbed ? " Dist" : " NoDist");
-    results.push_back(evaluate_tyrex(rec, estimated_track(rec, calibration), group));
+    results.push_back(evaluate_tyrex(rec, estimated_track(rec, tyrex_calibration), group));
   }
   std::vector<fs::path> ipin;
   for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) ipin.push_back(entry.path());
   std::sort(ipin.begin(), ipin.end());
   for (const auto& path : ipin) {
     const Recording rec = io::load_recording(path);
-    for (auto& r : evaluate_ipin(rec, estimated_track(rec, calibration))) results.push_back(std::move(r));
+    for (auto& r : evaluate_ipin(rec, estimated_track(rec, given))) results.push_back(std::move(r));
   }
 
   if (auto dir = args.option("plot-dir")) {
