@@ -55,6 +55,9 @@ struct Recording {
   std::vector<Vec3Sample> accelerometer;  // m/s^2, includes gravity
   std::vector<Vec3Sample> gyroscope;      // rad/s
   std::vector<Vec3Sample> magnetometer;   // microtesla, uncalibrated
+  // Android's own hard-iron estimate at each magnetometer sample (same times), microtesla;
+  // Android's calibrated field is magnetometer - magnetometer_bias. Empty where unknown.
+  std::vector<Vec3Sample> magnetometer_bias;
   std::vector<ScalarSample> pressure;     // hPa (= mbar)
   std::vector<OrientationSample> orientation;
 
@@ -69,8 +72,11 @@ struct Recording {
   double landmark_origin_lat_deg = 0;
   double landmark_origin_lon_deg = 0;
 
-  // Lines or records skipped while parsing, each described with file and line.
+  // Lines or records skipped while parsing: one summary per file or stream, with counts
+  // and the first line of each kind.
   std::vector<std::string> problems;
+  // Free-form facts about the recording (e.g. "user", "placement", "motion" read from a
+  // dataset's folder name). Keys are lower_snake_case; values are one line of text.
   std::map<std::string, std::string> metadata;
 };
 

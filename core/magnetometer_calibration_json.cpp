@@ -1,0 +1,88 @@
+#include "core/magnetometer_calibration_json.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pdr {
+
+namespace {
+
+constexpr double kMaxAbsOffset_ut = 1e4;
+
+[[noreturn]] void fail(const std::string& field, const std::string& why) {
+  throw std::invalid_argument("magnetometer calibration: " + field + " " + why);
+}
+
+double number(const nlohmann::json& j, const std::string& field) {
+  if (!j.is_number()) fail(field, "must be a number");
+  const double x = j.get<double>();
+  if (!std::isfinite(x)) fail(field, "must be finite");
+  return x;
+}
+
+Eigen::Vector3d vector3(const nlohmann::json& j, const std::string& field) {
+  if (!j.is_array() || j.size() != 3) fail(field, "must be an array of 3 numbers");
+  return {number(j[0], field), number(j[1], field), number(j[2], field)};
+}
+
+template <class Enum, std::size_t N>
+Enum parse_enum(const nlohmann::json& j, const std::string& field, const Enum (&values)[N]) {
+  if (!j.is_string()) fail(field, "must be a string");
+  for (Enum e : values) {
+    if (j.get<std::string>() == to_string(e)) return e;
+  }
+  fail(field, "has an unknown value '" + j.get<std::string>() + "'");
+}
+
+constexpr MagModel kModels[] = {MagModel::None, MagModel::Sphere, MagModel::Ellipsoid};
+constexpr MagFitIssue kIssues[] = {MagFitIssue::None,           MagFitIssue::TooFewSamples,
+                                   MagFitIssue::PoorCoverage,   MagFitIssue::Degenerate,
+                                   MagFitIssue::FieldOutOfRange, MagFitIssue::ShapeTooStrong,
+                                   MagFitIssue::ResidualTooLarge};
+
+}  // namespace
+
+void to_json(nlohmann::json& j, const MagCalibration& c) {
+  const Eigen::Matrix3d& w = c.soft_iron;
+  j = nlohmann::json{
+      {"model", to_string(c.model)},
+      {"offset_ut", {c.offset_ut.x(), c.offset_ut.y(), c.offset_ut.z()}},
+      {"soft_iron",
+       {{w(0, 0), w(0, 1), w(0, 2)}, {w(1, 0), w(1, 1), w(1, 2)}, {w(2, 0), w(2, 1), w(2, 2)}}},
+      {"field_ut", c.field_ut},
+      {"residual", c.residual},
+      {"coverage", c.coverage},
+      {"samples", c.samples},
+      {"ellipsoid_issue", to_string(c.ellipsoid_issue)},
+      {"sphere_issue", to_string(c.sphere_issue)},
+  };
+}
+
+void from_json(const nlohmann::json& j, MagCalibration& out) {
+  if (!j.is_object()) fail("calibration", "must be a JSON object");
+  for (const char* field : {"model", "offset_ut", "soft_iron"}) {
+    if (!j.contains(field)) fail(field, "is missing");
+  }
+  MagCalibration c;
+  c.model = parse_enum(j.at("model"), "model", kModels);
+  c.offset_ut = vector3(j.at("offset_ut"), "offset_ut");
+  if (c.offset_ut.cwiseAbs().maxCoeff() > kMaxAbsOffset_ut) fail("offset_ut", "is beyond 10000 microtesla");
+  const nlohmann::json& rows = j.at("soft_iron");
+  if (!rows.is_array() || rows.size() != 3) fail("soft_iron", "must be 3 rows of 3 numbers");
+  for (int r = 0; r < 3; ++r) c.soft_iron.row(r) = vector3(rows[static_cast<std::size_t>(r)], "soft_iron").transpose();
+  if (!(c.soft_iron.determinant() > 0)) fail("soft_iron", "must have a positive determinant");
+  if (j.contains("field_ut")) c.field_ut = number(j.at("field_ut"), "field_ut");
+  if (j.contains("residual")) c.residual = number(j.at("residual"), "residual");
+  if (j.contains("coverage")) c.coverage = number(j.at("coverage"), "coverage");
+  if (j.contains("samples")) {
+    if (!j.at("samples").is_number_unsigned()) fail("samples", "must be a count");
+    c.samples = j.at("samples").get<std::size_t>();
+  }
+  if (j.contains("ellipsoid_issue")) c.ellipsoid_issue = parse_enum(j.at("ellipsoid_issue"), "ellipsoid_issue", kIssues);
+  if (j.contains("sphere_issue")) c.sphere_issue = parse_enum(j.at("sphere_issue"), "sphere_issue", kIssues);
+  out = c;
+}
+
+}  // namespace pdr
