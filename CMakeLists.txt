@@ -56,13 +56,29 @@ target_link_libraries(pdr_cli PUBLIC pdr_io)
 add_executable(pdr clients/pdr/main.cpp)
 target_link_libraries(pdr PRIVATE pdr_cli)
 
+# server: the daemon pdrd (Boost.Asio/Beast); its parts are a library so that tests and the
+# clients can use them. Asio and Beast are compiled once (server/boost_sources.cpp).
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+file(GLOB PDR_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
+list(REMOVE_ITEM PDR_SERVER_SOURCES ${CMAKE_SOURCE_DIR}/server/main.cpp)
+add_library(pdr_server STATIC ${PDR_SERVER_SOURCES})
+target_link_libraries(pdr_server PUBLIC pdr_protocol Boost::headers spdlog::spdlog SQLite::SQLite3 Threads::Threads)
+target_compile_definitions(pdr_server PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
+                                             BOOST_ASIO_NO_DEPRECATED)
+add_executable(pdrd server/main.cpp)
+target_link_libraries(pdrd PRIVATE pdr_server)
+
 enable_testing()
 include(GoogleTest)
 file(GLOB PDR_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
 add_executable(pdr_tests ${PDR_TEST_SOURCES})
-target_link_libraries(pdr_tests PRIVATE pdr_cli GTest::gtest_main)
+target_link_libraries(pdr_tests PRIVATE pdr_cli pdr_server GTest::gtest_main)
+add_dependencies(pdr_tests pdrd)  # the integration tests start the real daemon
 gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "PDR_DATASETS=${PDR_DATASETS_DIR};PDR_CLI=$<TARGET_FILE:pdr>")
+  PROPERTIES ENVIRONMENT "PDR_DATASETS=${PDR_DATASETS_DIR};PDR_CLI=$<TARGET_FILE:pdr>;PDRD=$<TARGET_FILE:pdrd>")
 
 if(PDR_BENCHMARKS)
   find_package(benchmark REQUIRED)

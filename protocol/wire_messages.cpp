@@ -1,0 +1,385 @@
+#include "protocol/wire_messages.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+namespace pdr::protocol {
+
+namespace {
+
+using nlohmann::json;
+
+// The streams of a batch, in the tie order of the merge (interleave_samples' order).
+struct StreamName {
+  SensorType sensor;
+  const char* key;
+  std::size_t values;  // numbers after the time
+};
+constexpr std::array<StreamName, 4> kStreams{{{SensorType::Accelerometer, "acc", 3},
+                                              {SensorType::Gyroscope, "gyr", 3},
+                                              {SensorType::Magnetometer, "mag", 3},
+                                              {SensorType::Pressure, "pre", 1}}};
+
+template <class T>
+Parsed<T> failure(WireError code, std::string detail) {
+  return {std::nullopt, {code, std::move(detail)}};
+}
+
+// Field lookups that say which field is missing or mistyped, instead of throwing.
+const json* find(const json& object, const char* key) {
+  const auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
+std::optional<ParseError> read_id(const json& object, const char* key, bool required,
+                                  std::string& out) {
+  const json* v = find(object, key);
+  if (!v) {
+    if (!required) return std::nullopt;
+    return ParseError{WireError::missing_field, std::string(key) + ": required"};
+  }
+  if (!v->is_string()) return ParseError{WireError::wrong_type, std::string(key) + ": must be a string"};
+  out = v->get<std::string>();
+  if (!valid_id(out)) {
+    return ParseError{WireError::bad_id, std::string(key) + ": 1 to " + std::to_string(kMaxIdBytes) +
+                                             " characters from A-Z a-z 0-9 . _ -"};
+  }
+  return std::nullopt;
+}
+
+std::optional<ParseError> read_seq(const json& object, std::uint64_t& out) {
+  const json* v = find(object, "seq");
+  if (!v) return ParseError{WireError::missing_field, "seq: required"};
+  if (!v->is_number_unsigned()) {
+    return ParseError{WireError::wrong_type, "seq: must be a non-negative integer"};
+  }
+  out = v->get<std::uint64_t>();
+  return std::nullopt;
+}
+
+// The JSON parser already refuses NaN, Infinity and overflowing numbers: numbers are finite.
+std::optional<ParseError> read_number(const json& v, const std::string& where, double& out) {
+  if (!v.is_number()) return ParseError{WireError::wrong_type, where + ": must be a number"};
+  out = v.get<double>();
+  return std::nullopt;
+}
+
+// Reads one stream, keeping the phone's order.
+std::optional<ParseError> read_stream(const json& samples, const StreamName& stream,
+                                      std::size_t& total, std::vector<RawSample>& out) {
+  const json* rows = find(samples, stream.key);
+  if (!rows) return std::nullopt;
+  const std::string name = std::string("samples.") + stream.key;
+  if (!rows->is_array()) return ParseError{WireError::wrong_type, name + ": must be an array"};
+  total += rows->size();
+  if (total > kMaxSamplesPerBatch) {
+    return ParseError{WireError::too_large,
+                      "samples: more than " + std::to_string(kMaxSamplesPerBatch) + " in one batch"};
+  }
+  out.reserve(rows->size());
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    const json& row = (*rows)[i];
+    const std::string where = name + "[" + std::to_string(i) + "]";
+    if (!row.is_array() || row.size() != stream.values + 1) {
+      return ParseError{WireError::wrong_type,
+                        where + ": must be [t_s, " + (stream.values == 3 ? "x, y, z]" : "value]")};
+    }
+    RawSample s{stream.sensor, 0, {0, 0, 0}};
+    if (auto e = read_number(row[0], where + "[0]", s.t_s)) return e;
+    for (std::size_t k = 0; k < stream.values; ++k) {
+      if (auto e = read_number(row[k + 1], where + "[" + std::to_string(k + 1) + "]", s.value[k])) return e;
+    }
+    out.push_back(s);
+  }
+  return std::nullopt;
+}
+
+// Merges per-stream sequences by time without reordering any stream; at equal times the
+// earlier stream in kStreams goes first. This is what interleave_samples' stable sort gives
+// for a recording, so a recording sent in batches reaches the pipeline in the same order.
+std::vector<RawSample> merge_streams(std::array<std::vector<RawSample>, kStreams.size()>& streams) {
+  std::size_t total = 0;
+  for (const auto& s : streams) total += s.size();
+  std::vector<RawSample> out;
+  out.reserve(total);
+  std::array<std::size_t, kStreams.size()> next{};
+  while (out.size() < total) {
+    std::size_t best = kStreams.size();
+    for (std::size_t k = 0; k < kStreams.size(); ++k) {
+      if (next[k] == streams[k].size()) continue;
+      if (best == kStreams.size() || streams[k][next[k]].t_s < streams[best][next[best]].t_s) best = k;
+    }
+    out.push_back(streams[best][next[best]++]);
+  }
+  return out;
+}
+
+std::size_t stream_index(SensorType sensor) {
+  for (std::size_t k = 0; k < kStreams.size(); ++k) {
+    if (kStreams[k].sensor == sensor) return k;
+  }
+  return 0;
+}
+
+json mode_json(const MotionMode& mode) {
+  return {{"state", std::string(to_string(mode.state))}, {"pose", std::string(to_string(mode.pose))}};
+}
+
+std::optional<MotionMode> parse_mode(const json* v) {
+  if (!v || !v->is_object()) return std::nullopt;
+  const json* state = find(*v, "state");
+  const json* pose = find(*v, "pose");
+  if (!state || !pose || !state->is_string() || !pose->is_string()) return std::nullopt;
+  auto s = parse_movement_state(state->get<std::string>());
+  auto p = parse_pose(pose->get<std::string>());
+  if (!s || !p) return std::nullopt;
+  return MotionMode{*s, *p};
+}
+
+json parse_object(std::string_view text) {
+  return json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+}
+
+}  // namespace
+
+std::string_view error_name(WireError error) {
+  switch (error) {
+    case WireError::ok: return "ok";
+    case WireError::too_large: return "too_large";
+    case WireError::malformed_json: return "malformed_json";
+    case WireError::wrong_type: return "wrong_type";
+    case WireError::missing_field: return "missing_field";
+    case WireError::unsupported_version: return "unsupported_version";
+    case WireError::bad_id: return "bad_id";
+    case WireError::datagram_too_short: return "datagram_too_short";
+    case WireError::bad_magic: return "bad_magic";
+    case WireError::bad_checksum: return "bad_checksum";
+  }
+  return "unknown";
+}
+
+bool valid_id(std::string_view id) {
+  if (id.empty() || id.size() > kMaxIdBytes) return false;
+  return std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
+  });
+}
+
+Parsed<IngestBatch> parse_batch(std::string_view text) {
+  if (text.size() > kMaxBatchBytes) {
+    return failure<IngestBatch>(WireError::too_large,
+                                "message: more than " + std::to_string(kMaxBatchBytes) + " bytes");
+  }
+  const json doc = parse_object(text);
+  if (doc.is_discarded()) return failure<IngestBatch>(WireError::malformed_json, "message: not valid JSON");
+  if (!doc.is_object()) return failure<IngestBatch>(WireError::wrong_type, "message: must be a JSON object");
+  const json* type = find(doc, "type");
+  if (!type) return failure<IngestBatch>(WireError::missing_field, "type: required");
+  if (*type != "batch") return failure<IngestBatch>(WireError::wrong_type, "type: must be \"batch\"");
+  const json* version = find(doc, "v");
+  if (!version) return failure<IngestBatch>(WireError::missing_field, "v: required");
+  if (*version != kProtocolVersion) {
+    return failure<IngestBatch>(WireError::unsupported_version,
+                                "v: this server speaks version " + std::to_string(kProtocolVersion));
+  }
+  IngestBatch batch;
+  for (auto e : {read_id(doc, "user", true, batch.user), read_id(doc, "device", true, batch.device),
+                 read_id(doc, "session", true, batch.session), read_id(doc, "token", false, batch.token),
+                 read_seq(doc, batch.seq)}) {
+    if (e) return {std::nullopt, std::move(*e)};
+  }
+  const json* samples = find(doc, "samples");
+  if (!samples) return failure<IngestBatch>(WireError::missing_field, "samples: required");
+  if (!samples->is_object()) return failure<IngestBatch>(WireError::wrong_type, "samples: must be an object");
+  std::array<std::vector<RawSample>, kStreams.size()> streams;
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < kStreams.size(); ++k) {
+    if (auto e = read_stream(*samples, kStreams[k], total, streams[k])) return {std::nullopt, std::move(*e)};
+  }
+  batch.samples = merge_streams(streams);
+  return {std::move(batch), {}};
+}
+
+std::string serialize_batch(const IngestBatch& batch) {
+  json samples = json::object();
+  for (const RawSample& s : batch.samples) {
+    const StreamName& stream = kStreams[stream_index(s.sensor)];
+    json row = json::array({s.t_s, s.value.x()});
+    if (stream.values == 3) {
+      row.push_back(s.value.y());
+      row.push_back(s.value.z());
+    }
+    samples[stream.key].push_back(std::move(row));
+  }
+  json doc = {{"type", "batch"},       {"v", kProtocolVersion},     {"user", batch.user},
+              {"device", batch.device}, {"session", batch.session}, {"seq", batch.seq},
+              {"samples", std::move(samples)}};
+  if (!batch.token.empty()) doc["token"] = batch.token;
+  return doc.dump();
+}
+
+std::uint32_t crc32(std::span<const std::byte> bytes) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::byte b : bytes) crc = table[(crc ^ std::to_integer<std::uint32_t>(b)) & 0xFFu] ^ (crc >> 8);
+  return crc ^ 0xFFFFFFFFu;
+}
+
+Parsed<IngestBatch> parse_datagram(std::span<const std::byte> datagram) {
+  if (datagram.size() > kMaxDatagramBytes) {
+    return failure<IngestBatch>(WireError::too_large, "datagram: more than " + std::to_string(kMaxDatagramBytes) + " bytes");
+  }
+  if (datagram.size() < kDatagramHeaderBytes) {
+    return failure<IngestBatch>(WireError::datagram_too_short, "datagram: shorter than its 8-byte header");
+  }
+  if (std::memcmp(datagram.data(), kDatagramMagic, sizeof kDatagramMagic) != 0) {
+    return failure<IngestBatch>(WireError::bad_magic, "datagram: does not start with PDR1");
+  }
+  std::uint32_t sent = 0;
+  for (std::size_t i = 4; i < 8; ++i) sent = (sent << 8) | std::to_integer<std::uint32_t>(datagram[i]);
+  const auto payload = datagram.subspan(kDatagramHeaderBytes);
+  if (crc32(payload) != sent) return failure<IngestBatch>(WireError::bad_checksum, "datagram: CRC-32 mismatch");
+  return parse_batch({reinterpret_cast<const char*>(payload.data()), payload.size()});
+}
+
+std::vector<std::byte> serialize_datagram(const IngestBatch& batch) {
+  const std::string payload = serialize_batch(batch);
+  std::vector<std::byte> out(kDatagramHeaderBytes + payload.size());
+  std::memcpy(out.data(), kDatagramMagic, sizeof kDatagramMagic);
+  std::memcpy(out.data() + kDatagramHeaderBytes, payload.data(), payload.size());
+  const std::uint32_t crc = crc32(std::span(out).subspan(kDatagramHeaderBytes));
+  for (std::size_t i = 0; i < 4; ++i) out[4 + i] = static_cast<std::byte>(crc >> (24 - 8 * i));
+  return out;
+}
+
+std::string serialize_ack(const Ack& ack) {
+  return json{{"type", "ack"}, {"session", ack.session}, {"seq", ack.seq}, {"duplicate", ack.duplicate}}.dump();
+}
+
+std::string serialize_error(std::string_view code, std::string_view detail, std::optional<std::uint64_t> seq) {
+  json doc = {{"type", "error"}, {"code", std::string(code)}, {"detail", std::string(detail)}};
+  if (seq) doc["seq"] = *seq;
+  return doc.dump();
+}
+
+Parsed<Reply> parse_reply(std::string_view text) {
+  const json doc = parse_object(text);
+  if (doc.is_discarded() || !doc.is_object()) return failure<Reply>(WireError::malformed_json, "reply: not a JSON object");
+  const json* type = find(doc, "type");
+  if (type && *type == "ack") {
+    Ack ack;
+    const json* duplicate = find(doc, "duplicate");
+    if (read_id(doc, "session", true, ack.session) || read_seq(doc, ack.seq) || !duplicate ||
+        !duplicate->is_boolean()) {
+      return failure<Reply>(WireError::wrong_type, "ack: needs session, seq and duplicate");
+    }
+    ack.duplicate = duplicate->get<bool>();
+    return {Reply{std::move(ack), "", "", std::nullopt}, {}};
+  }
+  if (type && *type == "error") {
+    const json* code = find(doc, "code");
+    const json* detail = find(doc, "detail");
+    if (!code || !code->is_string() || !detail || !detail->is_string()) {
+      return failure<Reply>(WireError::wrong_type, "error: needs code and detail");
+    }
+    Reply reply{std::nullopt, code->get<std::string>(), detail->get<std::string>(), std::nullopt};
+    if (const json* seq = find(doc, "seq"); seq && seq->is_number_unsigned()) reply.seq = seq->get<std::uint64_t>();
+    return {std::move(reply), {}};
+  }
+  return failure<Reply>(WireError::wrong_type, "type: must be \"ack\" or \"error\"");
+}
+
+std::string serialize_event(std::string_view user, const PipelineEvent& event) {
+  json doc;
+  if (const auto* p = std::get_if<PositionEvent>(&event)) {
+    doc = {{"type", "position"},      {"t_s", p->t_s},
+           {"east_m", p->east_m},     {"north_m", p->north_m},
+           {"heading_deg", p->heading_deg}, {"length_m", p->length_m},
+           {"steps", p->steps},       {"state", std::string(to_string(p->mode.state))},
+           {"pose", std::string(to_string(p->mode.pose))},
+           {"position_sigma_m", p->position_sigma_m}, {"heading_sigma_deg", p->heading_sigma_deg}};
+  } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
+    doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
+  } else {
+    const auto& n = std::get<NoticeEvent>(event);
+    doc = {{"type", "notice"}, {"t_s", n.t_s}, {"code", n.code}, {"text", n.text}};
+  }
+  doc["user"] = std::string(user);
+  // A notice's text is the pipeline's: replace invalid UTF-8 rather than throw.
+  return doc.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+Parsed<PushEvent> parse_event(std::string_view text) {
+  const json doc = parse_object(text);
+  if (doc.is_discarded() || !doc.is_object()) return failure<PushEvent>(WireError::malformed_json, "event: not a JSON object");
+  PushEvent out;
+  if (auto e = read_id(doc, "user", true, out.user)) return {std::nullopt, std::move(*e)};
+  const json* type = find(doc, "type");
+  double t_s = 0;
+  const json* t = find(doc, "t_s");
+  if (!type || !t || read_number(*t, "t_s", t_s)) return failure<PushEvent>(WireError::wrong_type, "event: needs type and t_s");
+  // Each numeric field of a position, in one place, so that a missing one is named.
+  auto number = [&](const char* key, double& v) {
+    const json* f = find(doc, key);
+    return f && !read_number(*f, key, v);
+  };
+  if (*type == "position") {
+    PositionEvent p;
+    p.t_s = t_s;
+    double steps = 0;
+    const json* state = find(doc, "state");
+    const json* pose = find(doc, "pose");
+    const auto s = state && state->is_string() ? parse_movement_state(state->get<std::string>()) : std::nullopt;
+    const auto ps = pose && pose->is_string() ? parse_pose(pose->get<std::string>()) : std::nullopt;
+    if (!number("east_m", p.east_m) || !number("north_m", p.north_m) || !number("heading_deg", p.heading_deg) ||
+        !number("length_m", p.length_m) || !number("steps", steps) ||
+        !number("position_sigma_m", p.position_sigma_m) || !number("heading_sigma_deg", p.heading_sigma_deg) ||
+        !s || !ps) {
+      return failure<PushEvent>(WireError::wrong_type, "position: missing or mistyped field");
+    }
+    p.mode = {*s, *ps};
+    p.steps = static_cast<int>(steps);
+    out.event = p;
+  } else if (*type == "mode") {
+    auto from = parse_mode(find(doc, "from"));
+    auto to = parse_mode(find(doc, "to"));
+    if (!from || !to) return failure<PushEvent>(WireError::wrong_type, "mode: needs from and to");
+    out.event = ModeChangeEvent{t_s, *from, *to};
+  } else if (*type == "notice") {
+    const json* code = find(doc, "code");
+    const json* note = find(doc, "text");
+    if (!code || !code->is_string() || !note || !note->is_string()) {
+      return failure<PushEvent>(WireError::wrong_type, "notice: needs code and text");
+    }
+    out.event = NoticeEvent{t_s, code->get<std::string>(), note->get<std::string>()};
+  } else {
+    return failure<PushEvent>(WireError::wrong_type, "type: must be position, mode or notice");
+  }
+  return {std::move(out), {}};
+}
+
+std::vector<std::span<const RawSample>> split_by_time(std::span<const RawSample> samples, double period_s) {
+  std::vector<std::span<const RawSample>> out;
+  std::size_t begin = 0;
+  while (begin < samples.size()) {
+    const double end_t = samples[begin].t_s + period_s;
+    std::size_t end = begin + 1;
+    while (end < samples.size() && end - begin < kMaxSamplesPerBatch && samples[end].t_s < end_t) ++end;
+    out.push_back(samples.subspan(begin, end - begin));
+    begin = end;
+  }
+  return out;
+}
+
+}  // namespace pdr::protocol

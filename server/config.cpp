@@ -1,0 +1,258 @@
+#include "server/config.hpp"
+
+#include <algorithm>
+#include <boost/asio/ip/address.hpp>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "protocol/wire_messages.hpp"
+
+namespace pdr::server {
+
+namespace {
+
+// One row of the settings table: everything --help, --print-config, the file, the
+// environment and the flags need to know about a setting.
+struct Setting {
+  const char* name;  // as in the file and after "--"; PDRD_ + upper case with '_' in the environment
+  const char* help;
+  std::function<void(Config&, const std::string&)> set;  // throws std::invalid_argument
+  std::function<std::string(const Config&)> get;
+};
+
+template <class T>
+T parse_integer(const std::string& text, T max = std::numeric_limits<T>::max()) {
+  unsigned long long v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty() || v > max) {
+    throw std::invalid_argument("expected an integer from 0 to " + std::to_string(max) + ", got '" + text + "'");
+  }
+  return static_cast<T>(v);
+}
+
+double parse_seconds(const std::string& text) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty() || !std::isfinite(v) || v <= 0) {
+    throw std::invalid_argument("expected a positive number of seconds, got '" + text + "'");
+  }
+  return v;
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto b = item.find_first_not_of(" \t");
+    if (b == std::string::npos) continue;
+    out.push_back(item.substr(b, item.find_last_not_of(" \t") - b + 1));
+  }
+  return out;
+}
+
+std::string join_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ",") + i;
+  return out;
+}
+
+std::string format_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+#define PDR_UINT(field, max)                                                             \
+  [](Config& c, const std::string& v) { c.field = parse_integer<decltype(c.field)>(v, max); }, \
+      [](const Config& c) { return std::to_string(c.field); }
+#define PDR_SECONDS(field)                                                  \
+  [](Config& c, const std::string& v) { c.field = parse_seconds(v); }, \
+      [](const Config& c) { return format_number(c.field); }
+#define PDR_STRING(field)                                      \
+  [](Config& c, const std::string& v) { c.field = v; }, \
+      [](const Config& c) { return c.field; }
+#define PDR_LIST(field)                                                    \
+  [](Config& c, const std::string& v) { c.field = split_list(v); }, \
+      [](const Config& c) { return join_list(c.field); }
+
+const std::vector<Setting>& settings() {
+  static const std::vector<Setting> table{
+      {"listen-address", "IP address to listen on (HTTP, WebSocket and UDP); 0.0.0.0 = all",
+       PDR_STRING(listen_address)},
+      {"port", "TCP port for HTTP/WebSocket; 0 = any free port", PDR_UINT(port, 65535)},
+      {"udp-port", "UDP port for datagram ingest; 0 = any free port", PDR_UINT(udp_port, 65535)},
+      {"port-file", "write 'http=<port> udp=<port>' to this file once listening (empty: don't)",
+       PDR_STRING(port_file)},
+      {"threads", "I/O and pipeline threads; 0 = one per core", PDR_UINT(threads, 1024)},
+      {"phone-tokens", "comma-separated tokens phones present to send samples (empty: anyone)",
+       PDR_LIST(phone_tokens)},
+      {"dashboard-tokens", "comma-separated tokens for subscribing and REST reads (empty: anyone)",
+       PDR_LIST(dashboard_tokens)},
+      {"admin-token", "token for REST writes: calibration, reset (empty: anyone)", PDR_STRING(admin_token)},
+      {"data-dir", "directory of the SQLite database (created if missing)", PDR_STRING(data_dir)},
+      {"commit-interval-ms", "group commit period: acks wait at most this long for the disk",
+       PDR_UINT(commit_interval_ms, 10000)},
+      {"snapshot-interval-s", "how often a walking session's pipeline state is saved, seconds",
+       PDR_SECONDS(snapshot_interval_s)},
+      {"session-idle-timeout-s", "seconds without samples before a session is saved and freed",
+       PDR_SECONDS(session_idle_timeout_s)},
+      {"reorder-window", "UDP batches held while waiting for a missing one before it counts as lost",
+       PDR_UINT(reorder_window, 4096)},
+      {"max-users", "distinct users with a live session, at most", PDR_UINT(max_users, 10000000)},
+      {"read-timeout-s", "HTTP request read timeout and WebSocket idle timeout, seconds",
+       PDR_SECONDS(read_timeout_s)},
+      {"http-body-limit-bytes", "largest REST request body", PDR_UINT(http_body_limit_bytes, 16u << 20)},
+      {"ack-queue-limit", "unacknowledged batches per phone connection before pdrd stops reading it",
+       PDR_UINT(ack_queue_limit, 100000)},
+      {"subscriber-queue-limit", "messages queued per dashboard before its positions coalesce per user and old events drop",
+       PDR_UINT(subscriber_queue_limit, 100000)},
+      {"track-page-limit", "points per GET /v1/users/{id}/track response", PDR_UINT(track_page_limit, 1000000)},
+      {"log-level", "trace, debug, info, warn, error, critical or off", PDR_STRING(log_level)},
+  };
+  return table;
+}
+
+#undef PDR_UINT
+#undef PDR_SECONDS
+#undef PDR_STRING
+#undef PDR_LIST
+
+const Setting& find_setting(const std::string& name, const std::string& source) {
+  for (const auto& s : settings()) {
+    if (name == s.name) return s;
+  }
+  throw ConfigError(source + ": unknown setting '" + name + "' (see pdrd --help)");
+}
+
+void apply(Config& config, const std::string& name, const std::string& value, const std::string& source) {
+  const Setting& s = find_setting(name, source);
+  try {
+    s.set(config, value);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(source + ": " + name + ": " + e.what());
+  }
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+void read_file(Config& config, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read config file " + path);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    const std::string source = path + ":" + std::to_string(number);
+    const std::string text = trim(line.substr(0, line.find('#')));
+    if (text.empty()) continue;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) throw ConfigError(source + ": expected 'name = value'");
+    apply(config, trim(text.substr(0, eq)), trim(text.substr(eq + 1)), source);
+  }
+}
+
+std::string env_name(const std::string& setting) {
+  std::string out = "PDRD_";
+  for (char c : setting) out += c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
+CommandLine parse_command_line(int argc, const char* const* argv, const char* const* environment) {
+  // Flags first, so that --config is known; they are applied last (they win).
+  std::vector<std::pair<std::string, std::string>> flags;
+  CommandLine out;
+  std::string config_file;
+  for (int i = 1; i < argc; ++i) {
+    std::string word = argv[i];
+    if (word == "--help" || word == "-h") {
+      out.help = true;
+      continue;
+    }
+    if (word == "--print-config") {
+      out.print_config = true;
+      continue;
+    }
+    if (word.rfind("--", 0) != 0) throw ConfigError("unexpected argument '" + word + "' (see pdrd --help)");
+    word = word.substr(2);
+    std::string value;
+    if (const auto eq = word.find('='); eq != std::string::npos) {
+      value = word.substr(eq + 1);
+      word = word.substr(0, eq);
+    } else if (i + 1 < argc) {
+      value = argv[++i];
+    } else {
+      throw ConfigError("--" + word + ": missing value");
+    }
+    if (word == "config") {
+      config_file = value;
+    } else {
+      find_setting(word, "command line");
+      flags.emplace_back(word, value);
+    }
+  }
+  if (!config_file.empty()) read_file(out.config, config_file);
+  for (const char* const* e = environment; e && *e; ++e) {
+    const std::string entry = *e;
+    const auto eq = entry.find('=');
+    if (entry.rfind("PDRD_", 0) != 0 || eq == std::string::npos) continue;
+    for (const auto& s : settings()) {
+      if (env_name(s.name) == entry.substr(0, eq)) apply(out.config, s.name, entry.substr(eq + 1), entry.substr(0, eq));
+    }
+  }
+  for (const auto& [name, value] : flags) apply(out.config, name, value, "--" + name);
+  return out;
+}
+
+std::string help_text() {
+  std::ostringstream out;
+  out << "usage: pdrd [--config FILE] [--NAME VALUE]... [--print-config] [--help]\n\n"
+         "pdrd: pedestrian dead reckoning for many phones at once. Phones stream samples over\n"
+         "WebSocket (/v1/ingest) or UDP; dashboards subscribe (/v1/subscribe); REST under /v1/.\n"
+         "Every setting below can also come from FILE ('name = value' lines) or from the\n"
+         "environment (PDRD_NAME, dashes as underscores). Flags win over the environment,\n"
+         "which wins over the file.\n\nsettings (default in brackets):\n";
+  const Config defaults;
+  for (const auto& s : settings()) {
+    out << "  --" << s.name << " [" << s.get(defaults) << "]\n      " << s.help << "\n";
+  }
+  return out.str();
+}
+
+std::string format_config(const Config& config) {
+  std::ostringstream out;
+  for (const auto& s : settings()) out << "# " << s.help << "\n" << s.name << " = " << s.get(config) << "\n";
+  return out.str();
+}
+
+void validate(const Config& config) {
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(config.listen_address, ec);
+  if (ec) throw ConfigError("listen-address: '" + config.listen_address + "' is not an IP address");
+  const bool open = config.phone_tokens.empty() || config.dashboard_tokens.empty() || config.admin_token.empty();
+  if (!address.is_loopback() && open) {
+    throw ConfigError("listen-address " + config.listen_address +
+                      " is reachable from other machines: set phone-tokens, dashboard-tokens and admin-token");
+  }
+  // Tokens travel in UDP batches too, so they obey the protocol's id rules.
+  std::vector<std::string> tokens = config.phone_tokens;
+  tokens.insert(tokens.end(), config.dashboard_tokens.begin(), config.dashboard_tokens.end());
+  if (!config.admin_token.empty()) tokens.push_back(config.admin_token);
+  for (const auto& t : tokens) {
+    if (!protocol::valid_id(t)) throw ConfigError("tokens: 1 to 64 characters from A-Z a-z 0-9 . _ -");
+  }
+  static constexpr const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+  if (std::find(std::begin(levels), std::end(levels), config.log_level) == std::end(levels)) {
+    throw ConfigError("log-level: '" + config.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
+  }
+  if (config.data_dir.empty()) throw ConfigError("data-dir: must not be empty");
+}
+
+}  // namespace pdr::server

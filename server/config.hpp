@@ -1,0 +1,69 @@
+#pragma once
+// pdrd's settings. Precedence: built-in default < config file < environment (PDRD_<NAME>,
+// e.g. PDRD_DATA_DIR) < command-line flag (--data-dir). deploy/pdrd.conf documents each.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pdr::server {
+
+struct Config {
+  // Network. Loopback by default: nothing outside this machine reaches pdrd until it is told.
+  std::string listen_address = "127.0.0.1";
+  std::uint16_t port = 8780;      // HTTP: REST, /metrics, WebSocket ingest and subscribe; 0 = any free port
+  std::uint16_t udp_port = 8781;  // UDP ingest; 0 = any free port
+  std::string port_file;          // if set, "http=<port> udp=<port>" is written there once listening
+  unsigned threads = 0;           // I/O and pipeline threads; 0 = one per core
+
+  // Authentication. Empty lists allow anyone, which pdrd accepts only on a loopback address.
+  std::vector<std::string> phone_tokens;      // may send samples
+  std::vector<std::string> dashboard_tokens;  // may subscribe and read the REST API
+  std::string admin_token;                    // may write through the REST API (and read)
+
+  // Storage.
+  std::string data_dir = "pdrd-data";  // SQLite database pdrd.sqlite3 lives here
+  unsigned commit_interval_ms = 20;    // group commit: acks wait at most this long for the disk
+  double snapshot_interval_s = 10;     // a walking session's state is saved this often
+
+  // Sessions.
+  double session_idle_timeout_s = 300;  // no samples for this long: snapshot, free the pipeline
+  unsigned reorder_window = 16;         // UDP batches held while waiting for a missing one
+  unsigned max_users = 100000;          // more distinct users are refused (counted drop)
+
+  // Limits on every connection.
+  double read_timeout_s = 30;               // HTTP request read; WebSocket handshake and idle ping
+  unsigned http_body_limit_bytes = 65536;   // REST request bodies
+  unsigned ack_queue_limit = 64;            // unacknowledged batches per phone before reading pauses
+  unsigned subscriber_queue_limit = 256;    // queued per dashboard; beyond: latest position per user only
+  unsigned track_page_limit = 10000;        // points per GET .../track response
+
+  std::string log_level = "info";  // trace, debug, info, warn, error, critical, off
+};
+
+/// A bad flag, file or value; the message names it.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// What the command line asked for.
+struct CommandLine {
+  Config config;
+  bool help = false;
+  bool print_config = false;
+};
+
+/// Reads --config FILE (if given), PDRD_* variables from `environment` (as environ: NAME=VALUE
+/// strings, null-terminated) and the flags. Throws ConfigError.
+CommandLine parse_command_line(int argc, const char* const* argv, const char* const* environment);
+
+/// `pdrd --help`.
+std::string help_text();
+/// Every setting and its effective value, in config file syntax (`pdrd --print-config`).
+std::string format_config(const Config& config);
+/// Throws ConfigError for combinations that cannot work or are unsafe (e.g. no tokens on a
+/// non-loopback address).
+void validate(const Config& config);
+
+}  // namespace pdr::server

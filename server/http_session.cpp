@@ -1,0 +1,104 @@
+#include "server/http_session.hpp"
+
+#include "server/rest_api.hpp"
+#include "server/shared_state.hpp"
+#include "server/websocket_session.hpp"
+
+namespace pdr::server {
+
+namespace {
+
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+HttpSession::HttpSession(SharedState& state, tcp::socket&& socket) : state_(state), stream_(std::move(socket)) {
+  state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
+}
+
+HttpSession::~HttpSession() { state_.metrics().connections.fetch_sub(1, std::memory_order_relaxed); }
+
+void HttpSession::run() {
+  net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  // A fresh parser per request: its body limit and header limit apply to each one.
+  parser_.emplace();
+  parser_->body_limit(state_.config().http_body_limit_bytes);
+  parser_->header_limit(16 * 1024);
+  stream_.expires_after(seconds(state_.config().read_timeout_s));
+  http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec == http::error::end_of_stream) return do_close();
+  if (ec == http::error::body_limit || ec == http::error::header_limit) {
+    state_.metrics().drop(DropReason::too_large);
+    response_ = std::make_shared<http::response<http::string_body>>(http::status::payload_too_large, 11);
+    response_->set(http::field::content_type, "application/json");
+    response_->body() = R"({"error":"too_large","detail":"request larger than the configured limit"})";
+    response_->prepare_payload();
+    return http::async_write(stream_, *response_,
+                             beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
+  }
+  if (ec) return fail(ec, "http read");
+
+  if (websocket::is_upgrade(parser_->get())) return upgrade();
+
+  auto& req = parser_->get();
+  HttpRequest request{std::string(req.method_string()), std::string(req.target()), req.body(),
+                      std::string(req[http::field::authorization])};
+  HttpResponse answer = handle_request(state_, request);
+  response_ = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(answer.status),
+                                                                  req.version());
+  response_->set(http::field::server, "pdrd");
+  response_->set(http::field::content_type, answer.content_type);
+  response_->keep_alive(req.keep_alive());
+  response_->body() = std::move(answer.body);
+  response_->prepare_payload();
+  http::async_write(stream_, *response_,
+                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), response_->keep_alive()));
+}
+
+void HttpSession::upgrade() {
+  auto req = parser_->release();
+  const std::string target(req.target());
+  const std::string path = target.substr(0, target.find('?'));
+  const std::string token = request_token(std::string(req[http::field::authorization]), target);
+  const bool phone = path == "/v1/ingest";
+  if ((!phone && path != "/v1/subscribe") ||
+      !state_.authorized(phone ? Role::phone : Role::dashboard, token)) {
+    // Refuse before the handshake: an HTTP error the client can read.
+    const bool found = phone || path == "/v1/subscribe";
+    if (found) state_.metrics().drop(DropReason::unauthorized);
+    response_ = std::make_shared<http::response<http::string_body>>(
+        found ? http::status::unauthorized : http::status::not_found, req.version());
+    response_->set(http::field::content_type, "application/json");
+    response_->body() = found ? R"({"error":"unauthorized","detail":"token required"})"
+                              : R"({"error":"not_found","detail":"WebSocket endpoints: /v1/ingest, /v1/subscribe"})";
+    response_->prepare_payload();
+    return http::async_write(stream_, *response_,
+                             beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
+  }
+  stream_.expires_never();  // the websocket stream sets its own timeouts
+  std::make_shared<WebSocketSession>(state_, stream_.release_socket(),
+                                     phone ? WebSocketSession::Role::phone : WebSocketSession::Role::dashboard)
+      ->run(std::move(req));
+}
+
+void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
+  if (ec) return fail(ec, "http write");
+  response_.reset();
+  if (!keep_alive) return do_close();
+  do_read();
+}
+
+void HttpSession::do_close() {
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+}
+
+}  // namespace pdr::server

@@ -1,0 +1,34 @@
+#pragma once
+// One HTTP connection: reads requests (with a timeout and a body limit), answers them with
+// handle_request, and hands WebSocket upgrades on /v1/ingest and /v1/subscribe over.
+
+#include <memory>
+#include <optional>
+
+#include "server/net.hpp"
+
+namespace pdr::server {
+
+class SharedState;
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(SharedState& state, tcp::socket&& socket);
+  ~HttpSession();
+  void run();
+
+ private:
+  void do_read();
+  void on_read(beast::error_code ec, std::size_t bytes);
+  void upgrade();
+  void on_write(bool keep_alive, beast::error_code ec, std::size_t bytes);
+  void do_close();
+
+  SharedState& state_;
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<http::response<http::string_body>> response_;  // the one write in flight
+};
+
+}  // namespace pdr::server

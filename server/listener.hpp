@@ -1,0 +1,28 @@
+#pragma once
+// Accepts TCP connections, each on its own strand, and hands them to an http_session.
+
+#include <memory>
+
+#include "server/net.hpp"
+
+namespace pdr::server {
+
+class SharedState;
+
+class Listener : public std::enable_shared_from_this<Listener> {
+ public:
+  /// Opens, binds and listens; throws boost::system::system_error naming the step that failed.
+  Listener(SharedState& state, tcp::endpoint endpoint);
+  void run();
+  void stop();
+  tcp::endpoint local_endpoint() const { return acceptor_.local_endpoint(); }
+
+ private:
+  void do_accept();
+  void on_accept(beast::error_code ec, tcp::socket socket);
+
+  SharedState& state_;
+  tcp::acceptor acceptor_;
+};
+
+}  // namespace pdr::server

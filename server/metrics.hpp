@@ -1,0 +1,79 @@
+#pragma once
+// Counters for /metrics: lock-free (relaxed atomics), written from any strand, rendered in
+// the Prometheus text format.
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "protocol/wire_messages.hpp"
+
+namespace pdr::server {
+
+/// Why something a client sent was not used. The wire errors come first, in their order.
+enum class DropReason {
+  too_large = static_cast<int>(protocol::WireError::too_large),
+  malformed_json,
+  wrong_type,
+  missing_field,
+  unsupported_version,
+  bad_id,
+  datagram_too_short,
+  bad_magic,
+  bad_checksum,
+  unauthorized,        // missing or wrong token
+  too_many_users,      // max-users reached
+  duplicate,           // batch already received
+  lost,                // sequence numbers never received (UDP)
+  store_failed,        // the database refused a commit: not acknowledged
+  subscriber_replaced, // a slow dashboard's queued position replaced by a newer one
+  subscriber_overflow, // a slow dashboard's oldest queued mode/notice event dropped
+  count_
+};
+std::string_view drop_name(DropReason reason);
+DropReason drop_reason(protocol::WireError error);
+
+/// Cumulative histogram with fixed buckets, in seconds.
+class LatencyHistogram {
+ public:
+  static constexpr std::array<double, 12> kBoundsS{0.0005, 0.001, 0.002, 0.005, 0.01, 0.02,
+                                                   0.05,   0.1,   0.2,   0.5,   1,    5};
+  void record(std::chrono::steady_clock::duration d);
+  /// Appends `name`_bucket/_sum/_count lines.
+  void render(std::string& out, std::string_view name, std::string_view help) const;
+
+ private:
+  std::array<std::atomic<std::uint64_t>, kBoundsS.size() + 1> buckets_{};  // last: +Inf
+  std::atomic<std::uint64_t> sum_us_{0};
+};
+
+struct Metrics {
+  std::atomic<std::uint64_t> samples_in{0};
+  std::atomic<std::uint64_t> batches_websocket{0};
+  std::atomic<std::uint64_t> batches_udp{0};
+  std::atomic<std::uint64_t> events_out{0};       // produced by pipelines
+  std::atomic<std::uint64_t> messages_pushed{0};  // written to subscribers
+  std::atomic<std::int64_t> sessions_live{0};     // users with a pipeline in memory
+  std::atomic<std::int64_t> users_known{0};       // users with a session object
+  std::atomic<std::int64_t> connections{0};       // open HTTP/WebSocket connections
+  std::atomic<std::int64_t> subscribers{0};
+  std::atomic<std::int64_t> subscriber_queue_depth{0};  // messages queued, all dashboards
+  std::atomic<std::int64_t> ack_queue_depth{0};         // batches awaiting their ack, all phones
+  std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(DropReason::count_)> drops{};
+  LatencyHistogram ingest_latency;  // batch read -> its events published to subscribers
+  LatencyHistogram commit_latency;  // batch read -> its results committed (the ack can go)
+
+  void drop(DropReason reason, std::uint64_t n = 1) {
+    drops[static_cast<std::size_t>(reason)].fetch_add(n, std::memory_order_relaxed);
+  }
+  std::uint64_t dropped(DropReason reason) const {
+    return drops[static_cast<std::size_t>(reason)].load(std::memory_order_relaxed);
+  }
+  /// The Prometheus exposition text (version 0.0.4).
+  std::string render() const;
+};
+
+}  // namespace pdr::server

@@ -1,0 +1,238 @@
+#include "server/rest_api.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/pipeline.hpp"
+#include "protocol/wire_messages.hpp"
+#include "server/shared_state.hpp"
+
+namespace pdr::server {
+
+namespace {
+
+using nlohmann::json;
+
+HttpResponse error(int status, std::string_view code, std::string_view detail) {
+  return {status, "application/json", json{{"error", code}, {"detail", detail}}.dump()};
+}
+
+HttpResponse ok(const json& body) { return {200, "application/json", body.dump()}; }
+
+std::string path_of(const std::string& target) { return target.substr(0, target.find('?')); }
+
+// "/v1/users/alice/track" -> {"v1", "users", "alice", "track"}
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t begin = 1;
+  while (begin <= path.size()) {
+    const auto end = std::min(path.find('/', begin), path.size());
+    if (end > begin) parts.push_back(path.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return parts;
+}
+
+json status_json(const SessionStatus& s) {
+  json out = {{"user", s.user},
+              {"live", s.live},
+              {"device", s.device},
+              {"phone_session", s.phone_session},
+              {"transport", s.transport},
+              {"next_seq", s.next_seq},
+              {"batches", s.sequence.released},
+              {"duplicates", s.sequence.duplicates},
+              {"lost", s.sequence.lost},
+              {"reordered", s.sequence.reordered},
+              {"samples_in", s.samples_in},
+              {"samples_dropped", s.samples_dropped},
+              {"positions", s.positions},
+              {"calibration_revision", s.calibration_revision},
+              {"last_seen_unix_s", s.last_seen_unix_s}};
+  out["last_position"] = s.last_position ? json::parse(*s.last_position) : json(nullptr);
+  out["mode"] = s.mode ? json{{"state", to_string(s.mode->state)}, {"pose", to_string(s.mode->pose)}} : json(nullptr);
+  return out;
+}
+
+HttpResponse put_calibration(SharedState& state, const std::string& user, const std::string& body) {
+  const json calibration = json::parse(body, nullptr, false);
+  if (calibration.is_discarded()) return error(400, "malformed_json", "body: not valid JSON");
+  try {
+    Pipeline scratch;  // validates without touching the live session
+    scratch.apply_calibration(calibration);
+  } catch (const std::invalid_argument& e) {
+    return error(400, "invalid_calibration", e.what());
+  }
+  const std::int64_t revision = state.store().put_calibration(user, calibration.dump());
+  if (auto session = state.session(user, false)) session->apply_calibration(calibration, revision);
+  return ok({{"user", user}, {"revision", revision}, {"calibration", calibration}});
+}
+
+HttpResponse get_calibration(SharedState& state, const std::string& user) {
+  const auto stored = state.store().calibration(user);
+  if (!stored) return error(404, "not_found", "no calibration stored for user " + user);
+  return ok({{"user", user}, {"revision", stored->revision}, {"calibration", json::parse(stored->json)}});
+}
+
+HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {
+  StartState start;
+  if (!body.empty()) {
+    const json doc = json::parse(body, nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) return error(400, "malformed_json", "body: must be a JSON object");
+    for (auto [key, field] : {std::pair{"east_m", &start.east_m}, std::pair{"north_m", &start.north_m},
+                              std::pair{"heading_deg", &start.heading_deg}}) {
+      const auto it = doc.find(key);
+      if (it == doc.end()) continue;
+      if (!it->is_number() || !std::isfinite(it->get<double>())) {
+        return error(400, "wrong_type", std::string(key) + ": must be a finite number");
+      }
+      *field = it->get<double>();
+    }
+    start.heading_known = doc.contains("heading_deg");
+  }
+  auto session = state.session(user, true);
+  if (!session) return error(503, "too_many_users", "max-users reached");
+  session->reset(start);
+  return ok({{"user", user},
+             {"start", {{"east_m", start.east_m}, {"north_m", start.north_m},
+                        {"heading_deg", start.heading_deg}, {"heading_known", start.heading_known}}}});
+}
+
+HttpResponse get_track(SharedState& state, const std::string& user, const std::string& target) {
+  std::int64_t since = 0;
+  if (const std::string text = query_parameter(target, "since"); !text.empty()) {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), since);
+    if (ec != std::errc() || end != text.data() + text.size() || since < 0) {
+      return error(400, "wrong_type", "since: must be a point id (non-negative integer)");
+    }
+  }
+  const std::string format = query_parameter(target, "format");
+  if (!format.empty() && format != "json" && format != "geojson") {
+    return error(400, "wrong_type", "format: json or geojson");
+  }
+  const std::size_t limit = state.config().track_page_limit;
+  const auto points = state.store().track(user, since, limit);
+  const std::int64_t next = points.empty() ? since : points.back().id;
+  const bool complete = points.size() < limit;
+  if (format == "geojson") {
+    json coordinates = json::array();
+    json times = json::array();
+    for (const auto& p : points) {
+      const json e = json::parse(p.event_json);
+      coordinates.push_back({e.at("east_m"), e.at("north_m")});
+      times.push_back(p.t_s);
+    }
+    json feature = {{"type", "Feature"},
+                    {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coordinates)}}},
+                    {"properties", {{"user", user}, {"t_s", std::move(times)},
+                                    {"frame", "local: metres east, north of the walk's start (not WGS84)"},
+                                    {"next_since", next}, {"complete", complete}}}};
+    return {200, "application/geo+json", json{{"type", "FeatureCollection"}, {"features", {feature}}}.dump()};
+  }
+  json out = json::array();
+  for (const auto& p : points) {
+    json e = json::parse(p.event_json);
+    e["id"] = p.id;
+    out.push_back(std::move(e));
+  }
+  return ok({{"user", user}, {"points", std::move(out)}, {"next_since", next}, {"complete", complete}});
+}
+
+HttpResponse route(SharedState& state, const HttpRequest& request) {
+  const std::string path = path_of(request.target);
+  const std::string token = request_token(request.authorization, request.target);
+  const bool is_get = request.method == "GET";
+  if (path == "/healthz") {
+    if (!is_get) return error(405, "method_not_allowed", "GET only");
+    const auto store = state.store().stats();
+    const auto& m = state.metrics();
+    return ok({{"status", "ok"},
+               {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started()).count()},
+               {"users_known", m.users_known.load()},
+               {"sessions_live", m.sessions_live.load()},
+               {"store", {{"commits", store.commits}, {"queued", store.queued}, {"failures", store.failures}}}});
+  }
+  const bool can_read = state.authorized(Role::dashboard, token);
+  if (path == "/metrics") {
+    if (!is_get) return error(405, "method_not_allowed", "GET only");
+    if (!can_read) return error(401, "unauthorized", "dashboard or admin token required");
+    auto& m = state.metrics();
+    std::string body = m.render();
+    const auto store = state.store().stats();
+    body += "# HELP pdrd_store_queue_depth Writes waiting for the next group commit.\n"
+            "# TYPE pdrd_store_queue_depth gauge\npdrd_store_queue_depth " + std::to_string(store.queued) + "\n";
+    body += "# HELP pdrd_store_commits_total Group commits.\n# TYPE pdrd_store_commits_total counter\n"
+            "pdrd_store_commits_total " + std::to_string(store.commits) + "\n";
+    return {200, "text/plain; version=0.0.4", std::move(body)};
+  }
+  const auto parts = split_path(path);
+  if (parts.size() < 2 || parts[0] != "v1") return error(404, "not_found", "no such resource: " + path);
+  if (parts.size() == 2 && parts[1] == "sessions") {
+    if (!is_get) return error(405, "method_not_allowed", "GET only");
+    if (!can_read) return error(401, "unauthorized", "dashboard or admin token required");
+    json list = json::array();
+    for (const auto& s : state.sessions()) list.push_back(status_json(*s->status()));
+    return ok({{"sessions", std::move(list)}});
+  }
+  if (parts[1] != "users" || parts.size() < 3 || parts.size() > 4) {
+    return error(404, "not_found", "no such resource: " + path);
+  }
+  const std::string& user = parts[2];
+  if (!protocol::valid_id(user)) return error(400, "bad_id", "user: 1 to 64 characters from A-Z a-z 0-9 . _ -");
+  const std::string leaf = parts.size() == 4 ? parts[3] : "";
+  const bool is_write = request.method == "PUT" || request.method == "POST";
+  if (is_write ? !state.authorized(Role::admin, token) : !can_read) {
+    return error(401, "unauthorized", is_write ? "admin token required" : "dashboard or admin token required");
+  }
+  if (leaf.empty() && is_get) {
+    auto session = state.session(user, false);
+    if (!session) {
+      if (!state.store().calibration(user)) return error(404, "not_found", "unknown user " + user);
+      return ok({{"user", user}, {"live", false}, {"last_position", nullptr}, {"mode", nullptr}});
+    }
+    return ok(status_json(*session->status()));
+  }
+  if (leaf == "calibration" && request.method == "PUT") return put_calibration(state, user, request.body);
+  if (leaf == "calibration" && is_get) return get_calibration(state, user);
+  if (leaf == "reset" && request.method == "POST") return post_reset(state, user, request.body);
+  if (leaf == "track" && is_get) return get_track(state, user, request.target);
+  if (leaf.empty() || leaf == "calibration" || leaf == "reset" || leaf == "track") {
+    return error(405, "method_not_allowed", request.method + " not allowed on " + path);
+  }
+  return error(404, "not_found", "no such resource: " + path);
+}
+
+}  // namespace
+
+std::string query_parameter(const std::string& target, const std::string& name) {
+  const auto q = target.find('?');
+  if (q == std::string::npos) return "";
+  std::size_t begin = q + 1;
+  while (begin <= target.size()) {
+    const auto end = std::min(target.find('&', begin), target.size());
+    const std::string pair = target.substr(begin, end - begin);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == name) return eq == std::string::npos ? "" : pair.substr(eq + 1);
+    begin = end + 1;
+  }
+  return "";
+}
+
+std::string request_token(const std::string& authorization, const std::string& target) {
+  constexpr std::string_view bearer = "Bearer ";
+  if (authorization.rfind(bearer, 0) == 0) return authorization.substr(bearer.size());
+  return query_parameter(target, "token");
+}
+
+HttpResponse handle_request(SharedState& state, const HttpRequest& request) {
+  try {
+    return route(state, request);
+  } catch (const StoreError& e) {
+    return error(503, "store_unavailable", e.what());
+  } catch (const std::exception& e) {
+    return error(500, "internal", e.what());
+  }
+}
+
+}  // namespace pdr::server

@@ -1,0 +1,96 @@
+#include "server/shared_state.hpp"
+
+#include <algorithm>
+
+namespace pdr::server {
+
+SharedState::SharedState(Config config, Store& store, boost::asio::io_context& io)
+    : config_(std::move(config)), store_(store), io_(io) {}
+
+std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create) {
+  std::lock_guard lock(sessions_mutex_);
+  if (auto it = sessions_.find(user); it != sessions_.end()) return it->second;
+  if (!create) return nullptr;
+  if (sessions_.size() >= config_.max_users) {
+    metrics_.drop(DropReason::too_many_users);
+    return nullptr;
+  }
+  auto s = std::make_shared<UserSession>(*this, user);
+  sessions_.emplace(user, s);
+  metrics_.users_known.fetch_add(1, std::memory_order_relaxed);
+  return s;
+}
+
+std::vector<std::shared_ptr<UserSession>> SharedState::sessions() {
+  std::lock_guard lock(sessions_mutex_);
+  std::vector<std::shared_ptr<UserSession>> out;
+  out.reserve(sessions_.size());
+  for (const auto& [user, s] : sessions_) out.push_back(s);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a->user() < b->user(); });
+  return out;
+}
+
+void SharedState::subscribe(const std::shared_ptr<Subscriber>& subscriber) {
+  auto current = subscribers_.load();
+  for (;;) {
+    auto next = std::make_shared<SubscriberList>();
+    for (const auto& w : *current) {
+      if (!w.expired()) next->push_back(w);
+    }
+    next->push_back(subscriber);
+    if (subscribers_.compare_exchange_weak(current, std::shared_ptr<const SubscriberList>(std::move(next)))) break;
+  }
+  metrics_.subscribers.fetch_add(1, std::memory_order_relaxed);
+}
+
+void SharedState::unsubscribe(const Subscriber* subscriber) {
+  auto current = subscribers_.load();
+  for (;;) {
+    auto next = std::make_shared<SubscriberList>();
+    for (const auto& w : *current) {
+      auto s = w.lock();
+      if (s && s.get() != subscriber) next->push_back(w);
+    }
+    if (subscribers_.compare_exchange_weak(current, std::shared_ptr<const SubscriberList>(std::move(next)))) break;
+  }
+  metrics_.subscribers.fetch_sub(1, std::memory_order_relaxed);
+}
+
+void SharedState::publish(const std::string& user, bool is_position, const std::shared_ptr<const std::string>& message) {
+  const auto list = subscribers_.load();
+  for (const auto& w : *list) {
+    if (auto s = w.lock(); s && s->wants(user)) s->deliver(user, is_position, message);
+  }
+}
+
+bool SharedState::authorized(Role role, std::string_view token) const {
+  if (!config_.admin_token.empty() && token == config_.admin_token) return true;
+  auto in = [&](const std::vector<std::string>& tokens) {
+    return tokens.empty() || std::find(tokens.begin(), tokens.end(), token) != tokens.end();
+  };
+  switch (role) {
+    case Role::phone: return in(config_.phone_tokens);
+    case Role::dashboard: return in(config_.dashboard_tokens);
+    case Role::admin: return config_.admin_token.empty();
+  }
+  return false;
+}
+
+void SharedState::park_all(std::function<void()> done) {
+  auto all = sessions();
+  if (all.empty()) return done();
+  auto remaining = std::make_shared<std::atomic<std::size_t>>(all.size());
+  auto shared_done = std::make_shared<std::function<void()>>(std::move(done));
+  for (const auto& s : all) {
+    s->park([remaining, shared_done] {
+      if (remaining->fetch_sub(1) == 1) (*shared_done)();
+    });
+  }
+}
+
+void SharedState::drop_sessions() {
+  std::lock_guard lock(sessions_mutex_);
+  sessions_.clear();
+}
+
+}  // namespace pdr::server

@@ -1,0 +1,79 @@
+#pragma once
+// What every connection and session shares: settings, store, metrics, the users' sessions
+// and the dashboard subscribers. The hot path takes no lock here: a connection looks its
+// user's session up once and keeps it; publishing reads an immutable subscriber list.
+
+#include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "server/config.hpp"
+#include "server/metrics.hpp"
+#include "server/store.hpp"
+#include "server/user_session.hpp"
+
+namespace pdr::server {
+
+/// A dashboard connection, as the sessions see it.
+class Subscriber {
+ public:
+  virtual ~Subscriber() = default;
+  /// Fixed at subscription: safe from any thread.
+  virtual bool wants(const std::string& user) const = 0;
+  /// Any thread. Positions of one user may replace each other in the subscriber's queue.
+  virtual void deliver(const std::string& user, bool is_position, std::shared_ptr<const std::string> message) = 0;
+};
+
+enum class Role { phone, dashboard, admin };
+
+class SharedState {
+ public:
+  SharedState(Config config, Store& store, boost::asio::io_context& io);
+
+  const Config& config() const { return config_; }
+  Store& store() { return store_; }
+  Metrics& metrics() { return metrics_; }
+  boost::asio::io_context& io() { return io_; }
+  std::chrono::steady_clock::time_point started() const { return started_; }
+
+  /// The user's session, created on first use; null when `create` is false and there is
+  /// none, or when max-users is reached (counted as a drop).
+  std::shared_ptr<UserSession> session(const std::string& user, bool create);
+  std::vector<std::shared_ptr<UserSession>> sessions();
+
+  void subscribe(const std::shared_ptr<Subscriber>& subscriber);
+  void unsubscribe(const Subscriber* subscriber);
+  /// Hands one serialized event to every subscriber that wants the user's events.
+  void publish(const std::string& user, bool is_position, const std::shared_ptr<const std::string>& message);
+
+  /// True when `token` grants `role` (admin grants everything, as do empty token lists).
+  bool authorized(Role role, std::string_view token) const;
+
+  /// Parks every session (snapshots into the store) and calls `done` when all are saved.
+  void park_all(std::function<void()> done);
+  /// Forgets every session; after the io_context stopped, before it is destroyed.
+  void drop_sessions();
+
+ private:
+  using SubscriberList = std::vector<std::weak_ptr<Subscriber>>;
+
+  const Config config_;
+  Store& store_;
+  boost::asio::io_context& io_;
+  Metrics metrics_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+
+  std::mutex sessions_mutex_;  // session lookup and creation only, never per sample
+  std::unordered_map<std::string, std::shared_ptr<UserSession>> sessions_;
+
+  // Copy on write: publishers load it without locking; (un)subscribing swaps a new list.
+  std::atomic<std::shared_ptr<const SubscriberList>> subscribers_{std::make_shared<const SubscriberList>()};
+};
+
+}  // namespace pdr::server

@@ -1,0 +1,252 @@
+#include "server/store.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sqlite3.h>
+
+namespace pdr::server {
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS calibrations(
+  user TEXT PRIMARY KEY, json TEXT NOT NULL, revision INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS tracks(
+  id INTEGER PRIMARY KEY, user TEXT NOT NULL, t_s REAL NOT NULL, event TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS tracks_by_user ON tracks(user, id);
+CREATE TABLE IF NOT EXISTS snapshots(
+  user TEXT PRIMARY KEY, json TEXT NOT NULL, updated_unix_s REAL NOT NULL);
+)sql";
+
+void check(sqlite3* db, int rc, const char* what) {
+  if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) {
+    throw StoreError(std::string(what) + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc)));
+  }
+}
+
+void exec(sqlite3* db, const char* sql) {
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &message);
+  if (rc != SQLITE_OK) {
+    std::string text = message ? message : sqlite3_errstr(rc);
+    sqlite3_free(message);
+    throw StoreError(std::string("sqlite: ") + text + " in: " + sql);
+  }
+}
+
+// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    check(db, sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr), sql);
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& v) {
+    check(db_, sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT), "bind");
+    return *this;
+  }
+  Statement& bind(int i, double v) {
+    check(db_, sqlite3_bind_double(stmt_, i, v), "bind");
+    return *this;
+  }
+  Statement& bind(int i, std::int64_t v) {
+    check(db_, sqlite3_bind_int64(stmt_, i, v), "bind");
+    return *this;
+  }
+  /// true while there is a row.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    check(db_, rc, "step");
+    return rc == SQLITE_ROW;
+  }
+  void reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  std::string text(int col) const {
+    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
+    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
+  }
+  double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+sqlite3* open_db(const std::filesystem::path& file, int extra_flags) {
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | extra_flags, nullptr);
+  if (rc != SQLITE_OK) {
+    std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close(db);
+    throw StoreError("cannot open " + file.string() + ": " + message);
+  }
+  // Two connections write (group commits and calibration uploads): wait for each other.
+  sqlite3_busy_timeout(db, 5000);
+  // WAL: readers never block the writer. NORMAL: a commit survives the process being killed
+  // (it is in the OS's cache once COMMIT returns); only a power cut can lose the last ones.
+  exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+  return db;
+}
+
+double unix_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+Store::Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval)
+    : commit_interval_(commit_interval) {
+  std::error_code ec;
+  std::filesystem::create_directories(data_dir, ec);
+  if (ec) throw StoreError("cannot create data directory " + data_dir.string() + ": " + ec.message());
+  const auto file = data_dir / "pdrd.sqlite3";
+  writer_db_ = open_db(file, SQLITE_OPEN_NOMUTEX);
+  try {
+    exec(writer_db_, kSchema);
+    reader_db_ = open_db(file, SQLITE_OPEN_FULLMUTEX);
+  } catch (...) {
+    sqlite3_close(writer_db_);
+    throw;
+  }
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+Store::~Store() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  writer_.join();
+  sqlite3_close(reader_db_);
+  sqlite3_close(writer_db_);
+}
+
+void Store::submit(Write write) {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(write));
+    ++submitted_;
+  }
+  wake_.notify_one();
+}
+
+void Store::flush() {
+  std::unique_lock lock(mutex_);
+  const std::uint64_t target = submitted_;
+  wake_.notify_one();
+  committed_.wait(lock, [&] { return done_ >= target; });
+}
+
+void Store::writer_loop() {
+  std::vector<Write> batch;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopping and nothing left
+    // Group commit: gather what arrives within one interval into one transaction.
+    if (!stopping_) wake_.wait_for(lock, commit_interval_, [&] { return stopping_; });
+    batch.swap(queue_);
+    lock.unlock();
+    commit(batch);
+    lock.lock();
+    done_ += batch.size();
+    batch.clear();
+    committed_.notify_all();
+  }
+}
+
+void Store::commit(std::vector<Write>& writes) {
+  bool ok = true;
+  std::size_t rows = 0;
+  try {
+    exec(writer_db_, "BEGIN IMMEDIATE");
+    try {
+      Statement insert(writer_db_, "INSERT INTO tracks(user, t_s, event) VALUES(?1, ?2, ?3)");
+      Statement snapshot(writer_db_,
+                         "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
+                         "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
+      const double now = unix_now_s();
+      for (const Write& w : writes) {
+        for (const TrackPoint& p : w.track) {
+          insert.bind(1, w.user).bind(2, p.t_s).bind(3, p.event_json).step();
+          insert.reset();
+          ++rows;
+        }
+        if (w.snapshot_json) {
+          snapshot.bind(1, w.user).bind(2, *w.snapshot_json).bind(3, now).step();
+          snapshot.reset();
+          ++rows;
+        }
+      }
+      exec(writer_db_, "COMMIT");
+    } catch (...) {
+      sqlite3_exec(writer_db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  } catch (const std::exception& e) {
+    ok = false;
+    spdlog::error("store: commit of {} writes failed: {}", writes.size(), e.what());
+  }
+  {
+    std::lock_guard lock(mutex_);
+    if (ok) {
+      ++stats_.commits;
+      stats_.rows += rows;
+    } else {
+      ++stats_.failures;
+    }
+  }
+  for (Write& w : writes) {
+    if (w.on_commit) w.on_commit(ok);
+  }
+}
+
+std::int64_t Store::put_calibration(const std::string& user, const std::string& json) {
+  Statement upsert(reader_db_,
+                   "INSERT INTO calibrations(user, json, revision, updated_unix_s) VALUES(?1, ?2, 1, ?3) "
+                   "ON CONFLICT(user) DO UPDATE SET json = excluded.json, revision = revision + 1, "
+                   "updated_unix_s = excluded.updated_unix_s RETURNING revision");
+  upsert.bind(1, user).bind(2, json).bind(3, unix_now_s());
+  if (!upsert.step()) throw StoreError("calibration upsert returned no revision");
+  const std::int64_t revision = upsert.integer(0);
+  while (upsert.step()) {
+  }
+  return revision;
+}
+
+std::optional<StoredCalibration> Store::calibration(const std::string& user) {
+  Statement q(reader_db_, "SELECT json, revision FROM calibrations WHERE user = ?1");
+  q.bind(1, user);
+  if (!q.step()) return std::nullopt;
+  return StoredCalibration{q.text(0), q.integer(1)};
+}
+
+std::optional<std::string> Store::snapshot(const std::string& user) {
+  Statement q(reader_db_, "SELECT json FROM snapshots WHERE user = ?1");
+  q.bind(1, user);
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+std::vector<TrackPoint> Store::track(const std::string& user, std::int64_t since_id, std::size_t limit) {
+  Statement q(reader_db_, "SELECT id, t_s, event FROM tracks WHERE user = ?1 AND id > ?2 ORDER BY id LIMIT ?3");
+  q.bind(1, user).bind(2, since_id).bind(3, static_cast<std::int64_t>(limit));
+  std::vector<TrackPoint> out;
+  while (q.step()) out.push_back({q.integer(0), q.real(1), q.text(2)});
+  return out;
+}
+
+Store::Stats Store::stats() {
+  std::lock_guard lock(mutex_);
+  Stats s = stats_;
+  s.queued = queue_.size();
+  return s;
+}
+
+}  // namespace pdr::server

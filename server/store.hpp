@@ -1,0 +1,99 @@
+#pragma once
+// pdrd's durable state: one SQLite database (WAL mode) in the data directory holding user
+// calibrations, tracks (every position event) and session snapshots.
+//
+// Two connections. Hot path: tracks and snapshots go through submit() to a writer thread that
+// commits everything submitted within one commit interval in one transaction (group commit)
+// and only then runs the callbacks, so an ack sent from a callback means "on disk": a
+// killed daemon loses nothing it acknowledged. Cold path (REST, session start): synchronous
+// reads and calibration writes on a second connection, serialized by SQLite itself.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+struct sqlite3;
+
+namespace pdr::server {
+
+/// One stored position: the push event's JSON (protocol::serialize_event). `id` grows with
+/// every point stored (any user): the cursor for reading a track in pages.
+struct TrackPoint {
+  std::int64_t id = 0;  // set by the store
+  double t_s = 0;       // phone's sensor clock
+  std::string event_json;
+};
+
+struct StoredCalibration {
+  std::string json;          // as uploaded (validated)
+  std::int64_t revision = 0; // 1 for the first upload of a user, +1 each time
+};
+
+/// Thrown for a database that cannot be opened or written.
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Store {
+ public:
+  /// Opens (creating if needed) `data_dir`/pdrd.sqlite3 and starts the writer thread.
+  Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval);
+  /// Commits everything submitted, then closes.
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  /// One batch's results for one user.
+  struct Write {
+    std::string user;
+    std::vector<TrackPoint> track;
+    std::optional<std::string> snapshot_json;  // replaces the user's snapshot when set
+    /// Runs on the writer thread after the transaction: true when it committed.
+    std::function<void(bool committed)> on_commit;
+  };
+  void submit(Write write);
+  /// Blocks until everything submitted before the call is committed.
+  void flush();
+
+  std::int64_t put_calibration(const std::string& user, const std::string& json);
+  std::optional<StoredCalibration> calibration(const std::string& user);
+  std::optional<std::string> snapshot(const std::string& user);
+  /// The user's points with id > since_id, in the order they were stored, at most `limit`.
+  std::vector<TrackPoint> track(const std::string& user, std::int64_t since_id, std::size_t limit);
+
+  struct Stats {
+    std::uint64_t commits = 0;
+    std::uint64_t rows = 0;
+    std::uint64_t failures = 0;  // transactions that failed (logged; their callbacks still run)
+    std::size_t queued = 0;      // writes waiting for the next commit
+  };
+  Stats stats();
+
+ private:
+  void writer_loop();
+  void commit(std::vector<Write>& writes);
+
+  std::chrono::milliseconds commit_interval_;
+  sqlite3* writer_db_ = nullptr;  // writer thread only
+  sqlite3* reader_db_ = nullptr;  // opened FULLMUTEX: any thread
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable committed_;
+  std::vector<Write> queue_;
+  std::uint64_t submitted_ = 0;  // writes ever submitted
+  std::uint64_t done_ = 0;       // writes ever committed (or failed)
+  bool stopping_ = false;
+  Stats stats_;
+  std::thread writer_;
+};
+
+}  // namespace pdr::server

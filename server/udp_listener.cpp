@@ -1,0 +1,59 @@
+#include "server/udp_listener.hpp"
+
+#include "server/shared_state.hpp"
+
+namespace pdr::server {
+
+UdpListener::UdpListener(SharedState& state, udp::endpoint endpoint)
+    : state_(state), socket_(net::make_strand(state.io())) {
+  beast::error_code ec;
+  socket_.open(endpoint.protocol(), ec);
+  if (ec) throw boost::system::system_error(ec, "udp open");
+  // Bursts from many phones arrive faster than one strand parses: give the kernel room.
+  socket_.set_option(net::socket_base::receive_buffer_size(8 << 20), ec);
+  socket_.bind(endpoint, ec);
+  if (ec) throw boost::system::system_error(ec, "udp bind");
+}
+
+void UdpListener::run() { do_receive(); }
+
+void UdpListener::stop() {
+  net::post(socket_.get_executor(), [self = shared_from_this()] {
+    beast::error_code ec;
+    self->socket_.close(ec);
+  });
+}
+
+void UdpListener::do_receive() {
+  socket_.async_receive_from(net::buffer(buffer_), sender_,
+                             beast::bind_front_handler(&UdpListener::on_receive, shared_from_this()));
+}
+
+void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
+  if (ec == net::error::operation_aborted) return;
+  if (ec) {
+    fail(ec, "udp receive");
+    return do_receive();
+  }
+  const auto read_at = std::chrono::steady_clock::now();
+  auto parsed = protocol::parse_datagram(std::span<const std::byte>(buffer_.data(), bytes));
+  if (!parsed) {
+    state_.metrics().drop(drop_reason(parsed.error.code));
+    return do_receive();
+  }
+  auto& batch = *parsed.value;
+  if (!state_.authorized(Role::phone, batch.token)) {
+    state_.metrics().drop(DropReason::unauthorized);
+    return do_receive();
+  }
+  auto it = sessions_.find(batch.user);
+  if (it == sessions_.end()) {
+    auto session = state_.session(batch.user, true);
+    if (!session) return do_receive();  // max-users: counted by session()
+    it = sessions_.emplace(batch.user, std::move(session)).first;
+  }
+  it->second->ingest({std::move(batch), Transport::udp, read_at, nullptr});
+  do_receive();
+}
+
+}  // namespace pdr::server

@@ -1,0 +1,236 @@
+#include "server/user_session.hpp"
+
+#include <boost/asio/post.hpp>
+#include <spdlog/spdlog.h>
+
+#include "server/shared_state.hpp"
+
+namespace pdr::server {
+
+namespace net = boost::asio;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double unix_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+template <class Duration = Clock::duration>
+Duration seconds(double s) {
+  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+std::string_view to_string(Transport transport) { return transport == Transport::udp ? "udp" : "websocket"; }
+
+UserSession::UserSession(SharedState& state, std::string user)
+    : state_(state),
+      user_(std::move(user)),
+      strand_(net::make_strand(state.io())),
+      idle_timer_(strand_),
+      sequencer_(state.config().reorder_window) {
+  auto initial = std::make_shared<SessionStatus>();
+  initial->user = user_;
+  status_.store(std::move(initial));
+}
+
+void UserSession::ingest(ReceivedBatch batch) {
+  net::post(strand_, [self = shared_from_this(), b = std::make_shared<ReceivedBatch>(std::move(batch))]() mutable {
+    self->on_ingest(std::move(b));
+  });
+}
+
+void UserSession::on_ingest(Batch batch) {
+  last_activity_ = Clock::now();
+  last_seen_unix_s_ = unix_now_s();
+  if (!pipeline_) activate();
+  const auto& b = batch->batch;
+  if (b.session != phone_session_) {
+    // A new phone session numbers its batches afresh; the walk (the pipeline) goes on.
+    std::vector<Batch> leftover;
+    sequencer_.flush(leftover);
+    for (const auto& old : leftover) process(old);
+    phone_session_ = b.session;
+    sequencer_ = Sequencer<Batch>(state_.config().reorder_window);
+  }
+  device_ = b.device;
+  transport_ = batch->transport;
+  const auto lost_before = sequencer_.counters().lost;
+  const std::uint64_t seq = b.seq;
+  ready_.clear();
+  const bool reliable = batch->transport == Transport::websocket;
+  const auto verdict = sequencer_.offer(seq, batch, reliable, ready_);
+  if (verdict == Sequencer<Batch>::Verdict::duplicate) {
+    state_.metrics().drop(DropReason::duplicate);
+    if (batch->on_ack) batch->on_ack({phone_session_, seq, true}, true);
+  }
+  state_.metrics().drop(DropReason::lost, sequencer_.counters().lost - lost_before);
+  for (const auto& r : ready_) process(r);
+  ready_.clear();
+  publish_status();
+}
+
+void UserSession::process(const Batch& batch) {
+  events_.clear();
+  for (const RawSample& s : batch->batch.samples) pipeline_->push(s);
+  pipeline_->poll(events_);
+  auto& metrics = state_.metrics();
+  metrics.samples_in.fetch_add(batch->batch.samples.size(), std::memory_order_relaxed);
+  metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
+  (batch->transport == Transport::udp ? metrics.batches_udp : metrics.batches_websocket)
+      .fetch_add(1, std::memory_order_relaxed);
+
+  Store::Write write{user_, {}, std::nullopt, nullptr};
+  for (const PipelineEvent& e : events_) {
+    auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
+    const auto* position = std::get_if<PositionEvent>(&e);
+    if (position) {
+      write.track.push_back({0, position->t_s, *message});
+      last_position_ = *message;
+      mode_ = position->mode;
+      ++positions_;
+    } else if (const auto* change = std::get_if<ModeChangeEvent>(&e)) {
+      mode_ = change->to;
+    }
+    state_.publish(user_, position != nullptr, message);
+  }
+  metrics.ingest_latency.record(Clock::now() - batch->read_at);
+
+  if (Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
+    write.snapshot_json = snapshot().dump();
+    last_snapshot_ = Clock::now();
+  }
+  write.on_commit = [&metrics, batch, ack = protocol::Ack{batch->batch.session, batch->batch.seq, false}](bool ok) {
+    if (!ok) metrics.drop(DropReason::store_failed);
+    metrics.commit_latency.record(Clock::now() - batch->read_at);
+    if (batch->on_ack) batch->on_ack(ack, ok);
+  };
+  state_.store().submit(std::move(write));
+}
+
+nlohmann::json UserSession::snapshot() const {
+  return {{"pipeline", pipeline_->snapshot()},
+          {"phone_session", phone_session_},
+          {"next_seq", sequencer_.next_seq()},
+          {"device", device_}};
+}
+
+void UserSession::activate() {
+  pipeline_ = std::make_unique<Pipeline>();
+  state_.metrics().sessions_live.fetch_add(1, std::memory_order_relaxed);
+  // The cold path: what the store knows of this user from earlier sessions or runs.
+  try {
+    if (auto saved = state_.store().snapshot(user_)) {
+      const auto doc = nlohmann::json::parse(*saved);
+      pipeline_->restore(doc.at("pipeline"));
+      phone_session_ = doc.at("phone_session").get<std::string>();
+      sequencer_ = Sequencer<Batch>(state_.config().reorder_window);
+      sequencer_.resume_at(doc.at("next_seq").get<std::uint64_t>());
+      device_ = doc.value("device", "");
+    }
+    if (auto calibration = state_.store().calibration(user_)) {
+      pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
+      calibration_revision_ = calibration->revision;
+    }
+  } catch (const std::exception& e) {
+    // A snapshot from an incompatible pipeline version must not lock the user out.
+    spdlog::warn("session {}: starting afresh, stored state unusable: {}", user_, e.what());
+    pipeline_ = std::make_unique<Pipeline>();
+  }
+  last_snapshot_ = Clock::now();
+  last_activity_ = Clock::now();
+  arm_idle_timer();
+}
+
+void UserSession::deactivate() {
+  if (!pipeline_) return;
+  std::vector<Batch> leftover;
+  sequencer_.flush(leftover);
+  for (const auto& b : leftover) process(b);
+  save_snapshot();
+  pipeline_.reset();
+  idle_timer_.cancel();
+  state_.metrics().sessions_live.fetch_sub(1, std::memory_order_relaxed);
+  publish_status();
+}
+
+void UserSession::save_snapshot() {
+  state_.store().submit({user_, {}, snapshot().dump(), nullptr});
+  last_snapshot_ = Clock::now();
+}
+
+void UserSession::arm_idle_timer() {
+  const auto timeout = seconds(state_.config().session_idle_timeout_s);
+  idle_timer_.expires_at(last_activity_ + timeout);
+  idle_timer_.async_wait([self = shared_from_this()](boost::system::error_code ec) {
+    if (ec || !self->pipeline_) return;
+    if (Clock::now() - self->last_activity_ >= seconds(self->state_.config().session_idle_timeout_s)) {
+      spdlog::info("session {}: idle, saved and freed", self->user_);
+      self->deactivate();
+    } else {
+      self->arm_idle_timer();
+    }
+  });
+}
+
+void UserSession::apply_calibration(nlohmann::json calibration, std::int64_t revision) {
+  net::post(strand_, [self = shared_from_this(), calibration = std::move(calibration), revision] {
+    // An idle session picks the stored calibration up when it becomes live.
+    if (!self->pipeline_) return;
+    try {
+      self->pipeline_->apply_calibration(calibration);
+      self->calibration_revision_ = revision;
+    } catch (const std::exception& e) {
+      spdlog::error("session {}: validated calibration rejected by the live pipeline: {}", self->user_, e.what());
+    }
+    self->publish_status();
+  });
+}
+
+void UserSession::reset(const StartState& start) {
+  net::post(strand_, [self = shared_from_this(), start] {
+    self->last_activity_ = Clock::now();
+    if (!self->pipeline_) self->activate();
+    self->pipeline_->reset(start);
+    self->last_position_.reset();
+    self->save_snapshot();
+    self->publish_status();
+  });
+}
+
+void UserSession::park(std::function<void()> done) {
+  net::post(strand_, [self = shared_from_this(), done = std::move(done)] {
+    self->deactivate();
+    done();
+  });
+}
+
+void UserSession::publish_status() {
+  auto s = std::make_shared<SessionStatus>();
+  s->user = user_;
+  s->live = pipeline_ != nullptr;
+  s->device = device_;
+  s->phone_session = phone_session_;
+  s->transport = std::string(to_string(transport_));
+  s->next_seq = sequencer_.next_seq();
+  const auto& c = sequencer_.counters();
+  s->sequence = {c.released, c.duplicates, c.lost, c.reordered};
+  if (pipeline_) {
+    const auto d = pipeline_->diagnostics();
+    s->samples_in = d.samples_in;
+    s->samples_dropped = d.samples_dropped;
+  } else if (auto previous = status_.load()) {
+    s->samples_in = previous->samples_in;
+    s->samples_dropped = previous->samples_dropped;
+  }
+  s->positions = positions_;
+  s->last_position = last_position_;
+  s->mode = mode_;
+  s->calibration_revision = calibration_revision_;
+  s->last_seen_unix_s = last_seen_unix_s_;
+  status_.store(std::move(s));
+}
+
+}  // namespace pdr::server

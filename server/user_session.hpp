@@ -1,0 +1,109 @@
+#pragma once
+// One user's session: their Pipeline, on its own strand. Batches from any transport (one
+// phone may switch from WebSocket to UDP mid-walk) are put in sequence order, fed to the
+// pipeline, and their events published and stored. Every member is touched only on the
+// strand, except status(), which any thread may read.
+
+#include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "core/pipeline.hpp"
+#include "protocol/wire_messages.hpp"
+#include "server/sequencer.hpp"
+
+namespace pdr::server {
+
+class SharedState;
+
+enum class Transport { websocket, udp };
+std::string_view to_string(Transport transport);
+
+/// A batch as a transport hands it over.
+struct ReceivedBatch {
+  protocol::IngestBatch batch;
+  Transport transport = Transport::websocket;
+  std::chrono::steady_clock::time_point read_at;
+  /// Called once the batch is committed (committed == true) or failed to be; may be empty
+  /// (UDP sends no acks). Runs on the store's writer thread or the session's strand.
+  std::function<void(const protocol::Ack&, bool committed)> on_ack;
+};
+
+/// What REST and /v1/sessions show of a session, published after every batch.
+struct SessionStatus {
+  std::string user;
+  bool live = false;  // pipeline in memory (false: idle, saved in the store)
+  std::string device;
+  std::string phone_session;
+  std::string transport;      // of the last batch
+  std::uint64_t next_seq = 0;
+  Sequencer<int>::Counters sequence;  // of the current phone session
+  std::uint64_t samples_in = 0;
+  std::uint64_t samples_dropped = 0;  // by the pipeline (NaN, time going backwards...)
+  std::uint64_t positions = 0;
+  std::optional<std::string> last_position;  // push event JSON
+  std::optional<MotionMode> mode;
+  std::int64_t calibration_revision = 0;     // applied to the live pipeline; 0 = none
+  double last_seen_unix_s = 0;
+};
+
+class UserSession : public std::enable_shared_from_this<UserSession> {
+ public:
+  UserSession(SharedState& state, std::string user);
+
+  const std::string& user() const { return user_; }
+
+  /// Any thread.
+  void ingest(ReceivedBatch batch);
+  /// Any thread. `calibration` was validated on a scratch pipeline and stored as `revision`.
+  void apply_calibration(nlohmann::json calibration, std::int64_t revision);
+  /// Any thread. Starts the walk over (saved at once).
+  void reset(const StartState& start);
+  /// Any thread: releases held batches, saves the snapshot, frees the pipeline; then `done`.
+  void park(std::function<void()> done);
+
+  std::shared_ptr<const SessionStatus> status() const { return status_.load(); }
+
+ private:
+  using Batch = std::shared_ptr<ReceivedBatch>;
+
+  void on_ingest(Batch batch);
+  void process(const Batch& batch);
+  void activate();
+  void deactivate();
+  void save_snapshot();
+  nlohmann::json snapshot() const;
+  void arm_idle_timer();
+  void publish_status();
+
+  SharedState& state_;
+  const std::string user_;
+  boost::asio::strand<boost::asio::io_context::executor_type> strand_;
+  boost::asio::steady_timer idle_timer_;
+
+  std::unique_ptr<Pipeline> pipeline_;  // null while idle
+  std::string phone_session_;
+  std::string device_;
+  Transport transport_ = Transport::websocket;
+  Sequencer<Batch> sequencer_;
+  std::int64_t calibration_revision_ = 0;
+  std::optional<std::string> last_position_;
+  std::optional<MotionMode> mode_;
+  std::uint64_t positions_ = 0;
+  std::chrono::steady_clock::time_point last_activity_;
+  double last_seen_unix_s_ = 0;
+  std::chrono::steady_clock::time_point last_snapshot_;
+  std::vector<Batch> ready_;             // scratch, reused
+  std::vector<PipelineEvent> events_;    // scratch, reused
+
+  std::atomic<std::shared_ptr<const SessionStatus>> status_;
+};
+
+}  // namespace pdr::server

@@ -1,0 +1,95 @@
+// Unit tests for server/config.cpp.
+#include "server/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "clients/io/datasets.hpp"
+
+using namespace pdr::server;
+
+namespace {
+
+CommandLine parse(std::vector<const char*> args, std::vector<const char*> env = {}) {
+  args.insert(args.begin(), "pdrd");
+  env.push_back(nullptr);
+  return parse_command_line(static_cast<int>(args.size()), args.data(), env.data());
+}
+
+std::string error_of(std::vector<const char*> args, std::vector<const char*> env = {}) {
+  try {
+    parse(std::move(args), std::move(env));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ServerConfigTest, DefaultsWorkAndAreLoopbackOnly) {
+  const auto cmd = parse({});
+  EXPECT_EQ(cmd.config.listen_address, "127.0.0.1");
+  EXPECT_EQ(cmd.config.port, 8780);
+  EXPECT_NO_THROW(validate(cmd.config));
+  Config open = cmd.config;
+  open.listen_address = "0.0.0.0";
+  EXPECT_THROW(validate(open), ConfigError);  // no tokens, reachable from outside
+  open.phone_tokens = {"p"};
+  open.dashboard_tokens = {"d"};
+  open.admin_token = "a";
+  EXPECT_NO_THROW(validate(open));
+}
+
+TEST(ServerConfigTest, FlagsBeatEnvironmentWhichBeatsTheFile) {
+  const auto file = std::filesystem::temp_directory_path() / "pdrd-config-test.conf";
+  {
+    std::ofstream out(file);
+    out << "# comment\nport = 9000\nudp-port = 9001  # trailing comment\n\nphone-tokens = a, b\n";
+  }
+  const std::string config_flag = "--config=" + file.string();
+  const auto cmd = parse({config_flag.c_str(), "--udp-port", "9101"}, {"PDRD_PORT=9100", "PDRD_UDP_PORT=9200", "HOME=/x"});
+  EXPECT_EQ(cmd.config.port, 9100);      // environment over file
+  EXPECT_EQ(cmd.config.udp_port, 9101);  // flag over environment
+  EXPECT_EQ(cmd.config.phone_tokens, (std::vector<std::string>{"a", "b"}));
+  std::filesystem::remove(file);
+}
+
+TEST(ServerConfigTest, RejectsBadValuesNamingTheSetting) {
+  EXPECT_EQ(error_of({"--port", "70000"}), "--port: port: expected an integer from 0 to 65535, got '70000'");
+  EXPECT_NE(error_of({"--port=-1"}).find("port"), std::string::npos);
+  EXPECT_NE(error_of({"--threads", "2x"}).find("threads"), std::string::npos);
+  EXPECT_NE(error_of({"--read-timeout-s", "nan"}).find("read-timeout-s"), std::string::npos);
+  EXPECT_NE(error_of({"--read-timeout-s", "0"}).find("positive"), std::string::npos);
+  EXPECT_NE(error_of({"--no-such-thing", "1"}).find("unknown setting 'no-such-thing'"), std::string::npos);
+  EXPECT_NE(error_of({"--port"}).find("missing value"), std::string::npos);
+  EXPECT_NE(error_of({}, {"PDRD_PORT=abc"}).find("PDRD_PORT"), std::string::npos);
+  EXPECT_NE(error_of({"--config", "/nonexistent/pdrd.conf"}).find("cannot read"), std::string::npos);
+  Config bad;
+  bad.log_level = "loud";
+  EXPECT_THROW(validate(bad), ConfigError);
+  bad = Config{};
+  bad.admin_token = "has space";
+  EXPECT_THROW(validate(bad), ConfigError);
+}
+
+TEST(ServerConfigTest, HelpAndPrintConfigListEverySetting) {
+  const std::string help = help_text();
+  const std::string printed = format_config(Config{});
+  for (const char* name : {"listen-address", "port", "udp-port", "data-dir", "admin-token", "session-idle-timeout-s",
+                           "commit-interval-ms", "reorder-window", "log-level"}) {
+    EXPECT_NE(help.find(std::string("--") + name), std::string::npos) << name;
+    EXPECT_NE(printed.find(std::string("\n") + name + " = "), std::string::npos) << name;
+  }
+  EXPECT_TRUE(parse({"--help"}).help);
+  EXPECT_TRUE(parse({"--print-config"}).print_config);
+}
+
+TEST(ServerConfigTest, TheShippedConfigFileParsesToTheDefaults) {
+  const auto shipped = pdr::io::source_dir() / "deploy" / "pdrd.conf";
+  const std::string flag = "--config=" + shipped.string();
+  const auto cmd = parse({flag.c_str()});
+  EXPECT_EQ(format_config(cmd.config), format_config(Config{}));
+}

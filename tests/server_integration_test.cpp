@@ -1,0 +1,456 @@
+// End-to-end tests of the real pdrd binary on loopback: real recordings streamed over
+// WebSocket and UDP at once, a dashboard subscribed, calibration over REST, kill -9 and
+// restart, hostile input alongside good sessions. Each test is bounded in time.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "clients/io/datasets.hpp"
+#include "clients/io/load_recording.hpp"
+#include "core/recording_replay.hpp"
+#include "protocol/wire_messages.hpp"
+#include "server/client.hpp"
+
+extern char** environ;
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using pdr::protocol::IngestBatch;
+
+namespace {
+
+constexpr const char* kHost = "127.0.0.1";
+constexpr const char* kPhoneToken = "phone-secret";
+constexpr const char* kDashboardToken = "dash-secret";
+constexpr const char* kAdminToken = "admin-secret";
+constexpr double kBatchPeriodS = 0.5;  // a phone sending twice a second
+// A calibration the pipeline accepts (PUT is validated with Pipeline::apply_calibration).
+const char* const kCalibration = R"({"declination_deg":2.5})";
+
+// The real daemon as a child process, on ephemeral ports, in its own data directory.
+class Daemon {
+ public:
+  explicit Daemon(std::filesystem::path data_dir) : data_dir_(std::move(data_dir)) { start(); }
+  ~Daemon() { kill_now(SIGKILL); }
+
+  void start() {
+    const char* binary = std::getenv("PDRD");
+    if (!binary) throw std::runtime_error("PDRD (path of the pdrd binary) is not set; run through ctest");
+    const std::string port_file = (data_dir_ / "ports").string();
+    std::filesystem::remove(port_file);
+    std::vector<std::string> args{binary,
+                                  "--port=0",
+                                  "--udp-port=0",
+                                  "--port-file=" + port_file,
+                                  "--data-dir=" + (data_dir_ / "db").string(),
+                                  std::string("--phone-tokens=") + kPhoneToken,
+                                  std::string("--dashboard-tokens=") + kDashboardToken,
+                                  std::string("--admin-token=") + kAdminToken,
+                                  "--commit-interval-ms=5",
+                                  "--snapshot-interval-s=0.2",
+                                  "--threads=2",
+                                  "--log-level=warn"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, binary, nullptr, nullptr, argv.data(), environ) != 0) {
+      throw std::runtime_error(std::string("cannot start ") + binary);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::ifstream in(port_file);
+      std::string http, udp;
+      if (in >> http >> udp) {
+        http_port = static_cast<std::uint16_t>(std::stoi(http.substr(5)));
+        udp_port = static_cast<std::uint16_t>(std::stoi(udp.substr(4)));
+        return;
+      }
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        throw std::runtime_error("pdrd exited at start");
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    throw std::runtime_error("pdrd did not write its port file within 20 s");
+  }
+
+  /// Sends `signal` and waits (at most 10 s) for the exit; returns the wait status.
+  int kill_now(int signal) {
+    if (pid_ <= 0) return 0;
+    ::kill(pid_, signal);
+    int status = 0;
+    for (int i = 0; i < 1000 && waitpid(pid_, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(10ms);
+    if (waitpid(pid_, &status, WNOHANG) == 0) {
+      ::kill(pid_, SIGKILL);
+      waitpid(pid_, &status, 0);
+    }
+    pid_ = -1;
+    return status;
+  }
+
+  pdr::client::HttpReply get(const std::string& target) const {
+    return pdr::client::http_request(kHost, http_port, "GET", target, "", kDashboardToken);
+  }
+  json get_json(const std::string& target) const {
+    const auto r = get(target);
+    if (r.status != 200) throw std::runtime_error("GET " + target + ": " + std::to_string(r.status) + " " + r.body);
+    return json::parse(r.body);
+  }
+
+  std::uint16_t http_port = 0;
+  std::uint16_t udp_port = 0;
+
+ private:
+  std::filesystem::path data_dir_;
+  pid_t pid_ = -1;
+};
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(std::random_device{}()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::vector<IngestBatch> make_batches(const std::string& user, const std::vector<pdr::RawSample>& samples,
+                                      const std::string& session = "walk-1") {
+  std::vector<IngestBatch> out;
+  for (const auto& chunk : pdr::protocol::split_by_time(samples, kBatchPeriodS)) {
+    out.push_back({user, "test-phone", session, out.size(), "", {chunk.begin(), chunk.end()}});
+  }
+  return out;
+}
+
+// A phone on WebSocket, stop-and-wait: each batch's ack before the next.
+class Phone {
+ public:
+  explicit Phone(const Daemon& d)
+      : ws_(kHost, d.http_port, std::string("/v1/ingest?token=") + kPhoneToken) {}
+
+  pdr::protocol::Reply send(const std::string& text) {
+    ws_.send(text);
+    const auto reply = ws_.receive(10s);
+    if (!reply) throw std::runtime_error("no reply within 10 s");
+    auto parsed = pdr::protocol::parse_reply(*reply);
+    if (!parsed) throw std::runtime_error("bad reply: " + *reply);
+    return *parsed.value;
+  }
+  pdr::protocol::Ack send(const IngestBatch& b) {
+    const auto reply = send(pdr::protocol::serialize_batch(b));
+    if (!reply.ack) throw std::runtime_error("batch " + std::to_string(b.seq) + " rejected: " + reply.error_code);
+    if (reply.ack->seq != b.seq) throw std::runtime_error("ack for the wrong batch");
+    return *reply.ack;
+  }
+
+ private:
+  pdr::client::WebSocketClient ws_;
+};
+
+// A dashboard collecting every pushed event on its own thread.
+class Dashboard {
+ public:
+  explicit Dashboard(const Daemon& d, const std::string& users)
+      : ws_(kHost, d.http_port, "/v1/subscribe?users=" + users + "&token=" + kDashboardToken),
+        thread_([this] { run(); }) {}
+  ~Dashboard() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::vector<pdr::PositionEvent> positions(const std::string& user) {
+    std::lock_guard lock(mutex_);
+    return positions_[user];
+  }
+  std::size_t malformed() const { return malformed_; }
+
+ private:
+  void run() {
+    while (!stop_) {
+      std::optional<std::string> text;
+      try {
+        text = ws_.receive(50ms);
+      } catch (const std::exception&) {
+        return;
+      }
+      if (!text) continue;
+      auto e = pdr::protocol::parse_event(*text);
+      if (!e) {
+        ++malformed_;
+        continue;
+      }
+      if (const auto* p = std::get_if<pdr::PositionEvent>(&e.value->event)) {
+        std::lock_guard lock(mutex_);
+        positions_[e.value->user].push_back(*p);
+      }
+    }
+  }
+
+  pdr::client::WebSocketClient ws_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::size_t> malformed_{0};
+  std::mutex mutex_;
+  std::map<std::string, std::vector<pdr::PositionEvent>> positions_;
+  std::thread thread_;
+};
+
+std::vector<pdr::PositionEvent> positions_of(const std::vector<pdr::PipelineEvent>& events) {
+  std::vector<pdr::PositionEvent> out;
+  for (const auto& e : events) {
+    if (const auto* p = std::get_if<pdr::PositionEvent>(&e)) out.push_back(*p);
+  }
+  return out;
+}
+
+void expect_same_positions(const std::vector<pdr::PositionEvent>& got, const std::vector<pdr::PositionEvent>& want,
+                           const std::string& who) {
+  ASSERT_EQ(got.size(), want.size()) << who;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    // Exact: doubles survive JSON unchanged, and the daemon runs the same pipeline on the
+    // same samples in the same order.
+    EXPECT_EQ(got[i].t_s, want[i].t_s) << who << " #" << i;
+    EXPECT_EQ(got[i].east_m, want[i].east_m) << who << " #" << i;
+    EXPECT_EQ(got[i].north_m, want[i].north_m) << who << " #" << i;
+    EXPECT_EQ(got[i].heading_deg, want[i].heading_deg) << who << " #" << i;
+    EXPECT_EQ(got[i].length_m, want[i].length_m) << who << " #" << i;
+    EXPECT_EQ(got[i].mode, want[i].mode) << who << " #" << i;
+  }
+}
+
+// Waits (at most 10 s) until the user's session has taken batches up to `next_seq`.
+json wait_for_seq(const Daemon& d, const std::string& user, std::uint64_t next_seq) {
+  json status;
+  for (int i = 0; i < 500; ++i) {
+    status = d.get_json("/v1/users/" + user);
+    if (status.at("next_seq").get<std::uint64_t>() >= next_seq) return status;
+    std::this_thread::sleep_for(20ms);
+  }
+  ADD_FAILURE() << user << " never reached seq " << next_seq << ": " << status.dump();
+  return status;
+}
+
+std::vector<json> stored_track(const Daemon& d, const std::string& user) {
+  return d.get_json("/v1/users/" + user + "/track").at("points").get<std::vector<json>>();
+}
+
+std::uint64_t metric(const Daemon& d, const std::string& line_start) {
+  const std::string text = d.get("/metrics").body;
+  const auto at = text.find("\n" + line_start + " ");
+  if (at == std::string::npos) throw std::runtime_error("no metric " + line_start);
+  return std::stoull(text.substr(at + line_start.size() + 2));
+}
+
+pdr::Recording load_or_skip(const std::string& relative) {
+  const auto dir = pdr::io::datasets_dir();
+  if (!dir) throw std::runtime_error("skip");
+  return pdr::io::load_recording(*dir / relative);
+}
+
+}  // namespace
+
+// Alice walks with a tyrex recording: first half over WebSocket, a calibration upload in
+// between, second half over UDP (transport switch mid-walk). Bob streams an Oxford
+// recording over UDP at the same time, with datagrams duplicated and swapped. A dashboard
+// sees both; everything must equal the core Pipeline run in-process.
+TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcurrently) {
+  if (!pdr::io::datasets_dir()) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const auto alice_rec = load_or_skip("tyrex-attitude/Guillaume_Nexus5_NoDist_Texting");
+  const auto bob_rec = load_or_skip("oxford-steps/Samsung_Carmelo_Hard_InHand_1");
+  const auto alice_samples = pdr::interleave_samples(alice_rec);
+  const auto bob_samples = pdr::interleave_samples(bob_rec);
+  const auto alice_batches = make_batches("alice", alice_samples);
+  const auto bob_batches = make_batches("bob", bob_samples);
+  const std::size_t switch_at = alice_batches.size() / 2;
+
+  // The reference: the same pipeline in-process, calibration applied at the same point.
+  pdr::Pipeline alice_ref;
+  std::vector<pdr::PipelineEvent> alice_events;
+  for (std::size_t i = 0; i < alice_batches.size(); ++i) {
+    if (i == switch_at) alice_ref.apply_calibration(json::parse(kCalibration));
+    for (const auto& s : alice_batches[i].samples) alice_ref.push(s);
+    alice_ref.poll(alice_events);
+  }
+  pdr::Pipeline bob_ref;
+  const auto bob_want = positions_of(pdr::run_recording(bob_ref, bob_rec));
+  const auto alice_want = positions_of(alice_events);
+
+  const auto dir = fresh_dir("pdrd-it");
+  Daemon daemon(dir);
+  Dashboard dashboard(daemon, "alice,bob");
+  std::this_thread::sleep_for(100ms);  // the subscription is registered after the handshake
+
+  std::thread bob([&] {
+    pdr::client::UdpClient udp(kHost, daemon.udp_port);
+    for (std::size_t i = 0; i < bob_batches.size(); ++i) {
+      IngestBatch b = bob_batches[i];
+      b.token = kPhoneToken;
+      // Swap each 4th pair and send every 5th twice: the daemon must put them back in order.
+      if (i % 4 == 1 && i + 1 < bob_batches.size()) {
+        IngestBatch next = bob_batches[i + 1];
+        next.token = kPhoneToken;
+        udp.send(pdr::protocol::serialize_datagram(next));
+        udp.send(pdr::protocol::serialize_datagram(b));
+        ++i;
+      } else {
+        udp.send(pdr::protocol::serialize_datagram(b));
+        if (i % 5 == 0) udp.send(pdr::protocol::serialize_datagram(b));
+      }
+      std::this_thread::sleep_for(1ms);  // a burst, but not one that overflows loopback buffers
+    }
+  });
+
+  Phone phone(daemon);
+  for (std::size_t i = 0; i < switch_at; ++i) {
+    const auto ack = phone.send(alice_batches[i]);
+    EXPECT_FALSE(ack.duplicate);
+  }
+  // Calibration: a bad one is refused naming the problem; a good one is applied at once.
+  const auto bad = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration", "[]",
+                                             kAdminToken);
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(bad.body.find("calibration"), std::string::npos) << bad.body;
+  const auto not_admin = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration",
+                                                   kCalibration, kDashboardToken);
+  EXPECT_EQ(not_admin.status, 401);
+  const auto put = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration",
+                                             kCalibration, kAdminToken);
+  ASSERT_EQ(put.status, 200) << put.body;
+  // A duplicate over WebSocket is acknowledged as such and not processed again.
+  EXPECT_TRUE(phone.send(alice_batches[switch_at - 1]).duplicate);
+  {
+    pdr::client::UdpClient udp(kHost, daemon.udp_port);
+    for (std::size_t i = switch_at; i < alice_batches.size(); ++i) {
+      IngestBatch b = alice_batches[i];
+      b.token = kPhoneToken;
+      udp.send(pdr::protocol::serialize_datagram(b));
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+  bob.join();
+
+  const json alice = wait_for_seq(daemon, "alice", alice_batches.size());
+  const json bob_status = wait_for_seq(daemon, "bob", bob_batches.size());
+  EXPECT_EQ(alice.at("calibration_revision"), 1);
+  EXPECT_EQ(alice.at("transport"), "udp");
+  EXPECT_EQ(alice.at("samples_in"), alice_samples.size());  // every sample reached the pipeline once
+  EXPECT_EQ(alice.at("lost"), 0);
+  EXPECT_EQ(bob_status.at("samples_in"), bob_samples.size());
+  EXPECT_EQ(bob_status.at("lost"), 0);
+  EXPECT_GT(bob_status.at("duplicates").get<int>(), 0);
+  EXPECT_GT(bob_status.at("reordered").get<int>(), 0);
+
+  std::this_thread::sleep_for(300ms);  // the last pushes in flight
+  expect_same_positions(dashboard.positions("alice"), alice_want, "alice pushed");
+  expect_same_positions(dashboard.positions("bob"), bob_want, "bob pushed");
+  EXPECT_EQ(dashboard.malformed(), 0u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"subscriber_replaced\"}"), 0u);
+  EXPECT_EQ(stored_track(daemon, "alice").size(), alice_want.size());
+  EXPECT_EQ(metric(daemon, "pdrd_samples_in_total"), alice_samples.size() + bob_samples.size());
+
+  // kill -9, restart on the same data: calibration and tracks intact.
+  const auto alice_track = stored_track(daemon, "alice");
+  const auto bob_track = stored_track(daemon, "bob");
+  const auto calibration = daemon.get_json("/v1/users/alice/calibration");
+  daemon.kill_now(SIGKILL);
+  daemon.start();
+  EXPECT_EQ(daemon.get_json("/v1/users/alice/calibration"), calibration);
+  EXPECT_EQ(calibration.at("calibration"), json::parse(kCalibration));
+  EXPECT_EQ(stored_track(daemon, "alice"), alice_track);
+  EXPECT_EQ(stored_track(daemon, "bob"), bob_track);
+  // The session resumes from its snapshot: an old batch is a duplicate, the next one is new.
+  Phone again(daemon);
+  EXPECT_TRUE(again.send(alice_batches.front()).duplicate);
+  IngestBatch next = alice_batches.back();
+  next.seq = alice_batches.size();
+  EXPECT_FALSE(again.send(next).duplicate);
+  EXPECT_EQ(daemon.get_json("/v1/users/alice").at("calibration_revision"), 1);
+  std::filesystem::remove_all(dir);
+}
+
+// Hostile input while a good phone streams: each is refused with its reason or counted,
+// the good session is untouched, and the daemon stays up.
+TEST(ServerDaemonTest, RejectsHostileInputWhileAGoodSessionGoesOn) {
+  std::vector<pdr::RawSample> samples;
+  for (int i = 0; i < 2000; ++i) {
+    samples.push_back({pdr::SensorType::Accelerometer, i * 0.01, {0.1 * std::sin(i * 0.3), 0.2, 9.81}});
+  }
+  const auto batches = make_batches("good", samples);
+  const auto dir = fresh_dir("pdrd-hostile");
+  Daemon daemon(dir);
+  Phone good(daemon);
+  std::size_t sent = 0;
+  auto send_good = [&] { good.send(batches[sent++]); };
+
+  send_good();
+  {
+    Phone evil(daemon);
+    EXPECT_EQ(evil.send("{not json").error_code, "malformed_json");
+    send_good();
+    EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":1,"samples":{"acc":[[0,1,2,1e999]]}})")
+                  .error_code,
+              "malformed_json");  // beyond a double: not accepted as JSON
+    EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":"1","samples":{}})")
+                  .error_code,
+              "wrong_type");
+    EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"../../etc","device":"d","session":"s","seq":1,"samples":{}})")
+                  .error_code,
+              "bad_id");
+    send_good();
+  }
+  {
+    // Over the message limit: the connection is closed (WebSocket 1009), nothing else.
+    Phone huge(daemon);
+    EXPECT_THROW(huge.send(std::string(pdr::protocol::kMaxBatchBytes + 10, ' ')), std::runtime_error);
+  }
+  EXPECT_THROW(pdr::client::WebSocketClient(kHost, daemon.http_port, "/v1/ingest?token=wrong"), std::runtime_error);
+  EXPECT_THROW(pdr::client::WebSocketClient(kHost, daemon.http_port, "/v1/ingest"), std::runtime_error);
+  {
+    pdr::client::UdpClient udp(kHost, daemon.udp_port);
+    const std::string junk = "hello, pdrd!";  // long enough for a header, wrong magic
+    udp.send({reinterpret_cast<const std::byte*>(junk.data()), junk.size()});
+    IngestBatch b = batches[0];
+    b.user = "udp-evil";
+    b.token = kPhoneToken;
+    auto corrupted = pdr::protocol::serialize_datagram(b);
+    corrupted[20] ^= std::byte{0x20};
+    udp.send(corrupted);
+    b.token = "wrong";
+    udp.send(pdr::protocol::serialize_datagram(b));
+  }
+  const auto body = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/good/calibration",
+                                              std::string(70000, '{'), kAdminToken);
+  EXPECT_EQ(body.status, 413);
+  send_good();
+  while (sent < batches.size()) send_good();
+
+  const json status = daemon.get_json("/v1/users/good");
+  EXPECT_EQ(status.at("samples_in"), samples.size());
+  EXPECT_EQ(status.at("lost"), 0);
+  std::this_thread::sleep_for(50ms);  // UDP datagrams are processed asynchronously
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"malformed_json\"}"), 2u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"wrong_type\"}"), 1u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"bad_id\"}"), 1u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"too_large\"}"), 2u);  // WebSocket + HTTP body
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"bad_magic\"}"), 1u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"bad_checksum\"}"), 1u);
+  EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"unauthorized\"}"), 3u);  // 2 upgrades + 1 datagram
+  EXPECT_EQ(daemon.get("/v1/users/udp-evil").status, 404);
+  EXPECT_EQ(daemon.get("/healthz").status, 200);
+
+  // SIGTERM: a clean exit that saves the session, so the restarted daemon knows its seq.
+  EXPECT_EQ(daemon.kill_now(SIGTERM), 0);
+  daemon.start();
+  Phone after(daemon);
+  EXPECT_TRUE(after.send(batches.back()).duplicate);
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,207 @@
+// Unit tests for server/rest_api.cpp (and through it shared_state, user_session, store):
+// handle_request called directly, no sockets.
+#include "server/rest_api.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "server/shared_state.hpp"
+
+using namespace pdr::server;
+using nlohmann::json;
+
+namespace {
+
+std::filesystem::path temp_dir() {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("pdrd-rest-test-" + std::to_string(std::random_device{}()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+class ServerRestTest : public ::testing::Test {
+ protected:
+  explicit ServerRestTest(Config config = {}) : config_(std::move(config)), dir_(temp_dir()) {
+    config_.data_dir = dir_.string();
+    store_ = std::make_unique<Store>(dir_, std::chrono::milliseconds(1));
+    state_ = std::make_unique<SharedState>(config_, *store_, io_);
+  }
+  ~ServerRestTest() override {
+    bool parked = false;
+    state_->park_all([&] { parked = true; });  // also cancels the sessions' idle timers
+    settle();
+    EXPECT_TRUE(parked);
+    state_->drop_sessions();
+    settle();
+    state_.reset();
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  HttpResponse call(const std::string& method, const std::string& target, const std::string& body = "",
+                    const std::string& token = "") {
+    auto r = handle_request(*state_, {method, target, body, token.empty() ? "" : "Bearer " + token});
+    settle();  // whatever the request posted to a session strand
+    return r;
+  }
+
+  // Runs every ready handler (not the idle timers, which wait minutes).
+  void settle() {
+    io_.restart();
+    io_.poll();
+  }
+
+  // Sends one batch into alice's session and waits for its commit.
+  void ingest(std::uint64_t seq) {
+    std::atomic<bool> acked{false};
+    pdr::protocol::IngestBatch b{"alice", "pixel", "walk", seq, "", {{pdr::SensorType::Accelerometer, 0.01 * seq, {0, 0, 9.8}}}};
+    state_->session("alice", true)->ingest({std::move(b), Transport::websocket, std::chrono::steady_clock::now(),
+                                            [&](const pdr::protocol::Ack&, bool ok) { acked = ok; }});
+    settle();
+    store_->flush();
+    ASSERT_TRUE(acked.load());
+  }
+
+  Config config_;
+  std::filesystem::path dir_;
+  boost::asio::io_context io_;
+  std::unique_ptr<Store> store_;
+  std::unique_ptr<SharedState> state_;
+};
+
+}  // namespace
+
+TEST_F(ServerRestTest, HealthAndMetrics) {
+  const auto health = call("GET", "/healthz");
+  EXPECT_EQ(health.status, 200);
+  EXPECT_EQ(json::parse(health.body).at("status"), "ok");
+  const auto metrics = call("GET", "/metrics");
+  EXPECT_EQ(metrics.status, 200);
+  EXPECT_EQ(metrics.content_type, "text/plain; version=0.0.4");
+  EXPECT_NE(metrics.body.find("pdrd_drops_total{reason=\"bad_checksum\"} 0"), std::string::npos);
+  EXPECT_NE(metrics.body.find("pdrd_ingest_latency_seconds_bucket{le=\"+Inf\"} 0"), std::string::npos);
+}
+
+TEST_F(ServerRestTest, CalibrationIsValidatedStoredAndRevised) {
+  const auto bad_json = call("PUT", "/v1/users/alice/calibration", "{oops");
+  EXPECT_EQ(bad_json.status, 400);
+  EXPECT_EQ(json::parse(bad_json.body).at("error"), "malformed_json");
+  const auto bad = call("PUT", "/v1/users/alice/calibration", "[1,2]");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(json::parse(bad.body).at("error"), "invalid_calibration");
+  EXPECT_NE(json::parse(bad.body).at("detail").get<std::string>().find("calibration"), std::string::npos);
+  EXPECT_EQ(call("GET", "/v1/users/alice/calibration").status, 404);
+
+  const auto put = call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":2.5})");
+  ASSERT_EQ(put.status, 200) << put.body;
+  EXPECT_EQ(json::parse(put.body).at("revision"), 1);
+  const auto get = call("GET", "/v1/users/alice/calibration");
+  ASSERT_EQ(get.status, 200);
+  EXPECT_EQ(json::parse(get.body).at("calibration").at("declination_deg"), 2.5);
+  EXPECT_EQ(json::parse(call("PUT", "/v1/users/alice/calibration", "{}").body).at("revision"), 2);
+}
+
+TEST_F(ServerRestTest, CalibrationReachesTheLiveSession) {
+  ingest(0);
+  EXPECT_EQ(json::parse(call("GET", "/v1/users/alice").body).at("calibration_revision"), 0);
+  ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":1})").status, 200);
+  const auto user = json::parse(call("GET", "/v1/users/alice").body);
+  EXPECT_EQ(user.at("calibration_revision"), 1);
+  EXPECT_EQ(user.at("live"), true);
+  EXPECT_EQ(user.at("samples_in"), 1);
+  EXPECT_EQ(user.at("phone_session"), "walk");
+}
+
+TEST_F(ServerRestTest, SessionsListAndSequenceCounters) {
+  ingest(0);
+  ingest(1);
+  ingest(1);  // duplicate: acked, not processed again
+  const auto sessions = json::parse(call("GET", "/v1/sessions").body).at("sessions");
+  ASSERT_EQ(sessions.size(), 1u);
+  EXPECT_EQ(sessions[0].at("user"), "alice");
+  EXPECT_EQ(sessions[0].at("batches"), 2);
+  EXPECT_EQ(sessions[0].at("duplicates"), 1);
+  EXPECT_EQ(sessions[0].at("samples_in"), 2);
+  EXPECT_EQ(state_->metrics().dropped(DropReason::duplicate), 1u);
+}
+
+TEST_F(ServerRestTest, ResetValidatesItsBody) {
+  const auto bad = call("POST", "/v1/users/bob/reset", R"({"east_m":"x"})");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(json::parse(bad.body).at("detail"), "east_m: must be a finite number");
+  const auto ok = call("POST", "/v1/users/bob/reset", R"({"east_m":5,"north_m":-2,"heading_deg":90})");
+  ASSERT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(json::parse(ok.body).at("start").at("heading_known"), true);
+  EXPECT_EQ(call("GET", "/v1/users/bob").status, 200);
+}
+
+TEST_F(ServerRestTest, UnknownAndMalformedTargets) {
+  EXPECT_EQ(call("GET", "/v1/users/nobody").status, 404);
+  EXPECT_EQ(call("GET", "/v1/users/a%20b").status, 400);
+  EXPECT_EQ(call("GET", "/nothing").status, 404);
+  EXPECT_EQ(call("DELETE", "/v1/users/alice/calibration").status, 405);
+  EXPECT_EQ(call("GET", "/v1/users/alice/track?since=-3").status, 400);
+  EXPECT_EQ(call("GET", "/v1/users/alice/track?format=kml").status, 400);
+}
+
+TEST_F(ServerRestTest, TrackPagesThroughStoredPoints) {
+  std::atomic<int> committed{0};
+  for (int i = 0; i < 5; ++i) {
+    pdr::PositionEvent p;
+    p.t_s = i;
+    p.east_m = i * 0.5;
+    p.north_m = 1.0;
+    store_->submit({"alice",
+                    {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}},
+                    std::nullopt,
+                    [&](bool ok) { committed += ok; }});
+  }
+  store_->flush();
+  ASSERT_EQ(committed.load(), 5);
+  const auto all = json::parse(call("GET", "/v1/users/alice/track").body);
+  ASSERT_EQ(all.at("points").size(), 5u);
+  EXPECT_EQ(all.at("points")[4].at("east_m"), 2.0);
+  const auto since = all.at("points")[2].at("id").get<std::int64_t>();
+  const auto rest = json::parse(call("GET", "/v1/users/alice/track?since=" + std::to_string(since)).body);
+  ASSERT_EQ(rest.at("points").size(), 2u);
+  EXPECT_EQ(rest.at("points")[0].at("t_s"), 3.0);
+  const auto geo = call("GET", "/v1/users/alice/track?format=geojson");
+  EXPECT_EQ(geo.content_type, "application/geo+json");
+  const auto line = json::parse(geo.body).at("features")[0].at("geometry");
+  EXPECT_EQ(line.at("type"), "LineString");
+  EXPECT_EQ(line.at("coordinates")[1], json::array({0.5, 1.0}));
+}
+
+namespace {
+
+Config with_tokens() {
+  Config c;
+  c.phone_tokens = {"phone1"};
+  c.dashboard_tokens = {"dash1"};
+  c.admin_token = "admin1";
+  return c;
+}
+
+class ServerRestAuthTest : public ServerRestTest {
+ protected:
+  ServerRestAuthTest() : ServerRestTest(with_tokens()) {}
+};
+
+}  // namespace
+
+TEST_F(ServerRestAuthTest, ReadsNeedADashboardTokenAndWritesTheAdminToken) {
+  EXPECT_EQ(call("GET", "/healthz").status, 200);  // probes need no token
+  EXPECT_EQ(call("GET", "/metrics").status, 401);
+  EXPECT_EQ(call("GET", "/metrics", "", "dash1").status, 200);
+  EXPECT_EQ(call("GET", "/v1/sessions?token=dash1").status, 200);
+  EXPECT_EQ(call("GET", "/v1/sessions", "", "phone1").status, 401);
+  EXPECT_EQ(call("PUT", "/v1/users/alice/calibration", "{}", "dash1").status, 401);
+  EXPECT_EQ(call("PUT", "/v1/users/alice/calibration", "{}", "admin1").status, 200);
+  EXPECT_EQ(call("GET", "/v1/users/alice/calibration", "", "admin1").status, 200);
+  EXPECT_TRUE(state_->authorized(Role::phone, "phone1"));
+  EXPECT_FALSE(state_->authorized(Role::phone, "dash1"));
+}
