@@ -1,0 +1,153 @@
+// pdr eval modes: motion-mode recognition accuracy on tyrex-attitude, like the paper's Tables
+// 3-5 (combined, state and pose confusion matrices with per-class accuracy), for a 60/40
+// random split and leave-one-subject-out, for the proposed SVM + trees and each baseline.
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <set>
+
+#include "clients/io/datasets.hpp"
+#include "clients/pdr/args.hpp"
+#include "clients/pdr/commands.hpp"
+#include "clients/pdr/mode_dataset.hpp"
+#include "core/mode_evaluation.hpp"
+
+namespace pdr::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  std::string split;
+  ModeMethod method;
+  ModeConfusion confusion;
+  double moving_accuracy = 0;  // combined accuracy over windows whose true state is Walking or Running
+};
+
+nlohmann::json matrix_json(const ConfusionMatrix& m) {
+  std::vector<double> per_class;
+  for (std::size_t i = 0; i < m.labels.size(); ++i) per_class.push_back(m.class_accuracy(i));
+  return {{"labels", m.labels}, {"counts", m.counts}, {"accuracy", m.accuracy()}, {"class_accuracy", per_class}};
+}
+
+void print_matrix(const char* title, const ConfusionMatrix& m) {
+  std::printf("  %s (rows truth, columns prediction), accuracy %.1f%%\n", title, 100 * m.accuracy());
+  std::printf("    %-20s", "");
+  for (std::size_t c = 0; c < m.labels.size(); ++c) std::printf(" %5zu", c);
+  std::printf("   class acc\n");
+  for (std::size_t r = 0; r < m.labels.size(); ++r) {
+    int n = 0;
+    for (int v : m.counts[r]) n += v;
+    if (n == 0) continue;  // a class only ever predicted
+    std::printf("    %2zu %-17s", r, m.labels[r].c_str());
+    for (int v : m.counts[r]) std::printf(" %5d", v);
+    std::printf("   %5.1f%%\n", 100 * m.class_accuracy(r));
+  }
+}
+
+double moving_accuracy(const std::vector<MotionMode>& truth, const std::vector<MotionMode>& predicted) {
+  int n = 0, correct = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i].state != MovementState::Walking && truth[i].state != MovementState::Running) continue;
+    ++n;
+    correct += truth[i] == predicted[i];
+  }
+  return n ? double(correct) / n : 0.0;
+}
+
+// One split: `in_test[i]` says where window i goes; returns pooled truth and predictions.
+void run_fold(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<bool>& in_test,
+              const ModeMethodSettings& settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted) {
+  std::vector<LabelledWindow> train, test;
+  for (std::size_t i = 0; i < windows.size(); ++i) (in_test[i] ? test : train).push_back(windows[i]);
+  const auto p = train_and_predict(method, train, test, settings);
+  predicted.insert(predicted.end(), p.begin(), p.end());
+  for (const auto& w : test) {
+    if (w.pose && !w.augmented) truth.push_back({w.state, *w.pose});
+  }
+}
+
+}  // namespace
+
+int eval_modes(const Words& words) {
+  Args args(words, {"datasets"});
+  args.expect_positionals(0, 0, "pdr eval modes [--datasets DIR] [--no-select] [--json]");
+  const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
+  if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
+  const auto windows = shared_dataset_windows(*datasets, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
+  if (windows.empty()) throw std::runtime_error("no tyrex-attitude windows under " + datasets->string());
+
+  std::vector<std::string> subjects_of;
+  std::set<std::string> subjects;
+  for (const auto& w : windows) {
+    subjects_of.push_back(w.subject);
+    subjects.insert(w.subject);
+  }
+  ModeMethodSettings settings;
+  nlohmann::json selection = {{"method", "none (built-in defaults)"}};
+  if (!args.flag("no-select")) {
+    const auto s = select_mode_settings(windows, subjects_of);
+    settings.proposed = s.best;
+    selection = {{"method", "leave-one-subject-out over the grid"}, {"candidates", s.candidates}, {"best_accuracy", s.best_accuracy}};
+  }
+  selection["settings"] = to_json(settings.proposed);
+
+  // 60/40: each real window with its rotated copies, drawn from a fixed generator.
+  std::vector<bool> random_test(windows.size());
+  std::mt19937 rng(1);
+  bool test_side = false;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    if (!windows[i].augmented) test_side = double(rng()) / double(std::mt19937::max()) >= 0.6;
+    random_test[i] = test_side;
+  }
+
+  std::vector<Result> results;
+  for (ModeMethod method : kAllModeMethods) {
+    for (const std::string split : {"random-60/40", "leave-one-subject-out"}) {
+      std::vector<MotionMode> truth, predicted;
+      if (split == "random-60/40") {
+        run_fold(method, windows, random_test, settings, truth, predicted);
+      } else {
+        for (const auto& subject : subjects) {
+          std::vector<bool> in_test(windows.size());
+          for (std::size_t i = 0; i < windows.size(); ++i) in_test[i] = windows[i].subject == subject;
+          run_fold(method, windows, in_test, settings, truth, predicted);
+        }
+      }
+      results.push_back({split, method, confusion(truth, predicted), moving_accuracy(truth, predicted)});
+    }
+  }
+
+  if (args.flag("json")) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : results) {
+      rows.push_back({{"split", r.split},
+                      {"method", to_string(r.method)},
+                      {"combined", matrix_json(r.confusion.combined)},
+                      {"state", matrix_json(r.confusion.state)},
+                      {"pose", matrix_json(r.confusion.pose)},
+                      {"walking_running_combined_accuracy", r.moving_accuracy}});
+    }
+    std::cout << nlohmann::json{{"dataset", "tyrex-attitude"}, {"subjects", subjects}, {"selection", selection}, {"results", rows}}.dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("tyrex-attitude, %zu subjects; proposed settings %s\n", subjects.size(), selection.dump().c_str());
+  for (const auto& r : results) {
+    std::printf("\n== %s, %s: combined %.1f%% (walking/running combinations %.1f%%), state %.1f%%, pose %.1f%%\n", r.split.c_str(),
+                to_string(r.method).data(), 100 * r.confusion.combined.accuracy(), 100 * r.moving_accuracy,
+                100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
+    print_matrix("combined mode", r.confusion.combined);
+    print_matrix("movement state", r.confusion.state);
+    print_matrix("pose", r.confusion.pose);
+  }
+  std::printf("\nsummary (combined / walking+running combinations / state / pose, %%)\n");
+  for (const auto& r : results) {
+    std::printf("  %-22s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
+                100 * r.moving_accuracy, 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
+  }
+  return 0;
+}
+
+}  // namespace pdr::cli

@@ -1,0 +1,236 @@
+#include "core/mode_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace pdr {
+
+namespace {
+
+constexpr std::size_t kN = kModeWindowFrames;
+static_assert((kN & (kN - 1)) == 0, "the FFT below is radix-2");
+
+// Band edges of the spectrum features, Hz. Walking cadence is 1.5-2.5 Hz (steps), arm swing
+// and pocket-leg swing run at half of it (strides), running at 2.5-3.5 Hz; above 4 Hz is
+// impact and handling.
+constexpr double kBandEdgesHz[] = {0.3, 1.5, 2.5, 4.0, 10.0};
+constexpr std::size_t kBands = std::size(kBandEdgesHz) - 1;
+constexpr double kDominantMinHz = 0.3;  // below: posture drift, not gait
+constexpr double kDominantMaxHz = 10.0;
+// Powers (variances, energies, band powers) span four decades between a phone lying still and
+// one swung while running; their logarithm keeps both ends apart after standardisation.
+constexpr double kPowerFloor = 1e-6;  // unit^2: below any real sensor's noise
+double log_power(double p) { return std::log10(p + kPowerFloor); }
+
+enum Channel { AccX, AccY, AccZ, AccNorm, GyroX, GyroY, GyroZ, GyroNorm, kChannels };
+constexpr std::string_view kChannelNames[kChannels] = {"acc_x",  "acc_y",  "acc_z",  "acc_norm",
+                                                       "gyro_x", "gyro_y", "gyro_z", "gyro_norm"};
+constexpr Channel kSpectrumChannels[] = {AccX, AccY, AccZ, AccNorm, GyroX, GyroY, GyroZ};
+constexpr std::size_t kSpectrumFeatures = 1 + kBands;
+constexpr std::size_t kSpectra = std::size(kSpectrumChannels) + 1;  // + the gyro total
+constexpr std::size_t kGravityFeatures = 3;
+static_assert(kModeFeatureCount == kChannels * 3 + kGravityFeatures + 1 + kSpectra * kSpectrumFeatures);
+
+bool is_gyro(Channel c) { return c >= GyroX; }
+using PowerSpectrum = std::array<double, kModeWindowFrames / 2 + 1>;
+
+struct FeatureTable {
+  std::array<std::string, kModeFeatureCount> names;
+  std::array<ModeFeatureInfo, kModeFeatureCount> info;
+  FeatureTable() {
+    std::size_t i = 0;
+    for (int c = 0; c < kChannels; ++c) {
+      for (const char* stat : {"_mean", "_log_var", "_log_energy"}) {
+        names[i] = std::string(kChannelNames[c]) + stat;
+        info[i] = {names[i], true, is_gyro(Channel(c))};
+        ++i;
+      }
+    }
+    // |mean_x| / |mean|: the phone at the left or the right ear is the same pose.
+    for (const char* name : {"gravity_x_abs_cos", "gravity_y_cos", "gravity_z_cos"}) {
+      names[i] = name;
+      info[i] = {names[i], true, false};
+      ++i;
+    }
+    names[i] = "gyro_total_log_var";
+    info[i] = {names[i], true, true};
+    ++i;
+    auto spectrum = [&](std::string_view channel, bool needs_gyro) {
+      names[i] = std::string(channel) + "_dominant_hz";
+      info[i] = {names[i], false, needs_gyro};
+      ++i;
+      for (std::size_t b = 0; b < kBands; ++b) {
+        char edges[64];
+        std::snprintf(edges, sizeof edges, "_log_band_%g_%g", kBandEdgesHz[b], kBandEdgesHz[b + 1]);
+        names[i] = std::string(channel) + edges;
+        info[i] = {names[i], false, needs_gyro};
+        ++i;
+      }
+    };
+    for (Channel c : kSpectrumChannels) spectrum(kChannelNames[c], is_gyro(c));
+    spectrum("gyro_total", true);
+  }
+};
+
+const FeatureTable& feature_table() {
+  static const FeatureTable table;
+  return table;
+}
+
+using Spectrum = std::array<std::complex<double>, kN>;
+
+// In-place iterative radix-2 FFT (decimation in time).
+void fft(Spectrum& a) {
+  for (std::size_t i = 1, j = 0; i < kN; ++i) {
+    std::size_t bit = kN >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+  for (std::size_t len = 2; len <= kN; len <<= 1) {
+    const double angle = -2 * std::numbers::pi / double(len);
+    const std::complex<double> step(std::cos(angle), std::sin(angle));
+    for (std::size_t i = 0; i < kN; i += len) {
+      std::complex<double> w(1, 0);
+      for (std::size_t k = 0; k < len / 2; ++k) {
+        const auto u = a[i + k];
+        const auto v = a[i + k + len / 2] * w;
+        a[i + k] = u + v;
+        a[i + k + len / 2] = u - v;
+        w *= step;
+      }
+    }
+  }
+}
+
+struct HannWindow {
+  std::array<double, kN> w;
+  double mean_square = 0;
+  HannWindow() {
+    for (std::size_t n = 0; n < kN; ++n) {
+      w[n] = 0.5 * (1 - std::cos(2 * std::numbers::pi * double(n) / double(kN)));
+      mean_square += w[n] * w[n] / double(kN);
+    }
+  }
+};
+
+// One-sided power spectrum of the window minus its mean, scaled so that the bins sum to the
+// signal's mean square (Parseval, corrected for the Hann window's power loss).
+PowerSpectrum power_spectrum(const std::array<double, kN>& x, double mean) {
+  static const HannWindow hann;
+  Spectrum s;
+  for (std::size_t n = 0; n < kN; ++n) s[n] = (x[n] - mean) * hann.w[n];
+  fft(s);
+  PowerSpectrum power{};
+  for (std::size_t k = 1; k <= kN / 2; ++k) {
+    const double one_sided = (k == kN / 2) ? 1.0 : 2.0;
+    power[k] = one_sided * std::norm(s[k]) / (double(kN) * double(kN) * hann.mean_square);
+  }
+  return power;
+}
+
+// Dominant frequency (Hz, parabolic interpolation between bins) and band powers.
+void spectrum_features(const PowerSpectrum& power, double* out) {
+  const double bin_hz = kModeSampleRateHz / double(kN);
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k < kN / 2; ++k) {
+    const double f = double(k) * bin_hz;
+    if (f < kDominantMinHz || f > kDominantMaxHz) continue;
+    if (peak == 0 || power[k] > power[peak]) peak = k;
+  }
+  double offset = 0;
+  const double l = power[peak - 1], c = power[peak], r = power[peak + 1];
+  if (const double denom = l - 2 * c + r; denom < 0) offset = std::clamp(0.5 * (l - r) / denom, -0.5, 0.5);
+  out[0] = (double(peak) + offset) * bin_hz;
+  for (std::size_t b = 0; b < kBands; ++b) {
+    double sum = 0;
+    for (std::size_t k = 1; k <= kN / 2; ++k) {
+      const double f = double(k) * bin_hz;
+      if (f >= kBandEdgesHz[b] && f < kBandEdgesHz[b + 1]) sum += power[k];
+    }
+    out[1 + b] = log_power(sum);
+  }
+}
+
+}  // namespace
+
+std::span<const ModeFeatureInfo, kModeFeatureCount> mode_feature_table() { return feature_table().info; }
+
+std::optional<std::size_t> mode_feature_index(std::string_view name) {
+  const auto& info = feature_table().info;
+  for (std::size_t i = 0; i < info.size(); ++i) {
+    if (info[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+ModeFeatureVector compute_mode_features(std::span<const ImuFrame> window) {
+  if (window.size() != kN) {
+    throw std::invalid_argument("mode features need " + std::to_string(kN) + " frames, got " +
+                                std::to_string(window.size()));
+  }
+  const bool has_gyro = std::all_of(window.begin(), window.end(), [](const ImuFrame& f) { return f.has_gyro; });
+  std::array<std::array<double, kN>, kChannels> x{};
+  for (std::size_t n = 0; n < kN; ++n) {
+    const ImuFrame& f = window[n];
+    for (int a = 0; a < 3; ++a) x[AccX + a][n] = f.acc[a];
+    x[AccNorm][n] = f.acc.norm();
+    if (has_gyro) {
+      for (int a = 0; a < 3; ++a) x[GyroX + a][n] = f.gyro[a];
+      x[GyroNorm][n] = f.gyro.norm();
+    }
+  }
+  ModeFeatureVector out{};
+  std::array<double, kChannels> means{}, variances{};
+  std::size_t i = 0;
+  for (int c = 0; c < kChannels; ++c) {
+    double sum = 0, sum_sq = 0;
+    for (double v : x[c]) {
+      sum += v;
+      sum_sq += v * v;
+    }
+    const double mean = sum / double(kN);
+    double var = 0;  // two-pass: the energy-minus-mean-square shortcut cancels badly under gravity
+    for (double v : x[c]) var += (v - mean) * (v - mean);
+    means[c] = mean;
+    variances[c] = var / double(kN);
+    out[i++] = mean;
+    out[i++] = log_power(variances[c]);
+    out[i++] = log_power(sum_sq / double(kN));
+  }
+  if (!has_gyro) {  // documented as zero, not the log floor: the model knows not to use them
+    for (std::size_t g = std::size_t(GyroX) * 3; g < std::size_t(kChannels) * 3; ++g) out[g] = 0;
+  }
+  const double gravity = std::sqrt(means[AccX] * means[AccX] + means[AccY] * means[AccY] + means[AccZ] * means[AccZ]);
+  const double inverse_gravity = gravity > 0 ? 1 / gravity : 0;
+  out[i++] = std::abs(means[AccX]) * inverse_gravity;
+  out[i++] = means[AccY] * inverse_gravity;
+  out[i++] = means[AccZ] * inverse_gravity;
+  out[i++] = has_gyro ? log_power(variances[GyroX] + variances[GyroY] + variances[GyroZ]) : 0.0;
+  PowerSpectrum gyro_total{};
+  for (Channel c : kSpectrumChannels) {
+    if (is_gyro(c) && !has_gyro) {
+      i += kSpectrumFeatures;  // stays zero: meaningless, and the model knows not to use it
+      continue;
+    }
+    const PowerSpectrum power = power_spectrum(x[c], means[c]);
+    if (is_gyro(c)) {
+      for (std::size_t k = 0; k < power.size(); ++k) gyro_total[k] += power[k];
+    }
+    spectrum_features(power, &out[i]);
+    i += kSpectrumFeatures;
+  }
+  if (has_gyro) spectrum_features(gyro_total, &out[i]);
+  return out;
+}
+
+bool mode_features_finite(const ModeFeatureVector& features) {
+  return std::all_of(features.begin(), features.end(), [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace pdr

@@ -1,0 +1,75 @@
+#pragma once
+// Streaming motion-mode recognition: conditioned frames in (100 Hz grid), one decision per
+// 256-frame window every 128 frames (50% overlap), smoothed by a majority vote over the
+// last few windows so that one odd window does not flip the mode.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <optional>
+
+#include "core/imu_frame.hpp"
+#include "core/mode_features.hpp"
+#include "core/mode_model.hpp"
+#include "core/motion_mode.hpp"
+
+namespace pdr {
+
+struct ModeDecision {
+  double t_s = 0;        // time of the window's last frame (when the decision is available)
+  MotionMode raw;        // this window's own classification
+  MotionMode smoothed;   // majority of the last vote_windows raw decisions
+  double state_prob = 0; // of the raw state, 0..1
+  double pose_prob = 0;  // of the raw pose, 0..1
+  bool used_gyro = false;
+};
+
+struct ModeRecognizerSettings {
+  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing)
+  double max_gap_s = 0.015;  // a larger step between frames restarts the window (1.5 grid periods)
+};
+inline constexpr ModeRecognizerSettings kDefaultModeRecognizerSettings{};
+
+/// Diagnostics, by value.
+struct ModeRecognizerCounters {
+  std::size_t frames = 0;
+  std::size_t windows = 0;
+  std::size_t restarts = 0;           // gaps, time going backwards, non-finite frames
+  std::size_t rejected_frames = 0;    // non-finite values
+};
+
+class ModeRecognizer {
+ public:
+  /// Throws std::invalid_argument for a null model or vote_windows outside 1..kMaxVoteWindows.
+  explicit ModeRecognizer(std::shared_ptr<const ModeModel> model,
+                          const ModeRecognizerSettings& settings = kDefaultModeRecognizerSettings);
+
+  /// Feeds one frame; returns a decision when a window completes. Never throws on bad data:
+  /// a non-finite frame, a gap or time going backwards restarts the window (the vote too).
+  std::optional<ModeDecision> update(const ImuFrame& frame);
+
+  void reset();
+  ModeRecognizerCounters counters() const { return counters_; }
+
+  static constexpr int kMaxVoteWindows = 15;
+
+ private:
+  void restart();
+  MotionMode vote() const;
+
+  std::shared_ptr<const ModeModel> model_;
+  ModeRecognizerSettings settings_;
+  std::array<ImuFrame, kModeWindowFrames> ring_{};  // frames, oldest at next_
+  std::array<ImuFrame, kModeWindowFrames> window_{};  // the ring unrolled for feature extraction
+  std::size_t next_ = 0;
+  std::size_t filled_ = 0;           // frames in the ring, up to kModeWindowFrames
+  std::size_t since_decision_ = 0;   // frames since the last window
+  std::optional<double> last_t_s_;
+  std::array<MotionMode, kMaxVoteWindows> recent_{};
+  int recent_count_ = 0;
+  int recent_next_ = 0;
+  MotionMode smoothed_;
+  ModeRecognizerCounters counters_;
+};
+
+}  // namespace pdr
