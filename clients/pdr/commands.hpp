@@ -17,9 +17,27 @@ struct Command {
 
 int cmd_info(const Words& args);
 int cmd_run(const Words& args);
+int cmd_magcal(const Words& args);
 
+/// `pdr eval WHAT`: dispatches to the evaluations below.
+int cmd_eval(const Words& args);
 /// `pdr eval track`: trajectory errors on tyrex-attitude and ipin2023-track3.
 int eval_track(const Words& args);
+/// `pdr eval heading`: heading errors of every method on tyrex-attitude.
+int eval_heading(const Words& args);
+/// `pdr eval modes`: motion-mode confusion matrices on tyrex-attitude (cmd_eval_modes.cpp).
+int eval_modes(const Words& args);
+/// `pdr train`: trains the motion-mode model (cmd_train.cpp).
+int cmd_train(const Words& args);
+/// `pdr modes`: the motion mode of every window of a recording (cmd_modes.cpp).
+int cmd_modes(const Words& args);
+
+/// `pdr steps`: every step or stride of a recording with its length (cmd_steps.cpp).
+int cmd_steps(const Words& args);
+/// `pdr eval steps`: step counts on oxford-steps and tyrex-attitude (cmd_eval_steps.cpp).
+int eval_steps(const Words& args);
+/// `pdr calibrate-stride`: fits the step-length model to walks with ground truth.
+int cmd_calibrate_stride(const Words& args);
 
 /// Every subcommand, in the order `pdr --help` lists them.
 const std::vector<Command>& commands();

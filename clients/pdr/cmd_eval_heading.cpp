@@ -1,0 +1,408 @@
+// pdr eval heading: every heading method against the motion capture of tyrex-attitude.
+//
+// Per recording: condition the streams, calibrate the magnetometer, segment strides with the
+// step detector (mode forced from the folder name) and run HeadingEstimator once per stride.
+// Truth: the direction of the motion-captured phone's horizontal displacement over the same
+// stride (shifted by the conditioning delay). One constant rotation per recording links the
+// capture room to magnetic north, the same for every method: the circular mean of the
+// calibrated field's horizontal direction seen in the room frame through the captured phone
+// orientation (samples more than 30 degrees off the first mean left out).
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "clients/io/dataset_names.hpp"
+#include "clients/io/datasets.hpp"
+#include "clients/io/files.hpp"
+#include "clients/io/load_recording.hpp"
+#include "clients/io/svg_plot.hpp"
+#include "clients/pdr/args.hpp"
+#include "clients/pdr/commands.hpp"
+#include "clients/pdr/eval_heading.hpp"
+#include "core/angle.hpp"
+#include "core/conditioning.hpp"
+#include "core/error_stats.hpp"
+#include "core/step_detector.hpp"
+
+namespace pdr::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+enum Method { kOffset, kPca, kPcaGa, kRobust, kMethods };
+constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust"};
+
+constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
+constexpr double kMinStrideDisplacement_m = 0.3;  // shorter: standing, no direction
+
+struct StrideResult {
+  double error_rad[kMethods];  // estimate minus truth, NaN where the method had none
+  bool disturbed_flag = false;
+  bool ambiguity_ok = false;  // PCA-GA within 90 degrees of the truth
+  double uncertainty_rad = 0;
+  double tilt_error_rad = 0;  // stride-mean gravity against the captured phone's
+};
+
+// Hard-iron sphere fit, |m - c|^2 = r^2, linear least squares.
+// TEMPORARY until core/magnetometer_calibration lands.
+struct SphereFit {
+  Eigen::Vector3d center{0, 0, 0};
+  double radius_ut = 0;
+};
+SphereFit fit_sphere(const std::vector<ImuFrame>& frames) {
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  for (const auto& f : frames) {
+    if (!f.has_mag || !f.mag.allFinite()) continue;
+    const Eigen::Vector4d row(2 * f.mag.x(), 2 * f.mag.y(), 2 * f.mag.z(), 1);
+    ata += row * row.transpose();
+    atb += row * f.mag.squaredNorm();
+  }
+  const Eigen::Vector4d x = ata.ldlt().solve(atb);
+  SphereFit s;
+  s.center = x.head<3>();
+  s.radius_ut = std::sqrt(std::max(0.0, x(3) + s.center.squaredNorm()));
+  return s;
+}
+
+// The capture at t: linear position, nearest rotation; nullopt in a capture gap.
+std::optional<MocapPose> mocap_at(const std::vector<MocapPose>& mocap, double t_s) {
+  const auto hi = std::lower_bound(mocap.begin(), mocap.end(), t_s,
+                                   [](const MocapPose& p, double t) { return p.t_s < t; });
+  if (hi == mocap.begin() || hi == mocap.end()) return std::nullopt;
+  const auto lo = hi - 1;
+  if (t_s - lo->t_s > kMocapMaxGap_s || hi->t_s - t_s > kMocapMaxGap_s) return std::nullopt;
+  const double w = (t_s - lo->t_s) / (hi->t_s - lo->t_s);
+  MocapPose p = w < 0.5 ? *lo : *hi;
+  p.t_s = t_s;
+  p.position_m = lo->position_m + w * (hi->position_m - lo->position_m);
+  return p;
+}
+
+// The exported rotation maps room axes to device axes: its third column is up in device axes.
+Eigen::Vector3d true_up_device(const MocapPose& p) { return p.rotation.col(2); }
+
+std::span<const ImuFrame> frames_between(const std::vector<ImuFrame>& frames, double t0_s, double t1_s) {
+  const auto first = std::lower_bound(frames.begin(), frames.end(), t0_s,
+                                      [](const ImuFrame& f, double t) { return f.t_s < t; });
+  const auto last = std::upper_bound(first, frames.end(), t1_s,
+                                     [](double t, const ImuFrame& f) { return t < f.t_s; });
+  return {first, last};
+}
+
+// Heading of magnetic north in the room frame (clockwise from room +y).
+double fit_room_north(const std::vector<ImuFrame>& frames, const std::vector<MocapPose>& mocap) {
+  std::vector<double> azimuths;
+  for (const auto& f : frames) {
+    if (!f.has_mag) continue;
+    const auto p = mocap_at(mocap, f.t_s);
+    if (!p) continue;
+    const Eigen::Vector3d m_room = p->rotation.transpose() * f.mag;
+    azimuths.push_back(std::atan2(m_room.x(), m_room.y()));
+  }
+  const auto circular_mean = [&](double centre, double window) {
+    double s = 0, c = 0;
+    for (double a : azimuths) {
+      if (std::abs(wrap_angle(a - centre)) > window) continue;
+      s += std::sin(a);
+      c += std::cos(a);
+    }
+    return std::atan2(s, c);
+  };
+  const double first = circular_mean(0, 4);  // every sample
+  return circular_mean(first, deg_to_rad(30));
+}
+
+// Offline reference for disturbance detection, from the recording itself: the sphere radius,
+// and the median dip seen with the attitude filter's gravity.
+MagneticReference fit_reference(const std::vector<ImuFrame>& frames, double radius_ut,
+                                const AttitudeFilterSettings& settings) {
+  AttitudeFilter filter(settings);
+  std::vector<double> dips;
+  for (const auto& f : frames) {
+    filter.update(f);
+    if (!filter.initialised() || !f.has_mag) continue;
+    if (const auto g = field_geometry(f.mag, filter.up_in_device())) dips.push_back(g->dip_rad);
+  }
+  return {radius_ut, percentile(dips, 50)};
+}
+
+// TEMPORARY stride segmentation: the step detector's events mark the strides' ends; one
+// stride lasts the lag, between 1.5 and 2.5 median event intervals, that maximises the
+// autocorrelation of the 3-axis angular rate (arm and thigh swing and trunk sway repeat once
+// per stride). The detector's events are steps in every pose today (a Pocket "stride" event
+// comes every 0.6 s while the thigh's rotation repeats every 1.2 s); should they become
+// strides, this still spans a whole number of strides.
+double stride_period_s(const std::vector<ImuFrame>& frames, const std::vector<StepEvent>& events) {
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < events.size(); ++i) {
+    if (const double d = events[i].t_s - events[i - 1].t_s; d < 2) intervals.push_back(d);
+  }
+  const double median = intervals.empty() ? 0.6 : percentile(intervals, 50);
+  if (frames.size() < 2) return 2 * median;
+  const double dt = frames[1].t_s - frames[0].t_s;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& f : frames) mean += f.gyro;
+  mean /= static_cast<double>(frames.size());
+  double best = -std::numeric_limits<double>::infinity(), best_lag_s = 2 * median;
+  for (auto lag = static_cast<std::size_t>(1.5 * median / dt); lag * dt <= 2.5 * median; ++lag) {
+    double sum = 0;
+    for (std::size_t i = 0; i + lag < frames.size(); ++i) sum += (frames[i].gyro - mean).dot(frames[i + lag].gyro - mean);
+    if (sum > best) {
+      best = sum;
+      best_lag_s = static_cast<double>(lag) * dt;
+    }
+  }
+  return best_lag_s;
+}
+
+struct RecordingResult {
+  std::string name;
+  io::TyrexName tyrex;
+  std::vector<StrideResult> strides;
+  std::size_t step_events = 0;
+  double stride_period_s = 0;
+  double room_north_rad = 0;
+  MagneticReference reference;
+};
+
+RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyrex,
+                                   const HeadingEstimatorSettings& base_settings) {
+  const Recording recording = io::load_recording(dir);
+  RecordingResult r;
+  r.name = dir.filename().string();
+  r.tyrex = tyrex;
+  const Pose pose = tyrex.mode ? tyrex.mode->pose : Pose::Holding;  // AR: held in front
+
+  std::vector<ImuFrame> frames = condition_recording(recording);
+  const SphereFit sphere = fit_sphere(frames);
+  for (auto& f : frames) f.mag -= sphere.center;
+
+  HeadingEstimatorSettings settings = base_settings;
+  r.reference = settings.magnetic_reference = fit_reference(frames, sphere.radius_ut, settings.attitude);
+  r.room_north_rad = fit_room_north(frames, recording.mocap);
+
+  StepDetector detector;
+  detector.set_mode(MotionMode{MovementState::Walking, pose});
+  std::vector<StepEvent> events;
+  for (const auto& f : frames) {
+    if (auto e = detector.update(f)) events.push_back(*e);
+  }
+  for (const auto& e : detector.finish()) events.push_back(e);
+  r.step_events = events.size();
+  r.stride_period_s = stride_period_s(frames, events);
+
+  const double delay_s = conditioning_delay_s(kDefaultConditioningSettings, 200);
+  HeadingEstimator estimator(settings);
+  for (const StepEvent& e : events) {
+    const auto stride = frames_between(frames, e.t_s - r.stride_period_s, e.t_s);
+    if (stride.empty()) continue;
+    const HeadingEstimate h = estimator.update(stride, pose);
+
+    const auto start = mocap_at(recording.mocap, stride.front().t_s - delay_s);
+    const auto end = mocap_at(recording.mocap, stride.back().t_s - delay_s);
+    if (!start || !end) continue;
+    const Eigen::Vector3d d = end->position_m - start->position_m;
+    if (std::hypot(d.x(), d.y()) < kMinStrideDisplacement_m) continue;
+    const double truth = wrap_angle(std::atan2(d.x(), d.y()) - r.room_north_rad);
+
+    StrideResult s;
+    const double estimates[kMethods] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
+    for (int m = 0; m < kMethods; ++m) s.error_rad[m] = wrap_angle(estimates[m] - truth);
+    s.disturbed_flag = h.magnetically_disturbed;
+    s.ambiguity_ok = std::abs(s.error_rad[kPcaGa]) < std::numbers::pi / 2;
+    s.uncertainty_rad = h.uncertainty_rad;
+    Eigen::Vector3d true_up = Eigen::Vector3d::Zero();
+    for (const auto& f : stride) {
+      if (const auto p = mocap_at(recording.mocap, f.t_s - delay_s)) true_up += true_up_device(*p);
+    }
+    if (const auto up = up_from_mean_acc(stride); up && true_up.norm() > 0) {
+      s.tilt_error_rad = std::acos(std::clamp(up->dot(true_up.normalized()), -1.0, 1.0));
+    }
+    r.strides.push_back(s);
+  }
+  return r;
+}
+
+json stats_json(const std::vector<const StrideResult*>& strides) {
+  json out = json::object();
+  out["strides"] = strides.size();
+  for (int m = 0; m < kMethods; ++m) {
+    std::vector<double> errors_deg;
+    for (const auto* s : strides) {
+      if (std::isfinite(s->error_rad[m])) errors_deg.push_back(rad_to_deg(s->error_rad[m]));
+    }
+    const ErrorStats st = error_stats(errors_deg);
+    out["methods"][kMethodNames[m]] = {{"n", st.count}, {"p50_deg", st.p50}, {"p75_deg", st.p75},
+                                       {"p95_deg", st.p95}, {"mean_deg", st.mean}};
+  }
+  std::size_t ok = 0, flagged = 0, pca_ga = 0;
+  std::vector<double> tilt_deg, sigma_deg;
+  for (const auto* s : strides) {
+    if (std::isfinite(s->error_rad[kPcaGa])) {
+      ++pca_ga;
+      ok += s->ambiguity_ok;
+    }
+    flagged += s->disturbed_flag;
+    tilt_deg.push_back(rad_to_deg(s->tilt_error_rad));
+    if (std::isfinite(s->uncertainty_rad)) sigma_deg.push_back(rad_to_deg(s->uncertainty_rad));
+  }
+  out["ambiguity_correct"] = pca_ga ? static_cast<double>(ok) / static_cast<double>(pca_ga) : 0.0;
+  out["disturbed_fraction"] = strides.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(strides.size());
+  out["gravity_tilt_error_p50_deg"] = percentile(tilt_deg, 50);
+  out["robust_sigma_p50_deg"] = percentile(sigma_deg, 50);
+  return out;
+}
+
+std::vector<double> sorted_abs_errors_deg(const std::vector<const StrideResult*>& strides, int method) {
+  std::vector<double> e;
+  for (const auto* s : strides) {
+    if (std::isfinite(s->error_rad[method])) e.push_back(std::abs(rad_to_deg(s->error_rad[method])));
+  }
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
+bool is_walking_target(const io::TyrexName& t) {
+  return t.motion == "Texting" || t.motion == "Phoning" || t.motion == "Swinging" ||
+         t.motion == "FrontPocket" || t.motion == "BackPocket";
+}
+
+}  // namespace
+
+json run_heading_eval(const EvalHeadingOptions& options) {
+  std::vector<fs::path> dirs;
+  for (const auto& entry : fs::directory_iterator(options.dataset_dir)) {
+    if (entry.is_directory()) dirs.push_back(entry.path());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  std::vector<RecordingResult> results;
+  for (const auto& dir : dirs) {
+    const std::string name = dir.filename().string();
+    const auto tyrex = io::parse_tyrex_name(name);
+    if (!tyrex || name.find(options.only) == std::string::npos) continue;
+    if (!(is_walking_target(*tyrex) || tyrex->motion == "AR")) continue;
+    results.push_back(evaluate_recording(dir, *tyrex, options.settings));
+  }
+  if (results.empty()) throw std::runtime_error("no walking recordings in " + options.dataset_dir.string());
+
+  json out;
+  out["truth"] = "direction of the captured phone's horizontal displacement over each stride";
+  out["north_fit"] = "one rotation per recording, all methods: calibrated field direction in the room frame";
+  out["magnetometer_calibration"] = "hard-iron sphere fitted on each recording itself";
+  out["gravity"] = options.settings.gravity == GravitySource::Filter ? "attitude filter" : "stride mean (eq. 5)";
+  std::map<std::string, std::vector<const StrideResult*>> groups;
+  for (const auto& r : results) {
+    std::vector<const StrideResult*> mine;
+    for (const auto& s : r.strides) mine.push_back(&s);
+    json j = stats_json(mine);
+    j["name"] = r.name;
+    j["step_events"] = r.step_events;
+    j["stride_period_s"] = r.stride_period_s;
+    j["room_north_deg"] = rad_to_deg(r.room_north_rad);
+    j["reference_field_ut"] = r.reference.field_ut;
+    j["reference_dip_deg"] = rad_to_deg(r.reference.dip_rad);
+    out["recordings"].push_back(j);
+    const std::string condition = r.tyrex.disturbed ? "Dist" : "NoDist";
+    auto& by_motion = groups[condition + " " + r.tyrex.motion];
+    by_motion.insert(by_motion.end(), mine.begin(), mine.end());
+    if (is_walking_target(r.tyrex)) {
+      auto& pooled = groups[condition + " walking"];
+      pooled.insert(pooled.end(), mine.begin(), mine.end());
+    }
+  }
+  for (const auto& [name, strides] : groups) {
+    json j = stats_json(strides);
+    j["name"] = name;
+    if (name.ends_with(" walking")) {
+      for (int m = 0; m < kMethods; ++m) j["sorted_abs_errors_deg"][kMethodNames[m]] = sorted_abs_errors_deg(strides, m);
+      out["pooled"].push_back(j);
+    } else {
+      out["by_motion"].push_back(j);
+    }
+  }
+  return out;
+}
+
+std::string heading_error_plot_svg(const json& result) {
+  io::Plot plot;
+  plot.title = "Cumulative heading error, walking (solid: NoDist, dashed: Dist)";
+  plot.x_label = "absolute heading error (deg)";
+  plot.y_label = "fraction of strides";
+  for (const auto& group : result.at("pooled")) {
+    const bool dist = group.at("name").get<std::string>().starts_with("Dist");
+    for (int m = 0; m < kMethods; ++m) {
+      const auto errors = group.at("sorted_abs_errors_deg").at(kMethodNames[m]).get<std::vector<double>>();
+      io::PlotSeries series;
+      series.name = std::string(kMethodNames[m]) + (dist ? " Dist" : " NoDist");
+      series.color = io::series_color(static_cast<std::size_t>(m));
+      series.dashed = dist;
+      const std::size_t stride = std::max<std::size_t>(1, errors.size() / 200);
+      for (std::size_t i = 0; i < errors.size(); i += stride) {
+        if (errors[i] > 90) break;  // the plot shows 0-90 degrees, like Fig. 19's useful range
+        series.points.emplace_back(errors[i], static_cast<double>(i + 1) / static_cast<double>(errors.size()));
+      }
+      plot.series.push_back(series);
+    }
+  }
+  return io::render_svg(plot);
+}
+
+namespace {
+
+void print_table(const json& rows, const std::string& title) {
+  std::cout << "\n" << title << ": absolute heading error p50 / p75 / p95 (deg), PCA-GA ambiguity resolved\n";
+  std::cout << std::left << std::setw(36) << "" << std::right << std::setw(6) << "n";
+  for (const char* m : kMethodNames) std::cout << std::setw(22) << m;
+  std::cout << std::setw(8) << "ambig" << std::setw(7) << "dist" << "\n";
+  for (const auto& r : rows) {
+    std::cout << std::left << std::setw(36) << r.at("name").get<std::string>() << std::right << std::setw(6)
+              << r.at("strides").get<int>();
+    for (const char* m : kMethodNames) {
+      const auto& s = r.at("methods").at(m);
+      std::ostringstream cell;
+      cell << std::fixed << std::setprecision(1) << s.at("p50_deg").get<double>() << " / "
+           << s.at("p75_deg").get<double>() << " / " << s.at("p95_deg").get<double>();
+      std::cout << std::setw(22) << cell.str();
+    }
+    std::cout << std::fixed << std::setprecision(0) << std::setw(7) << 100 * r.at("ambiguity_correct").get<double>()
+              << "%" << std::setw(6) << 100 * r.at("disturbed_fraction").get<double>() << "%\n";
+  }
+}
+
+}  // namespace
+
+int eval_heading(const Words& words) {
+  Args args(words, {"plot", "only", "gravity"});
+  args.expect_positionals(0, 0, "pdr eval heading [--only TEXT] [--gravity mean|filter] [--plot OUT.svg] [--json]");
+  const auto datasets = io::datasets_dir();
+  if (!datasets) throw std::runtime_error("no datasets folder (set PDR_DATASETS)");
+  EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = args.option_or("only", "");
+  if (const auto gravity = args.option("gravity")) {
+    if (*gravity != "mean" && *gravity != "filter") throw UsageError("--gravity takes mean or filter");
+    options.settings.gravity = *gravity == "mean" ? GravitySource::StrideMean : GravitySource::Filter;
+  }
+  json result = run_heading_eval(options);
+  if (const auto plot = args.option("plot")) io::write_file(*plot, heading_error_plot_svg(result));
+
+  if (args.flag("json")) {
+    std::cout << result.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << result.at("north_fit").get<std::string>() << "; magnetometer: "
+            << result.at("magnetometer_calibration").get<std::string>() << "\n";
+  print_table(result.at("recordings"), "per recording");
+  print_table(result.at("by_motion"), "per motion");
+  print_table(result.at("pooled"), "pooled walking (Texting, Phoning, Swinging, FrontPocket, BackPocket)");
+  return 0;
+}
+
+}  // namespace pdr::cli

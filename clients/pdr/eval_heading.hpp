@@ -1,0 +1,29 @@
+#pragma once
+// `pdr eval heading` as a library call, so that the HeadingDatasetTest suite checks the same
+// numbers the command prints.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/heading_estimator.hpp"
+
+namespace pdr::cli {
+
+struct EvalHeadingOptions {
+  std::filesystem::path dataset_dir;  // the tyrex-attitude folder
+  std::string only;                   // evaluate only recordings whose name contains this
+  HeadingEstimatorSettings settings;  // magnetic_reference is fitted per recording
+};
+
+/// Every walking recording of the folder (Texting, AR, Phoning, Swinging, FrontPocket,
+/// BackPocket; NoDist and Dist). The result: per recording, per motion and pooled (NoDist and
+/// Dist walking), for each method (offset, PCA, PCA-GA, robust) the absolute heading error
+/// percentiles in degrees, the ambiguity resolution rate, and each pooled group's sorted
+/// absolute errors for cumulative plots. Throws std::runtime_error when nothing was found.
+nlohmann::json run_heading_eval(const EvalHeadingOptions& options);
+
+/// The cumulative-error plot (like the paper's Fig. 19) of a run_heading_eval() result, as SVG.
+std::string heading_error_plot_svg(const nlohmann::json& result);
+
+}  // namespace pdr::cli

@@ -1,0 +1,123 @@
+#pragma once
+// Per-stride heading: the facade the streaming pipeline calls once per stride with that
+// stride's frames and the recognised pose. It runs every method the paper compares on the
+// same stride (offset, traditional PCA, PCA-GA) and a robust heading that carries the
+// paper's per-pose choice through magnetic disturbances with the gyroscope.
+//
+// Robust heading: a one-state Kalman filter on the heading. Each stride it is predicted
+// with the gyro-integrated rotation about the vertical since the previous stride, and
+// corrected with the magnetic heading of the pose's method (offset for Holding and Calling,
+// PCA-GA for Swinging and Pocket) unless the stride's field is disturbed; once the field is
+// clean again the correction pulls the heading back to magnetic.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "core/attitude.hpp"
+#include "core/heading_offset.hpp"
+#include "core/imu_frame.hpp"
+#include "core/magnetic_disturbance.hpp"
+#include "core/motion_mode.hpp"
+#include "core/pca_heading.hpp"
+#include "core/ring_buffer.hpp"
+
+namespace pdr {
+
+/// Where a stride's gravity (and so its horizontal plane) comes from.
+enum class GravitySource {
+  StrideMean,  // the mean acceleration over the stride (the paper's eq. 5)
+  Filter,      // the gyro+accelerometer attitude filter, frame by frame
+};
+
+struct HeadingEstimate {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+  double t_s = 0;               // end of the stride, sensor clock, seconds
+  double heading_rad = kNone;   // robust heading, clockwise from true north, (-pi, pi]
+  double uncertainty_rad = kNone;  // one standard deviation of heading_rad
+  bool magnetically_disturbed = false;
+
+  // Each method's heading for this stride alone, clockwise from true north; NaN when it
+  // had none (e.g. the offset is not learnt yet, the right vector was vertical).
+  double offset_rad = kNone;    // heading-offset method
+  double pca_rad = kNone;       // traditional PCA, ambiguity resolved towards PCA-GA
+  double pca_ga_rad = kNone;    // PCA-GA with the pose's ambiguity cue
+  double magnetic_rad = kNone;  // the pose's method: offset (Holding, Calling) else PCA-GA
+
+  double gyro_heading_change_rad = 0;  // clockwise rotation since the previous stride
+  std::optional<PcaGaResult> pca_ga;   // PCA-GA details (right vector, cue margin)
+  std::optional<FieldGeometry> field;  // stride's mean field strength and dip
+  MagneticDisturbance::Assessment disturbance;
+};
+
+struct HeadingEstimatorSettings {
+  double declination_rad = 0;  // true minus magnetic north, radians, east positive
+  GravitySource gravity = GravitySource::StrideMean;
+  AttitudeFilterSettings attitude = kDefaultAttitudeFilterSettings;
+  HeadingOffsetSettings offset = kDefaultHeadingOffsetSettings;
+  double offset_reference_agreement_rad = 0.35;  // PCA and PCA-GA within this (20 degrees)
+                                                 // make a stride a reference for the offset
+  MagneticReference magnetic_reference{};  // field_ut = 0 turns disturbance detection off
+  MagneticDisturbanceSettings disturbance = kDefaultMagneticDisturbanceSettings;
+  double gyro_noise_rad_per_sqrt_s = 0.02;  // heading random walk of the gyro integration
+  double gyro_scale_error = 0.03;           // fraction of each stride's heading change
+  // One standard deviation of one stride's magnetic heading, radians, indexed by Pose
+  // (Holding, Calling, Swinging, Pocket).
+  std::array<double, 4> magnetic_noise_rad{0.15, 0.2, 0.3, 0.3};
+  double max_stride_s = 2.5;  // seconds: older frames of a longer stride are ignored
+};
+inline const HeadingEstimatorSettings kDefaultHeadingEstimatorSettings{};
+
+class HeadingEstimator {
+ public:
+  using Settings = HeadingEstimatorSettings;
+  static constexpr std::size_t kBufferFrames = 512;  // > max_stride_s at 200 Hz
+
+  explicit HeadingEstimator(const HeadingEstimatorSettings& settings = kDefaultHeadingEstimatorSettings);
+
+  void reset();
+
+  /// One stride: its frames in time order (the magnetometer already calibrated, e.g. with
+  /// MagnetometerCalibration::apply) and the pose during it. Frames may overlap the previous
+  /// stride's; each frame reaches the attitude filter once. An estimate with a NaN heading
+  /// means nothing usable yet (no magnetometer, too few frames, non-finite data).
+  HeadingEstimate update(std::span<const ImuFrame> stride, Pose pose);
+
+ private:
+  struct Buffered {  // one frame as the attitude filter saw it, world-level axes (z up)
+    double t_s = 0;
+    Eigen::Vector3d acc_world{0, 0, 0};
+    Eigen::Vector3d mag_world{0, 0, 0};
+    Eigen::Vector3d up_device{0, 0, 1};
+    Eigen::Vector3d mag_device{0, 0, 0};
+    bool has_mag = false;
+  };
+
+  void feed(const ImuFrame& frame);
+  template <typename F>
+  void for_each_buffered(double t0_s, double t1_s, F&& f) const;
+  std::optional<EarthAxes> stride_axes(std::span<const ImuFrame> stride) const;
+  std::optional<FieldGeometry> stride_field(std::span<const ImuFrame> stride) const;
+  std::optional<double> stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes,
+                                   double reference_rad);
+  // Kalman predict with the gyro, correct with the magnetic heading (magnetic north).
+  void fuse(const HeadingEstimate& e, double magnetic_rad, Pose pose);
+
+  HeadingEstimatorSettings settings_;
+  AttitudeFilter attitude_;
+  HeadingOffset offset_;
+  MagneticDisturbance disturbance_;
+  RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames
+  std::vector<Eigen::Vector2d> horizontal_;  // scratch for PCA, capacity kBufferFrames
+  double last_vertical_rotation_rad_ = 0;
+  double last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
+  double heading_rad_ = 0;   // Kalman state: robust heading, magnetic north
+  double variance_rad2_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace pdr

@@ -1,0 +1,53 @@
+#pragma once
+// Walking direction over one stride from the accelerations' principal axes.
+//  - Traditional PCA: the first principal axis of the horizontal accelerations (earth
+//    frame). It gives a line, not a direction: the 180-degree ambiguity is resolved against
+//    a reference heading supplied by the caller.
+//  - PCA-GA (the paper's eq. 6-8 and 11-12): PCA of the 3-axis accelerations in device
+//    axes; walking accelerates the phone forward and up, so the third (smallest) eigenvector
+//    is the walker's right vector. Its sign is resolved per pose, then it is projected onto
+//    the horizontal plane and the heading is the signed angle from east to it.
+
+#include <Eigen/Core>
+#include <optional>
+#include <span>
+
+#include "core/attitude.hpp"
+#include "core/imu_frame.hpp"
+#include "core/motion_mode.hpp"
+
+namespace pdr {
+
+/// First principal axis of one stride's horizontal accelerations, given as (east, north)
+/// components in m/s^2 (the caller rotates them with whichever attitude it trusts), as a
+/// heading in radians clockwise from north: of the two opposite headings, the one nearer
+/// `reference_heading_rad`. nullopt for fewer than 3 samples, non-finite values, or an
+/// isotropic horizontal spread (no axis).
+std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en,
+                                  double reference_heading_rad);
+
+/// How PCA-GA's right vector got its sign.
+enum class AmbiguityCue {
+  ScreenForward,  // Holding: the top of the screen (+y) points forward
+  MouthForward,   // Calling: the bottom of the phone (-y, at the mouth) points forward
+  SwingHand,      // Swinging: which hand, from the sign of the mean x acceleration
+  ThighFlexion,   // Pocket: the thigh flexes (swings forward) faster than it extends
+};
+AmbiguityCue ambiguity_cue(Pose pose);
+
+struct PcaGaResult {
+  Eigen::Vector3d right{1, 0, 0};  // unit right vector, device axes, sign resolved
+  double heading_rad = 0;           // walking heading, clockwise from the axes' north
+  Eigen::Vector3d eigenvalues{0, 0, 0};  // (m/s^2)^2, descending
+  AmbiguityCue cue = AmbiguityCue::ScreenForward;
+  bool flipped = false;   // the raw third eigenvector was reversed by the cue
+  double cue_margin = 0;  // cue strength in [0, 1]: near 0 = the sign was a coin toss
+};
+
+/// PCA-GA over one stride. `axes` are the stride's earth axes (up from the same stride).
+/// nullopt for fewer than 3 frames, non-finite readings, or a right vector nearly vertical.
+/// The ThighFlexion cue needs gyroscope frames; without them the sign is left as computed.
+std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes,
+                                          Pose pose);
+
+}  // namespace pdr

@@ -1,0 +1,105 @@
+#include "core/attitude.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/angle.hpp"
+#include "tests/heading_synthetic.hpp"
+
+using namespace pdr;
+
+namespace {
+
+// Device tilted: rolled 20 degrees about the walker's forward axis, pitched 30 about right.
+Eigen::Matrix3d tilted() {
+  return (Eigen::AngleAxisd(deg_to_rad(20), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(deg_to_rad(30), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+}  // namespace
+
+TEST(AttitudeTest, MeanAccelerationOverAStrideIsGravity) {
+  synthetic::SyntheticWalk walk;
+  walk.device_in_walker = tilted();
+  const auto frames = walk.stride(0);
+  const auto up = up_from_mean_acc(frames);
+  ASSERT_TRUE(up);
+  const Eigen::Vector3d true_up = walk.device_to_enu().transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, up->dot(true_up))), deg_to_rad(0.5));
+}
+
+TEST(AttitudeTest, MeanAccelerationRejectsEmptyAndNonFinite) {
+  EXPECT_FALSE(up_from_mean_acc({}));
+  std::vector<ImuFrame> frames(3);
+  for (auto& f : frames) f.acc = {0, 0, 9.81};
+  frames[1].acc.x() = std::nan("");
+  EXPECT_FALSE(up_from_mean_acc(frames));
+  for (auto& f : frames) f.acc = {0, 0.1, 0};  // free fall
+  EXPECT_FALSE(up_from_mean_acc(frames));
+}
+
+TEST(AttitudeTest, HeadingOfDeviceAxisMatchesTheWalkerHeading) {
+  for (double heading_deg : {-170.0, -90.0, 0.0, 35.0, 120.0, 179.0}) {
+    synthetic::SyntheticWalk walk;
+    walk.heading_rad = deg_to_rad(heading_deg);
+    walk.device_in_walker = tilted();
+    const Eigen::Matrix3d to_device = walk.device_to_enu().transpose();
+    const auto axes = earth_axes(to_device * Eigen::Vector3d::UnitZ(), to_device * walk.field_enu_ut);
+    ASSERT_TRUE(axes);
+    // The walker's forward axis, seen in device axes.
+    const Eigen::Vector3d forward = walk.device_in_walker.transpose() * Eigen::Vector3d::UnitY();
+    const auto h = heading_of(*axes, forward);
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(wrap_angle(*h - walk.heading_rad), 0, 1e-9) << heading_deg;
+    EXPECT_NEAR(axes->east.cross(axes->north).dot(axes->up), 1, 1e-12);
+  }
+}
+
+TEST(AttitudeTest, EarthAxesNeedAHorizontalField) {
+  EXPECT_FALSE(earth_axes({0, 0, 1}, {0, 0, -50}));  // field straight down: no east
+  EXPECT_FALSE(earth_axes({0, 0, 1}, {0, std::nan(""), -50}));
+  EarthAxes axes;
+  EXPECT_FALSE(heading_of(axes, {0, 0, 1}));  // vertical vector: no heading
+}
+
+TEST(AttitudeTest, FilterTracksRotationAboutTheVertical) {
+  AttitudeFilter filter;
+  const Eigen::Matrix3d tilt = tilted();
+  const Eigen::Vector3d up_device = tilt.transpose() * Eigen::Vector3d::UnitZ();
+  const double rate = 0.5;  // rad/s counterclockwise about the vertical
+  for (int i = 0; i <= 400; ++i) {
+    ImuFrame f;
+    f.t_s = i * 0.01;
+    f.acc = 9.81 * up_device;   // still phone: gravity only
+    f.gyro = rate * up_device;  // turning about the vertical
+    f.has_gyro = true;
+    filter.update(f);
+  }
+  ASSERT_TRUE(filter.initialised());
+  EXPECT_NEAR(filter.vertical_rotation_rad(), rate * 4.0, 1e-6);
+  EXPECT_LT(std::acos(std::min(1.0, filter.up_in_device().dot(up_device))), deg_to_rad(0.1));
+}
+
+TEST(AttitudeTest, FilterPullsAWrongTiltTowardsGravity) {
+  AttitudeFilter filter;
+  ImuFrame f;
+  f.has_gyro = true;
+  f.acc = {0, 0, 9.81};
+  filter.update(f);
+  // The phone is now tilted by 30 degrees but the gyro missed it: the filter converges with
+  // a time constant of 1 / gain = 1 s.
+  const Eigen::Vector3d up(0, std::sin(deg_to_rad(30)), std::cos(deg_to_rad(30)));
+  for (int i = 1; i <= 500; ++i) {
+    f.t_s = i * 0.01;
+    f.acc = 9.81 * up;
+    filter.update(f);
+  }
+  EXPECT_LT(std::acos(std::min(1.0, filter.up_in_device().dot(up))), deg_to_rad(1));
+  // NaN readings are skipped, never absorbed.
+  f.t_s += 0.01;
+  f.gyro.x() = std::nan("");
+  filter.update(f);
+  EXPECT_TRUE(filter.up_in_device().allFinite());
+}

@@ -1,0 +1,120 @@
+#include "core/heading_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "clients/io/datasets.hpp"
+#include "clients/pdr/eval_heading.hpp"
+#include "core/angle.hpp"
+#include "tests/heading_synthetic.hpp"
+
+using namespace pdr;
+
+namespace {
+
+double error_deg(double a, double b) { return std::abs(rad_to_deg(wrap_angle(a - b))); }
+
+HeadingEstimatorSettings with_reference(const synthetic::SyntheticWalk& walk) {
+  HeadingEstimatorSettings s;
+  const Eigen::Vector3d f = walk.field_enu_ut;
+  s.magnetic_reference = {f.norm(), std::asin(-f.z() / f.norm())};
+  return s;
+}
+
+}  // namespace
+
+TEST(HeadingEstimatorTest, EveryMethodFindsAStraightWalk) {
+  for (Pose pose : {Pose::Holding, Pose::Swinging, Pose::Pocket}) {
+    synthetic::SyntheticWalk walk;
+    walk.heading_rad = deg_to_rad(30);
+    walk.thigh_peak_rad_s = 3;  // the pocket cue; it does not move the synthetic phone
+    walk.thigh_trough_rad_s = -1;
+    HeadingEstimator estimator(with_reference(walk));
+    HeadingEstimate e;
+    for (int i = 0; i < 10; ++i) e = estimator.update(walk.stride(i * walk.stride_s), pose);
+    EXPECT_LT(error_deg(e.heading_rad, walk.heading_rad), 1) << to_string(pose);
+    EXPECT_LT(error_deg(e.pca_ga_rad, walk.heading_rad), 1) << to_string(pose);
+    EXPECT_LT(error_deg(e.pca_rad, walk.heading_rad), 1) << to_string(pose);
+    EXPECT_LT(error_deg(e.offset_rad, walk.heading_rad), 1) << to_string(pose);
+    EXPECT_FALSE(e.magnetically_disturbed);
+    EXPECT_GT(e.uncertainty_rad, 0);
+    EXPECT_LT(e.uncertainty_rad, walk.heading_rad);
+  }
+}
+
+TEST(HeadingEstimatorTest, GyroCarriesTheHeadingThroughADisturbance) {
+  synthetic::SyntheticWalk walk;
+  walk.heading_rad = deg_to_rad(-60);
+  HeadingEstimator estimator(with_reference(walk));
+  double t = 0;
+  for (int i = 0; i < 8; ++i, t += walk.stride_s) estimator.update(walk.stride(t), Pose::Holding);
+
+  // A magnet: stronger field, turned 50 degrees in the horizontal.
+  synthetic::SyntheticWalk magnet = walk;
+  magnet.field_enu_ut = 1.6 * (Eigen::AngleAxisd(deg_to_rad(50), Eigen::Vector3d::UnitZ()) * walk.field_enu_ut);
+  double uncertainty = 0;
+  for (int i = 0; i < 5; ++i, t += walk.stride_s) {
+    const HeadingEstimate e = estimator.update(magnet.stride(t), Pose::Holding);
+    EXPECT_TRUE(e.magnetically_disturbed);
+    EXPECT_GT(error_deg(e.magnetic_rad, walk.heading_rad), 40);  // the compass is fooled
+    EXPECT_LT(error_deg(e.heading_rad, walk.heading_rad), 1);    // the robust heading is not
+    EXPECT_GT(e.uncertainty_rad, uncertainty);                   // but grows less certain
+    uncertainty = e.uncertainty_rad;
+  }
+  const HeadingEstimate clean = estimator.update(walk.stride(t), Pose::Holding);
+  EXPECT_FALSE(clean.magnetically_disturbed);
+  EXPECT_LT(clean.uncertainty_rad, uncertainty);
+  EXPECT_LT(error_deg(clean.heading_rad, walk.heading_rad), 1);
+}
+
+TEST(HeadingEstimatorTest, DeclinationTurnsMagneticIntoTrueNorth) {
+  synthetic::SyntheticWalk walk;
+  HeadingEstimatorSettings settings = with_reference(walk);
+  settings.declination_rad = deg_to_rad(2.5);
+  HeadingEstimator estimator(settings);
+  const HeadingEstimate e = estimator.update(walk.stride(0), Pose::Holding);
+  EXPECT_NEAR(rad_to_deg(e.heading_rad), 2.5, 0.5);
+  EXPECT_NEAR(rad_to_deg(e.pca_ga_rad), 2.5, 0.5);
+}
+
+TEST(HeadingEstimatorTest, HostileInputGivesNoHeadingAndNoCrash) {
+  HeadingEstimator estimator;
+  EXPECT_TRUE(std::isnan(estimator.update({}, Pose::Holding).heading_rad));
+  synthetic::SyntheticWalk walk;
+  auto frames = walk.stride(0);
+  for (auto& f : frames) f.acc.x() = std::nan("");
+  EXPECT_TRUE(std::isnan(estimator.update(frames, Pose::Pocket).heading_rad));
+  frames = walk.stride(10);
+  for (auto& f : frames) f.has_mag = false;
+  EXPECT_TRUE(std::isnan(estimator.update(frames, Pose::Swinging).pca_ga_rad));
+  // Time going backwards and a stride far longer than the buffer are tolerated.
+  walk.stride_s = 20;
+  const HeadingEstimate e = estimator.update(walk.stride(0), Pose::Holding);
+  EXPECT_TRUE(std::isfinite(e.heading_rad));
+}
+
+TEST(HeadingDatasetTest, FrontPocketPcaGaResolvesTheAmbiguity) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = "Guillaume_Nexus5_NoDist_FrontPocket";
+  const auto result = cli::run_heading_eval(options);
+  const auto& r = result.at("recordings").at(0);
+  EXPECT_GT(r.at("strides").get<int>(), 100);
+  // Measured 2026-12-12: ambiguity 0.95, PCA-GA p50 20-25 degrees.
+  EXPECT_GT(r.at("ambiguity_correct").get<double>(), 0.85);
+  EXPECT_LT(r.at("methods").at("PCA-GA").at("p50_deg").get<double>(), 30);
+}
+
+TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = "Jakob_Nexus5_NoDist_Texting";
+  const auto result = cli::run_heading_eval(options);
+  const auto& offset = result.at("recordings").at(0).at("methods").at("offset");
+  EXPECT_LT(offset.at("p50_deg").get<double>(), 20);
+}
