@@ -77,8 +77,9 @@ file(GLOB PDR_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
 add_executable(pdr_tests ${PDR_TEST_SOURCES})
 target_link_libraries(pdr_tests PRIVATE pdr_cli pdr_server GTest::gtest_main)
 add_dependencies(pdr_tests pdrd)  # the integration tests start the real daemon
-gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "PDR_DATASETS=${PDR_DATASETS_DIR};PDR_CLI=$<TARGET_FILE:pdr>;PDRD=$<TARGET_FILE:pdrd>")
+# The daemon tests start this binary ($PDRD overrides it).
+target_compile_definitions(pdr_tests PRIVATE PDRD_BINARY="$<TARGET_FILE:pdrd>")
+gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60)
 
 if(PDR_BENCHMARKS)
   find_package(benchmark REQUIRED)

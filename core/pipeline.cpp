@@ -13,6 +13,9 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr std::size_t kRecentFrames = 400;  // 4 s at 100 Hz: longer than any stride we accept
 constexpr double kLengthSigmaFraction = 0.05;  // 1-sigma stride length error, fraction of L
+// A sample this far behind the newest one is not a late packet but a clock that jumped back
+// (a phone reboot, a new sensor clock): the signal stages restart, the walk goes on.
+constexpr double kClockJumpBack_s = 2.0;
 
 double wrap_deg(double deg) {
   deg = std::fmod(deg, 360.0);
@@ -83,6 +86,7 @@ void Pipeline::restart_stages() {
   heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
   heading_ = HeadingEstimator(heading_settings);
   recent_frames_.clear();
+  newest_t_s_.reset();
   last_step_t_s_.reset();
   disturbed_ = false;
   gyro_missing_since_s_.reset();
@@ -96,6 +100,13 @@ void Pipeline::push(const RawSample& s) {
     ++counters_.samples_dropped;
     return;
   }
+  if (newest_t_s_ && s.t_s < *newest_t_s_ - kClockJumpBack_s) {
+    ++counters_.clock_jumps;
+    notice(s.t_s, "clock_jump",
+           "sensor clock jumped back by " + std::to_string(*newest_t_s_ - s.t_s) + " s: signal stages restarted");
+    restart_stages();
+  }
+  newest_t_s_ = newest_t_s_ ? std::max(*newest_t_s_, s.t_s) : s.t_s;
   switch (s.sensor) {
     case SensorType::Accelerometer: conditioner_.push_accelerometer(s.t_s, s.value); break;
     case SensorType::Gyroscope: conditioner_.push_gyroscope(s.t_s, s.value); break;

@@ -138,6 +138,7 @@ class Pipeline {
     std::size_t samples_in = 0;
     std::size_t samples_dropped = 0;  // invalid, out of order, or unknown (conditioner's counts included)
     std::size_t frames = 0;
+    std::size_t clock_jumps = 0;      // the sensor clock went back: stages restarted
     std::size_t positions_out = 0;
     std::size_t steps = 0;
     double distance_m = 0;
@@ -174,6 +175,7 @@ class Pipeline {
   double heading_offset_rad_ = 0;  // added to the estimated heading (known start heading)
   bool heading_offset_pending_ = false;
   double last_heading_deg_ = 0;  // held while no heading estimate is usable
+  std::optional<double> newest_t_s_;  // newest sample time seen, any sensor
   std::optional<double> last_step_t_s_;
   bool disturbed_ = false;
   std::optional<double> reference_pressure_hpa_;

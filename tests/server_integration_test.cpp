@@ -47,7 +47,7 @@ class Daemon {
 
   void start() {
     const char* binary = std::getenv("PDRD");
-    if (!binary) throw std::runtime_error("PDRD (path of the pdrd binary) is not set; run through ctest");
+    if (!binary || !*binary) binary = PDRD_BINARY;
     const std::string port_file = (data_dir_ / "ports").string();
     std::filesystem::remove(port_file);
     std::vector<std::string> args{binary,

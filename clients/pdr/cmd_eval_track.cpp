@@ -13,6 +13,7 @@
 #include "clients/io/svg_plot.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
+#include "clients/pdr/pipeline_options.hpp"
 #include "core/error_stats.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
@@ -60,8 +61,9 @@ nlohmann::json tyrex_phone_calibration(const fs::path& tyrex_dir) {
   return {{"magnetometer", *nearest}};
 }
 
-std::vector<TimedPoint> estimated_track(const Recording& recording, const nlohmann::json& calibration) {
-  Pipeline pipeline;
+std::vector<TimedPoint> estimated_track(const Recording& recording, const PipelineSettings& settings,
+                                        const nlohmann::json& calibration) {
+  Pipeline pipeline(settings);
   if (!calibration.is_null()) pipeline.apply_calibration(calibration);
   std::vector<TimedPoint> track;
   const double t0 = recording.accelerometer.empty() ? 0.0 : recording.accelerometer.front().t_s;
@@ -156,8 +158,12 @@ void write_plot(const fs::path& dir, const TrackResult& r) {
 }  // namespace
 
 int eval_track(const Words& words) {
-  Args args(words, {"datasets", "plot-dir", "calibration"});
-  args.expect_positionals(0, 0, "pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE] [--json]");
+  Args args(words, {"datasets", "plot-dir", "calibration", "model", "mode"});
+  args.expect_positionals(0, 0, std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE] ") +
+                                    kPipelineOptionsUsage + "|truth [--json]");
+  // --mode truth forces each recording's labelled mode: the track error without recognition errors.
+  const bool true_modes = args.option("mode") == "truth";
+  const PipelineSettings settings = true_modes ? PipelineSettings{} : pipeline_settings(args);
   const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
   // A given calibration applies to every recording; by default tyrex uses its phone's own
@@ -178,14 +184,18 @@ int eval_track(const Words& words) {
     const Recording rec = io::load_recording(path);
     const std::string group = std::string(to_string(name->mode->state)) + "/" + std::string(to_string(name->mode->pose)) +
                               (name->disturbed ? " Dist" : " NoDist");
-    results.push_back(evaluate_tyrex(rec, estimated_track(rec, tyrex_calibration), group));
+    PipelineSettings recording_settings = settings;
+    if (true_modes) recording_settings.forced_mode = name->mode;
+    results.push_back(evaluate_tyrex(rec, estimated_track(rec, recording_settings, tyrex_calibration), group));
   }
   std::vector<fs::path> ipin;
   for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) ipin.push_back(entry.path());
   std::sort(ipin.begin(), ipin.end());
   for (const auto& path : ipin) {
     const Recording rec = io::load_recording(path);
-    for (auto& r : evaluate_ipin(rec, estimated_track(rec, given))) results.push_back(std::move(r));
+    PipelineSettings recording_settings = settings;
+    if (true_modes) recording_settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
+    for (auto& r : evaluate_ipin(rec, estimated_track(rec, recording_settings, given))) results.push_back(std::move(r));
   }
 
   if (auto dir = args.option("plot-dir")) {

@@ -4,6 +4,7 @@
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
+#include "clients/pdr/pipeline_options.hpp"
 #include "core/recording_replay.hpp"
 #include "protocol/track_formats.hpp"
 
@@ -21,14 +22,15 @@ std::string geojson_path_for(const std::string& csv_path) {
 }  // namespace
 
 int cmd_run(const Words& words) {
-  Args args(words, {"calibration", "out", "geojson"});
-  const std::string usage = "pdr run RECORDING [--calibration FILE] --out TRACK.csv [--geojson FILE] [--json]";
+  Args args(words, {"calibration", "out", "geojson", "model", "mode"});
+  const std::string usage = std::string("pdr run RECORDING [--calibration FILE] ") + kPipelineOptionsUsage +
+                            " --out TRACK.csv [--geojson FILE] [--json]";
   args.expect_positionals(1, 1, usage);
   const auto out_path = args.option("out");
   if (!out_path) throw UsageError("usage: " + usage);
 
   const Recording recording = io::load_recording(args.positionals()[0]);
-  Pipeline pipeline;
+  Pipeline pipeline(pipeline_settings(args));
   if (auto calibration = args.option("calibration")) {
     pipeline.apply_calibration(nlohmann::json::parse(io::read_file(*calibration)));
   }

@@ -1,0 +1,19 @@
+#pragma once
+// The pipeline settings that `pdr run` and `pdr eval track` share: which mode model, or a
+// forced mode.
+
+#include <string>
+
+#include "clients/pdr/args.hpp"
+#include "core/pipeline.hpp"
+
+namespace pdr::cli {
+
+inline constexpr const char* kPipelineOptionsUsage =
+    "[--model FILE|none] [--mode STATE/POSE]";
+
+/// --model FILE (default: the shipped deploy/models/modes-default.json; "none": no
+/// recognition) and --mode STATE/POSE (e.g. Walking/Pocket: forced, no recognition).
+PipelineSettings pipeline_settings(const Args& args);
+
+}  // namespace pdr::cli

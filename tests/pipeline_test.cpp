@@ -1,0 +1,163 @@
+#include "core/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace pdr;
+
+namespace {
+
+// A phone held flat in front (screen up, top pointing north) by someone walking north at
+// `step_hz` steps per second: vertical acceleration bounces once per step, the field points
+// north and down (dip 60 degrees), no rotation.
+std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0) {
+  std::vector<RawSample> samples;
+  const Eigen::Vector3d field(0, 47.0 * std::cos(M_PI / 3), -47.0 * std::sin(M_PI / 3));
+  for (int i = 0; i < static_cast<int>(duration_s * 200); ++i) {
+    const double t = t0_s + i / 200.0;
+    const double bounce = 2.5 * std::sin(2 * M_PI * step_hz * t);
+    const double sway = 0.8 * std::sin(M_PI * step_hz * t);  // lateral, once per stride
+    samples.push_back({SensorType::Accelerometer, t, {sway, 0.3 * bounce, 9.81 + bounce}});
+    samples.push_back({SensorType::Gyroscope, t, {0, 0, 0}});
+    if (i % 4 == 0) samples.push_back({SensorType::Magnetometer, t, field});
+  }
+  return samples;
+}
+
+std::vector<PipelineEvent> run(Pipeline& p, const std::vector<RawSample>& samples) {
+  std::vector<PipelineEvent> events;
+  for (const auto& s : samples) {
+    p.push(s);
+    p.poll(events);
+  }
+  p.finish();
+  p.poll(events);
+  return events;
+}
+
+std::vector<PositionEvent> positions(const std::vector<PipelineEvent>& events) {
+  std::vector<PositionEvent> out;
+  for (const auto& e : events) {
+    if (const auto* p = std::get_if<PositionEvent>(&e)) out.push_back(*p);
+  }
+  return out;
+}
+
+bool has_notice(const std::vector<PipelineEvent>& events, const std::string& code) {
+  for (const auto& e : events) {
+    if (const auto* n = std::get_if<NoticeEvent>(&e); n && n->code == code) return true;
+  }
+  return false;
+}
+
+PipelineSettings holding() {
+  PipelineSettings s;
+  s.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
+  return s;
+}
+
+}  // namespace
+
+TEST(PipelineTest, CountsTheStepsOfASyntheticWalkAndMovesAlongOneDirection) {
+  Pipeline p(holding());
+  const auto track = positions(run(p, synthetic_walk(20, 2.0)));
+  int steps = 0;
+  for (const auto& e : track) steps += e.steps;
+  EXPECT_NEAR(steps, 40, 3);
+  ASSERT_FALSE(track.empty());
+  const auto& last = track.back();
+  const double distance = std::hypot(last.east_m, last.north_m);
+  EXPECT_NEAR(distance, p.diagnostics().distance_m, 0.05 * distance) << "a straight walk";
+  EXPECT_GT(distance, 0.4 * steps);
+  EXPECT_LT(distance, 1.0 * steps);
+  for (const auto& e : track) {
+    EXPECT_TRUE(std::isfinite(e.east_m) && std::isfinite(e.north_m) && std::isfinite(e.heading_deg));
+    EXPECT_EQ(e.mode, (MotionMode{MovementState::Walking, Pose::Holding}));
+  }
+}
+
+TEST(PipelineTest, DropsAndCountsNonFiniteSamplesWithoutChangingTheTrack) {
+  auto samples = synthetic_walk(10, 2.0);
+  Pipeline clean(holding());
+  const auto reference = positions(run(clean, samples));
+  for (std::size_t i = 100; i < samples.size(); i += 97) {
+    samples.insert(samples.begin() + static_cast<std::ptrdiff_t>(i), RawSample{SensorType::Accelerometer, NAN, {0, 0, 0}});
+  }
+  samples.push_back({SensorType::Gyroscope, 1.0, {NAN, 0, 0}});
+  Pipeline dirty(holding());
+  const auto track = positions(run(dirty, samples));
+  EXPECT_GE(dirty.diagnostics().samples_dropped, samples.size() / 97);
+  ASSERT_EQ(track.size(), reference.size());
+  for (std::size_t i = 0; i < track.size(); ++i) EXPECT_NEAR(track[i].north_m, reference[i].north_m, 1e-9);
+}
+
+TEST(PipelineTest, RejectsABadCalibrationNamingTheFieldAndKeepsTheOldOne) {
+  Pipeline p;
+  p.apply_calibration({{"declination_deg", 3.0}, {"stride", {{"Pocket", {{"a", 0.2}, {"b", 0.01}, {"c", 0.3}}}}}});
+  EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
+  try {
+    p.apply_calibration({{"declination_deg", "north"}});
+    FAIL() << "accepted a text declination";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("declination_deg"), std::string::npos);
+  }
+  EXPECT_THROW(p.apply_calibration({{"stride", {{"Hopping", {{"a", 1}, {"b", 0}, {"c", 0}}}}}}), std::invalid_argument);
+  EXPECT_THROW(p.apply_calibration({{"colour", 1}}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
+  EXPECT_DOUBLE_EQ(p.calibration().stride.params(Pose::Pocket).c, 0.3);
+}
+
+TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
+  Pipeline first(holding());
+  first.apply_calibration({{"declination_deg", 1.5}});
+  const auto before = positions(run(first, synthetic_walk(10, 2.0)));
+  ASSERT_FALSE(before.empty());
+  const nlohmann::json snap = first.snapshot();
+
+  Pipeline second(holding());
+  second.restore(nlohmann::json::parse(snap.dump()));
+  EXPECT_DOUBLE_EQ(second.calibration().declination_deg, 1.5);
+  EXPECT_EQ(second.diagnostics().steps, first.diagnostics().steps);
+  const auto after = positions(run(second, synthetic_walk(10, 2.0, 100.0)));
+  ASSERT_FALSE(after.empty());
+  // The first step after the restore starts from the last position before it.
+  const double jump = std::hypot(after.front().east_m - before.back().east_m, after.front().north_m - before.back().north_m);
+  EXPECT_LT(jump, 1.5);
+  EXPECT_THROW(second.restore({{"version", 99}}), std::invalid_argument);
+  EXPECT_THROW(second.restore({{"version", 1}}), std::invalid_argument);
+}
+
+TEST(PipelineTest, ResetStartsFromTheGivenPointAndHeading) {
+  Pipeline p(holding());
+  p.reset({100.0, -50.0, 90.0, true});
+  const auto track = positions(run(p, synthetic_walk(10, 2.0)));
+  ASSERT_GT(track.size(), 5u);
+  EXPECT_NEAR(track.front().heading_deg, 90.0, 1e-6) << "the known start heading is taken as given";
+  EXPECT_GT(track.back().east_m, 100.0 + 0.3 * static_cast<double>(track.size()) * 0.5);
+  EXPECT_NEAR(track.back().north_m, -50.0, 0.25 * (track.back().east_m - 100.0));
+}
+
+TEST(PipelineTest, SurvivesAClockJumpAndSaysSo) {
+  auto samples = synthetic_walk(10, 2.0, 500.0);
+  const auto later = synthetic_walk(10, 2.0, 3.0);  // the phone rebooted: its clock restarts
+  samples.insert(samples.end(), later.begin(), later.end());
+  Pipeline p(holding());
+  const auto events = run(p, samples);
+  EXPECT_TRUE(has_notice(events, "clock_jump"));
+  EXPECT_EQ(p.diagnostics().clock_jumps, 1u);
+  const auto track = positions(events);
+  int steps = 0;
+  for (const auto& e : track) steps += e.steps;
+  EXPECT_NEAR(steps, 40, 5) << "both halves counted";
+}
+
+TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
+  auto samples = synthetic_walk(10, 2.0);
+  std::erase_if(samples, [](const RawSample& s) { return s.sensor == SensorType::Gyroscope; });
+  Pipeline p(holding());
+  const auto events = run(p, samples);
+  EXPECT_TRUE(has_notice(events, "no_gyroscope"));
+  EXPECT_FALSE(has_notice(events, "no_magnetometer"));
+  EXPECT_FALSE(positions(events).empty()) << "steps still come from the accelerometer";
+}
