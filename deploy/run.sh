@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 deploy/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
 cmake --build build -j "$(nproc)" --target pdr pdrd
-exec build/pdrd --config deploy/pdrd.conf --data-dir build/pdrd-data
+exec build/pdrd --config deploy/pdrd.conf --data-dir build/pdrd-data --mode-model deploy/models/modes-default.json

@@ -111,6 +111,8 @@ const std::vector<Setting>& settings() {
       {"subscriber-queue-limit", "messages queued per dashboard before its positions coalesce per user and old events drop",
        PDR_UINT(subscriber_queue_limit, 100000)},
       {"track-page-limit", "points per GET /v1/users/{id}/track response", PDR_UINT(track_page_limit, 1000000)},
+      {"mode-model", "motion-mode model file from `pdr train` (empty: no recognition, Walking/Holding assumed)",
+       PDR_STRING(mode_model)},
       {"log-level", "trace, debug, info, warn, error, critical or off", PDR_STRING(log_level)},
   };
   return table;

@@ -39,6 +39,10 @@ struct Config {
   unsigned subscriber_queue_limit = 256;    // queued per dashboard; beyond: latest position per user only
   unsigned track_page_limit = 10000;        // points per GET .../track response
 
+  // Motion-mode model file (written by `pdr train`; the project ships deploy/models/modes-default.json).
+  // Empty: no recognition, every walk is taken as Walking with the phone held in front.
+  std::string mode_model;
+
   std::string log_level = "info";  // trace, debug, info, warn, error, critical, off
 };
 

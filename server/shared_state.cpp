@@ -1,11 +1,33 @@
 #include "server/shared_state.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 namespace pdr::server {
 
+namespace {
+
+// Throws ConfigError naming the file when the model cannot be read or parsed.
+PipelineSettings load_pipeline_settings(const Config& config) {
+  PipelineSettings settings;
+  if (config.mode_model.empty()) return settings;
+  std::ifstream in(config.mode_model, std::ios::binary);
+  if (!in) throw ConfigError("mode-model: cannot read '" + config.mode_model + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    settings.mode_model = std::make_shared<const ModeModel>(parse_mode_model(text.str()));
+  } catch (const ModeModelError& e) {
+    throw ConfigError("mode-model: " + config.mode_model + ": " + e.what());
+  }
+  return settings;
+}
+
+}  // namespace
+
 SharedState::SharedState(Config config, Store& store, boost::asio::io_context& io)
-    : config_(std::move(config)), store_(store), io_(io) {}
+    : config_(std::move(config)), pipeline_settings_(load_pipeline_settings(config_)), store_(store), io_(io) {}
 
 std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create) {
   std::lock_guard lock(sessions_mutex_);

@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/pipeline.hpp"
 #include "server/config.hpp"
 #include "server/metrics.hpp"
 #include "server/store.hpp"
@@ -37,6 +38,8 @@ class SharedState {
   SharedState(Config config, Store& store, boost::asio::io_context& io);
 
   const Config& config() const { return config_; }
+  /// What every user's pipeline is built with (the mode model is loaded once, shared).
+  const PipelineSettings& pipeline_settings() const { return pipeline_settings_; }
   Store& store() { return store_; }
   Metrics& metrics() { return metrics_; }
   boost::asio::io_context& io() { return io_; }
@@ -64,6 +67,7 @@ class SharedState {
   using SubscriberList = std::vector<std::weak_ptr<Subscriber>>;
 
   const Config config_;
+  const PipelineSettings pipeline_settings_;
   Store& store_;
   boost::asio::io_context& io_;
   Metrics metrics_;

@@ -118,7 +118,7 @@ nlohmann::json UserSession::snapshot() const {
 }
 
 void UserSession::activate() {
-  pipeline_ = std::make_unique<Pipeline>();
+  pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
   state_.metrics().sessions_live.fetch_add(1, std::memory_order_relaxed);
   // The cold path: what the store knows of this user from earlier sessions or runs.
   try {
@@ -137,7 +137,7 @@ void UserSession::activate() {
   } catch (const std::exception& e) {
     // A snapshot from an incompatible pipeline version must not lock the user out.
     spdlog::warn("session {}: starting afresh, stored state unusable: {}", user_, e.what());
-    pipeline_ = std::make_unique<Pipeline>();
+    pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
   }
   last_snapshot_ = Clock::now();
   last_activity_ = Clock::now();

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "clients/io/dataset_names.hpp"
 #include "clients/io/datasets.hpp"
 #include "clients/io/files.hpp"
 #include "clients/io/load_recording.hpp"
@@ -36,19 +37,9 @@ std::vector<fs::path> sorted_folders(const fs::path& dir) {
   return out;
 }
 
-std::optional<MotionMode> tyrex_mode(const std::string& motion) {
-  static const std::map<std::string, MotionMode> table{
-      {"Texting", {MovementState::Walking, Pose::Holding}},
-      {"Phoning", {MovementState::Walking, Pose::Calling}},
-      {"Swinging", {MovementState::Walking, Pose::Swinging}},
-      {"FrontPocket", {MovementState::Walking, Pose::Pocket}},
-      {"BackPocket", {MovementState::Walking, Pose::Pocket}},
-      {"RunningHand", {MovementState::Running, Pose::Swinging}},
-      {"RunningPocket", {MovementState::Running, Pose::Pocket}},
-  };
-  const auto it = table.find(motion);
-  if (it == table.end()) return std::nullopt;
-  return it->second;
+std::optional<MotionMode> tyrex_mode(const std::string& folder) {
+  const auto name = io::parse_tyrex_name(folder);
+  return name ? name->mode : std::nullopt;
 }
 
 // Slope of pressure (hPa/s) by least squares over samples within half_span_s of t_s
@@ -96,19 +87,13 @@ std::vector<ModeLabelSpan> whole_recording(const Recording& r, MovementState sta
   return {{r.accelerometer.front().t_s + r.common_minus_sensor_s, r.accelerometer.back().t_s + r.common_minus_sensor_s, state, pose}};
 }
 
-std::string field(const std::string& folder, int index) {  // '_'-separated part of a name
-  std::size_t start = 0;
-  for (int i = 0; i < index; ++i) {
-    start = folder.find('_', start);
-    if (start == std::string::npos) return {};
-    ++start;
-  }
-  return folder.substr(start, folder.find('_', start) - start);
-}
-
 std::string subject_of(const Recording& r, const std::string& folder) {
-  if (r.format == "tyrex-attitude") return field(folder, 0);
-  if (r.format == "oxford-steps") return field(folder, 1);
+  if (r.format == "tyrex-attitude") {
+    if (const auto name = io::parse_tyrex_name(folder)) return name->user;
+  }
+  if (r.format == "oxford-steps") {
+    if (const auto name = io::parse_oxford_name(folder)) return name->user;
+  }
   return folder;  // IPIN walkers are not named: each log is its own group
 }
 
@@ -209,16 +194,13 @@ ModeModel load_mode_model(const fs::path& path) {
 
 std::vector<ModeLabelSpan> shared_dataset_labels(const Recording& r, const std::string& folder) {
   if (r.format == "tyrex-attitude") {
-    const auto mode = tyrex_mode(field(folder, 3));
+    const auto mode = tyrex_mode(folder);
     if (!mode) return {};
     return whole_recording(r, mode->state, mode->pose);
   }
   if (r.format == "oxford-steps") {
-    const std::string place = field(folder, 3);
-    std::optional<Pose> pose;
-    if (place == "InHand") pose = Pose::Holding;
-    if (place == "FrontPocket" || place == "BackPocket" || place == "Backpocket") pose = Pose::Pocket;
-    return whole_recording(r, MovementState::Walking, pose);
+    const auto name = io::parse_oxford_name(folder);
+    return whole_recording(r, MovementState::Walking, name ? name->pose : std::nullopt);
   }
   if (r.format == "ipin-logfile") return ipin_labels(r);
   return {};
@@ -235,7 +217,7 @@ std::vector<LabelledWindow> shared_dataset_windows(const fs::path& datasets_dir,
   };
   if (which.tyrex) {
     for (const auto& p : sorted_folders(datasets_dir / "tyrex-attitude")) {
-      if (fs::is_directory(p) && tyrex_mode(field(p.filename().string(), 3))) add(p);
+      if (fs::is_directory(p) && tyrex_mode(p.filename().string())) add(p);
     }
   }
   if (which.oxford) {
