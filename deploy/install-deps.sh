@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
-  libboost1.74-dev libboost-program-options1.74-dev
+  libboost1.74-dev
   libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
 )
