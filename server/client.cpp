@@ -6,12 +6,8 @@
 
 namespace pdr::client {
 
-namespace net = boost::asio;
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-using tcp = net::ip::tcp;
-using udp = net::ip::udp;
+// The Asio/Beast aliases (net, beast, http, websocket, tcp, udp) of server/net.hpp.
+using namespace pdr::server;
 
 namespace {
 
