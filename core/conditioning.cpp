@@ -63,9 +63,18 @@ Conditioner::Stream::Stream(ImuStream kind, bool filtered, const ConditioningSet
       values_(capacity) {}
 
 double Conditioner::Stream::mean_rate_hz() const {
-  double sum_s = 0;
-  for (std::size_t i = 0; i < intervals_s_.size(); ++i) sum_s += intervals_s_[i];
-  return static_cast<double>(intervals_s_.size()) / sum_s;
+  return static_cast<double>(intervals_s_.size()) / interval_sum_s_;
+}
+
+void Conditioner::Stream::add_interval(double dt_s) {
+  if (intervals_s_.full()) interval_sum_s_ -= intervals_s_.front();
+  intervals_s_.push_back(dt_s);
+  interval_sum_s_ += dt_s;
+}
+
+void Conditioner::Stream::clear_intervals() {
+  intervals_s_.clear();
+  interval_sum_s_ = 0;
 }
 
 void Conditioner::Stream::follow_rate() {
@@ -81,14 +90,14 @@ void Conditioner::Stream::follow_rate() {
   } else if (change > kRateChangeTolerance) {
     // The window mixes the old rate and the new: measure the new one alone first.
     ++diagnostics_.rate_changes;
-    intervals_s_.clear();
+    clear_intervals();
     intervals_since_design_ = true;
   }
 }
 
 void Conditioner::Stream::design_lowpass(double rate_hz) {
   designed_rate_hz_ = rate_hz;
-  intervals_s_.clear();
+  clear_intervals();
   intervals_since_design_ = true;
   lowpass_active_ = rate_hz >= kMinRatePerCutoff * settings_.lowpass_cutoff_hz;
   diagnostics_.lowpass_bypassed = !lowpass_active_;
@@ -108,7 +117,7 @@ std::optional<Gap> Conditioner::Stream::push(double t_s, const Eigen::Vector3d& 
     ++diagnostics_.out_of_order_dropped;
     return std::nullopt;
   }
-  if (last_t_s_ && t_s - *last_t_s_ <= settings_.max_gap_s) intervals_s_.push_back(t_s - *last_t_s_);
+  if (last_t_s_ && t_s - *last_t_s_ <= settings_.max_gap_s) add_interval(t_s - *last_t_s_);
   last_t_s_ = t_s;
   ++diagnostics_.accepted;
   if (!intervals_s_.empty()) diagnostics_.rate_hz = mean_rate_hz();

@@ -152,12 +152,15 @@ class Conditioner {
     void design_lowpass(double rate_hz);
     void follow_rate();
     double mean_rate_hz() const;
+    void add_interval(double dt_s);
+    void clear_intervals();
 
     ImuStream kind_;
     bool filtered_;  // low-pass and moving average (accelerometer, gyroscope)
     ConditioningSettings settings_;
     std::optional<double> last_t_s_;
     RingBuffer<double> intervals_s_{kRateWindow};
+    double interval_sum_s_ = 0;  // of intervals_s_, kept as they come and go (per sample: O(1))
     std::optional<double> designed_rate_hz_;
     bool intervals_since_design_ = false;  // intervals_s_ holds only intervals after the design
     bool lowpass_active_ = false;

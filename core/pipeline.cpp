@@ -82,9 +82,7 @@ void Pipeline::restart_stages() {
   mode_ = settings_.forced_mode.value_or(settings_.initial_mode);
   step_detector_.reset();
   step_detector_.set_mode(mode_);
-  HeadingEstimator::Settings heading_settings;
-  heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
-  heading_ = HeadingEstimator(heading_settings);
+  restart_heading();
   recent_frames_.clear();
   newest_t_s_.reset();
   last_step_t_s_.reset();
@@ -260,11 +258,13 @@ void Pipeline::apply_calibration(const nlohmann::json& calibration) {
   UserCalibration parsed = parse_user_calibration(calibration);
   const bool declination_changed = parsed.declination_deg != calibration_.declination_deg;
   calibration_ = std::move(parsed);
-  if (declination_changed) {
-    HeadingEstimator::Settings heading_settings;
-    heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
-    heading_ = HeadingEstimator(heading_settings);
-  }
+  if (declination_changed) restart_heading();
+}
+
+void Pipeline::restart_heading() {
+  HeadingEstimator::Settings heading_settings;
+  heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
+  heading_ = HeadingEstimator(heading_settings);
 }
 
 void Pipeline::force_mode(std::optional<MotionMode> mode) {

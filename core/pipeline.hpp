@@ -156,6 +156,7 @@ class Pipeline {
   void set_mode(double t_s, MotionMode mode);
   void notice(double t_s, std::string code, std::string text);
   void restart_stages();
+  void restart_heading();  // a fresh heading estimator for the calibration's declination
 
   PipelineSettings settings_;
   UserCalibration calibration_;
