@@ -52,7 +52,7 @@ target_compile_definitions(pdr_io PRIVATE PDR_DEFAULT_DATASETS_DIR="${PDR_DATASE
 file(GLOB PDR_CLI_SOURCES CONFIGURE_DEPENDS clients/pdr/*.cpp)
 list(REMOVE_ITEM PDR_CLI_SOURCES ${CMAKE_SOURCE_DIR}/clients/pdr/main.cpp)
 add_library(pdr_cli STATIC ${PDR_CLI_SOURCES})
-target_link_libraries(pdr_cli PUBLIC pdr_io)
+target_link_libraries(pdr_cli PUBLIC pdr_io pdr_server)  # replay and load use server/client.hpp
 add_executable(pdr clients/pdr/main.cpp)
 target_link_libraries(pdr PRIVATE pdr_cli)
 
@@ -68,6 +68,15 @@ add_library(pdr_server STATIC ${PDR_SERVER_SOURCES})
 target_link_libraries(pdr_server PUBLIC pdr_protocol Boost::headers spdlog::spdlog SQLite::SQLite3 Threads::Threads)
 target_compile_definitions(pdr_server PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
                                              BOOST_ASIO_NO_DEPRECATED)
+# The web dashboard (clients/dashboard/) is compiled into pdr_server: an installed pdrd needs no path.
+file(GLOB PDR_DASHBOARD_FILES CONFIGURE_DEPENDS clients/dashboard/*)
+set(PDR_DASHBOARD_SOURCE ${CMAKE_BINARY_DIR}/generated/dashboard_files.cpp)
+add_custom_command(OUTPUT ${PDR_DASHBOARD_SOURCE}
+                   COMMAND ${CMAKE_COMMAND} -DINPUT_DIR=${CMAKE_SOURCE_DIR}/clients/dashboard
+                           -DOUTPUT=${PDR_DASHBOARD_SOURCE} -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+                   DEPENDS ${PDR_DASHBOARD_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+                   COMMENT "Embedding clients/dashboard/ into pdrd" VERBATIM)
+target_sources(pdr_server PRIVATE ${PDR_DASHBOARD_SOURCE})
 add_executable(pdrd server/main.cpp)
 target_link_libraries(pdrd PRIVATE pdr_server)
 
@@ -76,9 +85,9 @@ include(GoogleTest)
 file(GLOB PDR_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
 add_executable(pdr_tests ${PDR_TEST_SOURCES})
 target_link_libraries(pdr_tests PRIVATE pdr_cli pdr_server GTest::gtest_main)
-add_dependencies(pdr_tests pdrd)  # the integration tests start the real daemon
+add_dependencies(pdr_tests pdrd pdr)  # the integration tests start the real daemon and `pdr replay`
 # The daemon tests start this binary ($PDRD overrides it).
-target_compile_definitions(pdr_tests PRIVATE PDRD_BINARY="$<TARGET_FILE:pdrd>")
+target_compile_definitions(pdr_tests PRIVATE PDRD_BINARY="$<TARGET_FILE:pdrd>" PDR_BINARY="$<TARGET_FILE:pdr>")
 gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60)
 
 if(PDR_BENCHMARKS)

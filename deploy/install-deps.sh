@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package pdrd needs to build, test and run. Idempotent, no prompts:
-# when everything is already installed it does nothing (no apt-get update).
+# Installs every Debian package pdrd needs to build, test and run (--no-test-browser: all but
+# chromium). Idempotent, no prompts: when everything is already installed it does nothing.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
 )
+# The dashboard's browser test runs headless Chromium; a server install (deploy/install.sh) skips it.
+[ "${1:-}" = "--no-test-browser" ] || packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -236,25 +236,25 @@ std::uint32_t crc32(std::span<const std::byte> bytes) {
   return crc ^ 0xFFFFFFFFu;
 }
 
-Parsed<IngestBatch> parse_datagram(std::span<const std::byte> datagram) {
+Parsed<std::string_view> open_datagram(std::span<const std::byte> datagram) {
   if (datagram.size() > kMaxDatagramBytes) {
-    return failure<IngestBatch>(WireError::too_large, "datagram: more than " + std::to_string(kMaxDatagramBytes) + " bytes");
+    return failure<std::string_view>(WireError::too_large,
+                                     "datagram: more than " + std::to_string(kMaxDatagramBytes) + " bytes");
   }
   if (datagram.size() < kDatagramHeaderBytes) {
-    return failure<IngestBatch>(WireError::datagram_too_short, "datagram: shorter than its 8-byte header");
+    return failure<std::string_view>(WireError::datagram_too_short, "datagram: shorter than its 8-byte header");
   }
   if (std::memcmp(datagram.data(), kDatagramMagic, sizeof kDatagramMagic) != 0) {
-    return failure<IngestBatch>(WireError::bad_magic, "datagram: does not start with PDR1");
+    return failure<std::string_view>(WireError::bad_magic, "datagram: does not start with PDR1");
   }
   std::uint32_t sent = 0;
   for (std::size_t i = 4; i < 8; ++i) sent = (sent << 8) | std::to_integer<std::uint32_t>(datagram[i]);
   const auto payload = datagram.subspan(kDatagramHeaderBytes);
-  if (crc32(payload) != sent) return failure<IngestBatch>(WireError::bad_checksum, "datagram: CRC-32 mismatch");
-  return parse_batch({reinterpret_cast<const char*>(payload.data()), payload.size()});
+  if (crc32(payload) != sent) return failure<std::string_view>(WireError::bad_checksum, "datagram: CRC-32 mismatch");
+  return {std::string_view(reinterpret_cast<const char*>(payload.data()), payload.size()), {}};
 }
 
-std::vector<std::byte> serialize_datagram(const IngestBatch& batch) {
-  const std::string payload = serialize_batch(batch);
+std::vector<std::byte> seal_datagram(std::string_view payload) {
   std::vector<std::byte> out(kDatagramHeaderBytes + payload.size());
   std::memcpy(out.data(), kDatagramMagic, sizeof kDatagramMagic);
   std::memcpy(out.data() + kDatagramHeaderBytes, payload.data(), payload.size());
@@ -262,6 +262,14 @@ std::vector<std::byte> serialize_datagram(const IngestBatch& batch) {
   for (std::size_t i = 0; i < 4; ++i) out[4 + i] = static_cast<std::byte>(crc >> (24 - 8 * i));
   return out;
 }
+
+Parsed<IngestBatch> parse_datagram(std::span<const std::byte> datagram) {
+  const auto payload = open_datagram(datagram);
+  if (!payload) return {std::nullopt, payload.error};
+  return parse_batch(*payload.value);
+}
+
+std::vector<std::byte> serialize_datagram(const IngestBatch& batch) { return seal_datagram(serialize_batch(batch)); }
 
 std::string serialize_ack(const Ack& ack) {
   return json{{"type", "ack"}, {"session", ack.session}, {"seq", ack.seq}, {"duplicate", ack.duplicate}}.dump();

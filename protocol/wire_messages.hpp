@@ -73,7 +73,10 @@ Parsed<IngestBatch> parse_batch(std::string_view json);
 std::string serialize_batch(const IngestBatch& batch);
 
 /// A UDP datagram: "PDR1", CRC-32 (IEEE, as zlib's crc32) of the payload as 4 bytes
-/// big-endian, then the payload: the batch JSON.
+/// big-endian, then the payload: a batch JSON from the phone, an ack JSON from pdrd.
+/// open_datagram checks the envelope and gives the payload (a view into `datagram`).
+Parsed<std::string_view> open_datagram(std::span<const std::byte> datagram);
+std::vector<std::byte> seal_datagram(std::string_view payload);
 Parsed<IngestBatch> parse_datagram(std::span<const std::byte> datagram);
 std::vector<std::byte> serialize_datagram(const IngestBatch& batch);
 std::uint32_t crc32(std::span<const std::byte> bytes);

@@ -1,5 +1,6 @@
 #include "server/client.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include "server/net.hpp"
@@ -130,6 +131,10 @@ struct UdpClient::Impl {
   net::io_context io;
   udp::socket socket{io};
   udp::endpoint server;
+  udp::endpoint sender;
+  std::array<std::byte, 65536> buffer;
+  bool receiving = false;
+  std::optional<std::pair<beast::error_code, std::size_t>> received;
 };
 
 UdpClient::UdpClient(const std::string& host, std::uint16_t port) : impl_(std::make_unique<Impl>()) {
@@ -147,6 +152,25 @@ void UdpClient::send(std::span<const std::byte> datagram) {
   beast::error_code ec;
   impl_->socket.send_to(net::buffer(datagram.data(), datagram.size()), impl_->server, 0, ec);
   if (ec) throw_error(ec, "udp send");
+}
+
+std::optional<std::vector<std::byte>> UdpClient::receive(std::chrono::milliseconds timeout) {
+  auto& m = *impl_;
+  if (!m.receiving) {
+    m.receiving = true;
+    m.received.reset();
+    m.socket.async_receive_from(net::buffer(m.buffer), m.sender,
+                                [&m](beast::error_code ec, std::size_t bytes) { m.received.emplace(ec, bytes); });
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!m.received && std::chrono::steady_clock::now() < deadline) {
+    m.io.restart();
+    m.io.run_one_for(deadline - std::chrono::steady_clock::now());
+  }
+  if (!m.received) return std::nullopt;
+  m.receiving = false;
+  if (m.received->first) throw_error(m.received->first, "udp receive");
+  return std::vector<std::byte>(m.buffer.begin(), m.buffer.begin() + static_cast<std::ptrdiff_t>(m.received->second));
 }
 
 }  // namespace pdr::client

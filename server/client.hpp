@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace pdr::client {
 
@@ -52,6 +53,9 @@ class UdpClient {
   UdpClient(const UdpClient&) = delete;
   UdpClient& operator=(const UdpClient&) = delete;
   void send(std::span<const std::byte> datagram);
+  /// The next datagram pdrd sent back (an ack), or nullopt after `timeout`. A receive that
+  /// times out stays pending and completes in a later call, so no datagram is lost.
+  std::optional<std::vector<std::byte>> receive(std::chrono::milliseconds timeout);
 
  private:
   struct Impl;

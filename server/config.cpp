@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include "protocol/hyperimu.hpp"
+#include "protocol/sensor_server.hpp"
 #include "protocol/wire_messages.hpp"
 
 namespace pdr::server {
@@ -60,9 +62,32 @@ std::string join_list(const std::vector<std::string>& items) {
   return out;
 }
 
+std::optional<GeoPoint> parse_geo_point(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const auto parts = split_list(text);
+  double lat = 0, lon = 0;
+  const auto number = [](const std::string& word, double& out) {
+    const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), out);
+    return ec == std::errc() && end == word.data() + word.size() && std::isfinite(out);
+  };
+  if (parts.size() != 2 || !number(parts[0], lat) || !number(parts[1], lon) || std::abs(lat) > 90 ||
+      std::abs(lon) > 180) {
+    throw std::invalid_argument("expected 'latitude,longitude' in degrees (-90..90, -180..180), got '" + text + "'");
+  }
+  return GeoPoint{lat, lon};
+}
+
 std::string format_number(double v) {
   std::ostringstream out;
   out << v;
+  return out.str();
+}
+
+std::string format_geo_point(const std::optional<GeoPoint>& p) {
+  if (!p) return "";
+  std::ostringstream out;
+  out.precision(10);
+  out << p->lat_deg << "," << p->lon_deg;
   return out.str();
 }
 
@@ -85,7 +110,7 @@ const std::vector<Setting>& settings() {
        PDR_STRING(listen_address)},
       {"port", "TCP port for HTTP/WebSocket; 0 = any free port", PDR_UINT(port, 65535)},
       {"udp-port", "UDP port for datagram ingest; 0 = any free port", PDR_UINT(udp_port, 65535)},
-      {"port-file", "write 'http=<port> udp=<port>' to this file once listening (empty: don't)",
+      {"port-file", "write 'http=<port> udp=<port> hyperimu=<port or 0>' to this file once listening (empty: don't)",
        PDR_STRING(port_file)},
       {"threads", "I/O and pipeline threads; 0 = one per core", PDR_UINT(threads, 1024)},
       {"phone-tokens", "comma-separated tokens phones present to send samples (empty: anyone)",
@@ -111,6 +136,29 @@ const std::vector<Setting>& settings() {
       {"subscriber-queue-limit", "messages queued per dashboard before its positions coalesce per user and old events drop",
        PDR_UINT(subscriber_queue_limit, 100000)},
       {"track-page-limit", "points per GET /v1/users/{id}/track response", PDR_UINT(track_page_limit, 1000000)},
+      {"geo-origin",
+       "latitude,longitude (degrees, WGS-84) of the site's east/north origin, for GeoJSON tracks (empty: JSON only)",
+       [](Config& c, const std::string& v) { c.geo_origin = parse_geo_point(v); },
+       [](const Config& c) { return format_geo_point(c.geo_origin); }},
+      {"device-users", "comma-separated DEVICE=USER: the user a phone app's device walks as (default: its device id)",
+       PDR_LIST(device_users)},
+      {"hyperimu-port",
+       "TCP port for HyperIMU's CSV stream, e.g. 8782 (no token: off loopback, only devices in device-users); 0 = off",
+       PDR_UINT(hyperimu_port, 65535)},
+      {"hyperimu-format",
+       "fields of a HyperIMU line in the app's order: timestamp (first, if sent), accelerometer, gyroscope, "
+       "magnetometer, pressure, skipN",
+       PDR_STRING(hyperimu_format)},
+      {"hyperimu-sampling-ms", "HyperIMU's sampling period, ms: the line spacing when the format has no timestamp",
+       PDR_UINT(hyperimu_sampling_ms, 60000)},
+      {"sensorserver-phones", "comma-separated USER@HOST:PORT of phones running SensorServer; pdrd connects to them",
+       PDR_LIST(sensorserver_phones)},
+      {"sensorserver-types",
+       "comma-separated Android sensor types asked of SensorServer phones (add android.sensor.pressure if they have a "
+       "barometer)",
+       PDR_LIST(sensorserver_types)},
+      {"sensorserver-max-backoff-s", "longest wait between reconnection attempts to a SensorServer phone, seconds",
+       PDR_SECONDS(sensorserver_max_backoff_s)},
       {"mode-model", "motion-mode model file from `pdr train` (empty: no recognition, Walking/Holding assumed)",
        PDR_STRING(mode_model)},
       {"log-level", "trace, debug, info, warn, error, critical or off", PDR_STRING(log_level)},
@@ -213,6 +261,44 @@ CommandLine parse_command_line(int argc, const char* const* argv, const char* co
   return out;
 }
 
+namespace {
+
+const std::string* device_entry(const Config& config, const std::string& device) {
+  for (const auto& entry : config.device_users) {
+    if (entry.size() > device.size() && entry.compare(0, device.size(), device) == 0 && entry[device.size()] == '=') {
+      return &entry;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::string user_for_device(const Config& config, const std::string& device) {
+  const std::string* entry = device_entry(config, device);
+  return entry ? entry->substr(device.size() + 1) : device;
+}
+
+bool device_listed(const Config& config, const std::string& device) { return device_entry(config, device) != nullptr; }
+
+SensorServerPhone parse_sensor_server_phone(const std::string& entry) {
+  const auto at = entry.find('@');
+  const auto colon = entry.rfind(':');
+  SensorServerPhone phone;
+  if (at != std::string::npos && colon != std::string::npos && colon > at + 1) {
+    phone.user = entry.substr(0, at);
+    phone.host = entry.substr(at + 1, colon - at - 1);
+    const std::string port = entry.substr(colon + 1);
+    unsigned long v = 0;
+    const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), v);
+    if (ec == std::errc() && end == port.data() + port.size() && v > 0 && v <= 65535 && protocol::valid_id(phone.user)) {
+      phone.port = static_cast<std::uint16_t>(v);
+      return phone;
+    }
+  }
+  throw ConfigError("sensorserver-phones: '" + entry + "' is not USER@HOST:PORT (e.g. alice@192.168.1.20:8080)");
+}
+
 std::string help_text() {
   std::ostringstream out;
   out << "usage: pdrd [--config FILE] [--NAME VALUE]... [--print-config] [--help]\n\n"
@@ -255,6 +341,25 @@ void validate(const Config& config) {
     throw ConfigError("log-level: '" + config.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
   }
   if (config.data_dir.empty()) throw ConfigError("data-dir: must not be empty");
+  for (const auto& entry : config.device_users) {
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || !protocol::valid_id(entry.substr(eq + 1))) {
+      throw ConfigError("device-users: '" + entry + "' is not DEVICE=USER (ids: 1 to 64 of A-Z a-z 0-9 . _ -)");
+    }
+  }
+  try {
+    protocol::parse_hyperimu_format(config.hyperimu_format);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("hyperimu-format: ") + e.what());
+  }
+  if (config.hyperimu_sampling_ms == 0) throw ConfigError("hyperimu-sampling-ms: must be at least 1");
+  for (const auto& entry : config.sensorserver_phones) parse_sensor_server_phone(entry);
+  for (const auto& type : config.sensorserver_types) {
+    if (!protocol::sensor_server_type_used(type)) {
+      throw ConfigError("sensorserver-types: '" + type + "' is not a type pdrd uses (see protocol/PHONE_APPS.md)");
+    }
+  }
+  if (config.sensorserver_types.empty()) throw ConfigError("sensorserver-types: must not be empty");
 }
 
 }  // namespace pdr::server

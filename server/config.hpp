@@ -3,9 +3,12 @@
 // e.g. PDRD_DATA_DIR) < command-line flag (--data-dir). deploy/pdrd.conf documents each.
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "core/local_frame.hpp"
 
 namespace pdr::server {
 
@@ -14,7 +17,7 @@ struct Config {
   std::string listen_address = "127.0.0.1";
   std::uint16_t port = 8780;      // HTTP: REST, /metrics, WebSocket ingest and subscribe; 0 = any free port
   std::uint16_t udp_port = 8781;  // UDP ingest; 0 = any free port
-  std::string port_file;          // if set, "http=<port> udp=<port>" is written there once listening
+  std::string port_file;          // if set, "http=<port> udp=<port> hyperimu=<port or 0>" is written there once listening
   unsigned threads = 0;           // I/O and pipeline threads; 0 = one per core
 
   // Authentication. Empty lists allow anyone, which pdrd accepts only on a loopback address.
@@ -39,6 +42,21 @@ struct Config {
   unsigned subscriber_queue_limit = 256;    // queued per dashboard; beyond: latest position per user only
   unsigned track_page_limit = 10000;        // points per GET .../track response
 
+  // Where the site's local frame (east/north metres, the frame resets are given in) sits on
+  // the globe, for GeoJSON tracks in WGS-84. Unset: tracks are served as JSON only.
+  std::optional<GeoPoint> geo_origin;
+
+  // Phone apps (protocol/PHONE_APPS.md). Sensor Logger posts to /v1/ingest/sensorlogger on `port`.
+  std::vector<std::string> device_users;  // DEVICE=USER: the user an app's device walks as (default: its device id)
+  std::uint16_t hyperimu_port = 0;        // HyperIMU over TCP (unauthenticated); 0 = off
+  std::string hyperimu_format = "timestamp,accelerometer,gyroscope,magnetometer";  // fields of one line
+  unsigned hyperimu_sampling_ms = 10;     // line spacing when the format has no timestamp
+  std::vector<std::string> sensorserver_phones;  // USER@HOST:PORT of phones running SensorServer
+  // Asked of each phone; one the phone lacks makes SensorServer refuse the connection.
+  std::vector<std::string> sensorserver_types{"android.sensor.accelerometer", "android.sensor.gyroscope",
+                                              "android.sensor.magnetic_field_uncalibrated"};
+  double sensorserver_max_backoff_s = 30;        // reconnect delay doubles from 0.5 s up to this
+
   // Motion-mode model file (written by `pdr train`; the project ships deploy/models/modes-default.json).
   // Empty: no recognition, every walk is taken as Walking with the phone held in front.
   std::string mode_model;
@@ -61,6 +79,20 @@ struct CommandLine {
 /// Reads --config FILE (if given), PDRD_* variables from `environment` (as environ: NAME=VALUE
 /// strings, null-terminated) and the flags. Throws ConfigError.
 CommandLine parse_command_line(int argc, const char* const* argv, const char* const* environment);
+
+/// The user an app's device walks as: its device-users entry, else the device id itself.
+std::string user_for_device(const Config& config, const std::string& device);
+/// True when device-users has an entry for `device`.
+bool device_listed(const Config& config, const std::string& device);
+
+/// A sensorserver-phones entry, USER@HOST:PORT.
+struct SensorServerPhone {
+  std::string user;
+  std::string host;
+  std::uint16_t port = 8080;
+};
+/// Throws ConfigError naming the entry.
+SensorServerPhone parse_sensor_server_phone(const std::string& entry);
 
 /// `pdrd --help`.
 std::string help_text();

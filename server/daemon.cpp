@@ -5,7 +5,9 @@
 #include <fstream>
 #include <thread>
 
+#include "server/hyperimu_listener.hpp"
 #include "server/listener.hpp"
+#include "server/sensor_server_connector.hpp"
 #include "server/shared_state.hpp"
 #include "server/udp_listener.hpp"
 
@@ -13,15 +15,27 @@ namespace pdr::server {
 
 namespace {
 
-void write_port_file(const std::string& path, unsigned short http_port, unsigned short udp_port) {
+void write_port_file(const std::string& path, unsigned short http_port, unsigned short udp_port,
+                     unsigned short hyperimu_port) {
   // Written to a temporary name and renamed: a reader never sees half a file.
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    out << "http=" << http_port << " udp=" << udp_port << "\n";
+    out << "http=" << http_port << " udp=" << udp_port << " hyperimu=" << hyperimu_port << "\n";
     if (!out) throw std::runtime_error("cannot write port file " + tmp);
   }
   std::filesystem::rename(tmp, path);
+}
+
+// How long connections get at shutdown to write their last acks and close frames.
+constexpr std::chrono::milliseconds kCloseGrace{1000};
+
+// Stops the io_context once every connection has closed, or at `deadline`.
+void wait_for_closes(SharedState& state, std::shared_ptr<net::steady_timer> timer,
+                     std::chrono::steady_clock::time_point deadline) {
+  if (state.open_connections() == 0 || std::chrono::steady_clock::now() >= deadline) return state.io().stop();
+  timer->expires_after(std::chrono::milliseconds(10));
+  timer->async_wait([&state, timer, deadline](beast::error_code) { wait_for_closes(state, timer, deadline); });
 }
 
 }  // namespace
@@ -40,13 +54,28 @@ int run_daemon(const Config& config) {
   const auto address = net::ip::make_address(config.listen_address);
   auto listener = std::make_shared<Listener>(state, tcp::endpoint(address, config.port));
   auto udp_listener = std::make_shared<UdpListener>(state, udp::endpoint(address, config.udp_port));
+  std::shared_ptr<Listener> hyperimu_listener;  // off unless a port is set: HyperIMU has no token
+  if (config.hyperimu_port != 0) {
+    hyperimu_listener =
+        std::make_shared<Listener>(state, tcp::endpoint(address, config.hyperimu_port), [&state](tcp::socket socket) {
+          std::make_shared<HyperImuConnection>(state, std::move(socket))->run();
+        });
+  }
+  std::vector<std::shared_ptr<SensorServerConnector>> sensor_server_phones;
+  for (const auto& entry : config.sensorserver_phones) {
+    sensor_server_phones.push_back(std::make_shared<SensorServerConnector>(state, parse_sensor_server_phone(entry)));
+  }
   listener->run();
   udp_listener->run();
+  if (hyperimu_listener) hyperimu_listener->run();
+  for (const auto& phone : sensor_server_phones) phone->run();
   const auto http_port = listener->local_endpoint().port();
   const auto udp_port = udp_listener->local_endpoint().port();
-  if (!config.port_file.empty()) write_port_file(config.port_file, http_port, udp_port);
-  spdlog::info("pdrd listening on {} http/ws {} udp {}, data in {}, {} threads", config.listen_address, http_port,
-               udp_port, config.data_dir, threads);
+  const unsigned short hyperimu_port = hyperimu_listener ? hyperimu_listener->local_endpoint().port() : 0;
+  if (!config.port_file.empty()) write_port_file(config.port_file, http_port, udp_port, hyperimu_port);
+  spdlog::info("pdrd listening on {} http/ws {} udp {} hyperimu {}, {} sensorserver phones, data in {}, {} threads",
+               config.listen_address, http_port, udp_port, hyperimu_port, sensor_server_phones.size(),
+               config.data_dir, threads);
 
   // Shutdown: stop taking input, save every session, commit everything, then stop.
   auto signals = std::make_unique<net::signal_set>(io, SIGINT, SIGTERM);
@@ -55,9 +84,12 @@ int run_daemon(const Config& config) {
     spdlog::info("signal {}: shutting down", signal);
     listener->stop();
     udp_listener->stop();
+    if (hyperimu_listener) hyperimu_listener->stop();
+    for (const auto& phone : sensor_server_phones) phone->stop();
     state.park_all([&] {
-      store.flush();
-      io.stop();
+      store.flush();  // every ack is now queued on its connection
+      if (state.shut_down_connections() == 0) return io.stop();
+      wait_for_closes(state, std::make_shared<net::steady_timer>(io), std::chrono::steady_clock::now() + kCloseGrace);
     });
   });
 
@@ -81,6 +113,8 @@ int run_daemon(const Config& config) {
   signals.reset();
   listener.reset();
   udp_listener.reset();
+  hyperimu_listener.reset();
+  sensor_server_phones.clear();
   state.drop_sessions();
   io_owner.reset();
   spdlog::info("pdrd stopped; store flushed ({} commits)", store.stats().commits);

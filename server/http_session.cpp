@@ -1,7 +1,12 @@
 #include "server/http_session.hpp"
 
+#include <algorithm>
+
+#include "protocol/sensor_logger.hpp"
 #include "server/rest_api.hpp"
+#include "server/sensor_logger_endpoint.hpp"
 #include "server/shared_state.hpp"
+#include "server/static_files.hpp"
 #include "server/websocket_session.hpp"
 
 namespace pdr::server {
@@ -27,9 +32,25 @@ void HttpSession::run() {
 void HttpSession::do_read() {
   // A fresh parser per request: its body limit and header limit apply to each one.
   parser_.emplace();
-  parser_->body_limit(state_.config().http_body_limit_bytes);
+  // Beast checks a Content-Length against the limit as the header completes: the largest
+  // limit here, the one of the request's path in on_header.
+  parser_->body_limit(std::max<std::uint64_t>(state_.config().http_body_limit_bytes,
+                                              protocol::kMaxSensorLoggerBodyBytes));
   parser_->header_limit(16 * 1024);
   stream_.expires_after(seconds(state_.config().read_timeout_s));
+  http::async_read_header(stream_, buffer_, *parser_,
+                          beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+}
+
+void HttpSession::on_header(beast::error_code ec, std::size_t bytes) {
+  if (ec) return on_read(ec, bytes);
+  // Sensor Logger's pushes are larger than REST bodies: their own limit, known by the path.
+  const std::string target(parser_->get().target());
+  const std::uint64_t limit = target.substr(0, target.find('?')) == kSensorLoggerPath
+                                  ? protocol::kMaxSensorLoggerBodyBytes
+                                  : state_.config().http_body_limit_bytes;
+  if (parser_->content_length().value_or(0) > limit) return on_read(http::error::body_limit, bytes);
+  parser_->body_limit(limit);  // what is left of a chunked body
   http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
@@ -49,9 +70,16 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   if (websocket::is_upgrade(parser_->get())) return upgrade();
 
   auto& req = parser_->get();
+  const std::string target(req.target());
+  if (const auto* file = find_static_file(target.substr(0, target.find('?')))) {
+    response_ = static_response(req, *file);
+    return http::async_write(stream_, *response_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(),
+                                                                           response_->keep_alive()));
+  }
   HttpRequest request{std::string(req.method_string()), std::string(req.target()), req.body(),
                       std::string(req[http::field::authorization])};
-  HttpResponse answer = handle_request(state_, request);
+  const bool push = request.target.substr(0, request.target.find('?')) == kSensorLoggerPath;
+  HttpResponse answer = push ? handle_sensor_logger_push(state_, request) : handle_request(state_, request);
   response_ = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(answer.status),
                                                                   req.version());
   response_->set(http::field::server, "pdrd");
@@ -99,6 +127,17 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
 void HttpSession::do_close() {
   beast::error_code ec;
   stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  // Lingering close: a peer still sending a body we refused (413) would get a reset that
+  // can destroy our answer in its receive buffer. Read and discard until it closes, for a
+  // bounded time.
+  stream_.expires_after(kLingerTime);
+  drain();
+}
+
+void HttpSession::drain() {
+  stream_.async_read_some(net::buffer(drain_buffer_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (!ec) self->drain();
+  });
 }
 
 }  // namespace pdr::server

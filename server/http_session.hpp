@@ -1,7 +1,10 @@
 #pragma once
 // One HTTP connection: reads requests (with a timeout and a body limit), answers them with
-// handle_request, and hands WebSocket upgrades on /v1/ingest and /v1/subscribe over.
+// handle_request (Sensor Logger's pushes: handle_sensor_logger_push), and hands WebSocket
+// upgrades on /v1/ingest and /v1/subscribe over.
 
+#include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -19,14 +22,18 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
  private:
   void do_read();
+  void on_header(beast::error_code ec, std::size_t bytes);
   void on_read(beast::error_code ec, std::size_t bytes);
   void upgrade();
   void on_write(bool keep_alive, beast::error_code ec, std::size_t bytes);
   void do_close();
+  void drain();
 
   SharedState& state_;
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
+  static constexpr std::chrono::seconds kLingerTime{2};
+  std::array<char, 4096> drain_buffer_;  // what a closing peer still sends, discarded
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<http::response<http::string_body>> response_;  // the one write in flight
 };

@@ -16,8 +16,8 @@ void fail(beast::error_code ec, std::string_view what) {
   spdlog::warn("{}: {}", what, ec.message());
 }
 
-Listener::Listener(SharedState& state, tcp::endpoint endpoint)
-    : state_(state), acceptor_(net::make_strand(state.io())) {
+Listener::Listener(SharedState& state, tcp::endpoint endpoint, OnConnection on_connection)
+    : state_(state), acceptor_(net::make_strand(state.io())), on_connection_(std::move(on_connection)) {
   auto check = [](beast::error_code ec, const char* what) {
     if (ec) throw boost::system::system_error(ec, what);
   };
@@ -50,6 +50,8 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted) return;  // closed: shutting down
   if (ec) {
     fail(ec, "accept");
+  } else if (on_connection_) {
+    on_connection_(std::move(socket));
   } else {
     std::make_shared<HttpSession>(state_, std::move(socket))->run();
   }

@@ -1,6 +1,8 @@
 #pragma once
-// Accepts TCP connections, each on its own strand, and hands them to an http_session.
+// Accepts TCP connections, each on its own strand, and hands them to an http_session (or
+// to another connection type: the HyperIMU listener).
 
+#include <functional>
 #include <memory>
 
 #include "server/net.hpp"
@@ -12,7 +14,9 @@ class SharedState;
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
   /// Opens, binds and listens; throws boost::system::system_error naming the step that failed.
-  Listener(SharedState& state, tcp::endpoint endpoint);
+  using OnConnection = std::function<void(tcp::socket)>;
+  /// Without on_connection, each connection becomes an HttpSession.
+  Listener(SharedState& state, tcp::endpoint endpoint, OnConnection on_connection = {});
   void run();
   void stop();
   tcp::endpoint local_endpoint() const { return acceptor_.local_endpoint(); }
@@ -23,6 +27,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
 
   SharedState& state_;
   tcp::acceptor acceptor_;
+  OnConnection on_connection_;
 };
 
 }  // namespace pdr::server

@@ -38,6 +38,8 @@ std::string_view drop_name(DropReason reason) {
     case DropReason::store_failed: return "store_failed";
     case DropReason::subscriber_replaced: return "subscriber_replaced";
     case DropReason::subscriber_overflow: return "subscriber_overflow";
+    case DropReason::ack_not_sent: return "ack_not_sent";
+    case DropReason::bad_reading: return "bad_reading";
     default: return "unknown";
   }
 }
@@ -77,6 +79,7 @@ std::string Metrics::render() const {
   header(out, "pdrd_batches_in_total", "counter", "Batches (WebSocket messages, UDP datagrams) accepted.");
   line(out, "pdrd_batches_in_total", "{transport=\"websocket\"}", static_cast<double>(batches_websocket.load(relaxed)));
   line(out, "pdrd_batches_in_total", "{transport=\"udp\"}", static_cast<double>(batches_udp.load(relaxed)));
+  line(out, "pdrd_batches_in_total", "{transport=\"app\"}", static_cast<double>(batches_app.load(relaxed)));
   single(out, "pdrd_events_out_total", "counter", "Events (positions, mode changes, notices) produced.", events_out);
   single(out, "pdrd_messages_pushed_total", "counter", "Messages written to dashboard subscribers.", messages_pushed);
   single(out, "pdrd_sessions_live", "gauge", "Users with a pipeline in memory.", sessions_live);

@@ -31,6 +31,8 @@ enum class DropReason {
   store_failed,        // the database refused a commit: not acknowledged
   subscriber_replaced, // a slow dashboard's queued position replaced by a newer one
   subscriber_overflow, // a slow dashboard's oldest queued mode/notice event dropped
+  ack_not_sent,        // a UDP ack not sent: too many in flight, or the send failed
+  bad_reading,         // a phone app's reading or CSV line that could not be used (fields, numbers)
   count_
 };
 std::string_view drop_name(DropReason reason);
@@ -54,6 +56,7 @@ struct Metrics {
   std::atomic<std::uint64_t> samples_in{0};
   std::atomic<std::uint64_t> batches_websocket{0};
   std::atomic<std::uint64_t> batches_udp{0};
+  std::atomic<std::uint64_t> batches_app{0};  // made by the phone-app adapters (Sensor Logger, ...)
   std::atomic<std::uint64_t> events_out{0};       // produced by pipelines
   std::atomic<std::uint64_t> messages_pushed{0};  // written to subscribers
   std::atomic<std::int64_t> sessions_live{0};     // users with a pipeline in memory

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/pipeline.hpp"
+#include "protocol/track_formats.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/shared_state.hpp"
 
@@ -116,19 +117,23 @@ HttpResponse get_track(SharedState& state, const std::string& user, const std::s
   const std::int64_t next = points.empty() ? since : points.back().id;
   const bool complete = points.size() < limit;
   if (format == "geojson") {
-    json coordinates = json::array();
-    json times = json::array();
-    for (const auto& p : points) {
-      const json e = json::parse(p.event_json);
-      coordinates.push_back({e.at("east_m"), e.at("north_m")});
-      times.push_back(p.t_s);
+    if (!state.config().geo_origin) {
+      return error(409, "no_geo_origin", "GeoJSON needs the site's position: set geo-origin in pdrd.conf");
     }
-    json feature = {{"type", "Feature"},
-                    {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coordinates)}}},
-                    {"properties", {{"user", user}, {"t_s", std::move(times)},
-                                    {"frame", "local: metres east, north of the walk's start (not WGS84)"},
-                                    {"next_since", next}, {"complete", complete}}}};
-    return {200, "application/geo+json", json{{"type", "FeatureCollection"}, {"features", {feature}}}.dump()};
+    std::vector<PositionEvent> track;
+    track.reserve(points.size());
+    for (const auto& p : points) {
+      auto parsed = protocol::parse_event(p.event_json);
+      if (parsed && std::holds_alternative<PositionEvent>(parsed.value->event)) {
+        track.push_back(std::get<PositionEvent>(parsed.value->event));
+      }
+    }
+    json collection = protocol::track_geojson(track, *state.config().geo_origin, 0);
+    // Foreign members (RFC 7946 section 6.1): the paging cursor, as in the JSON answer.
+    collection["user"] = user;
+    collection["next_since"] = next;
+    collection["complete"] = complete;
+    return {200, "application/geo+json", collection.dump()};
   }
   json out = json::array();
   for (const auto& p : points) {

@@ -1,5 +1,7 @@
 #include "server/shared_state.hpp"
 
+#include "server/app_ingest.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -27,7 +29,13 @@ PipelineSettings load_pipeline_settings(const Config& config) {
 }  // namespace
 
 SharedState::SharedState(Config config, Store& store, boost::asio::io_context& io)
-    : config_(std::move(config)), pipeline_settings_(load_pipeline_settings(config_)), store_(store), io_(io) {}
+    : config_(std::move(config)),
+      pipeline_settings_(load_pipeline_settings(config_)),
+      store_(store),
+      io_(io),
+      app_ingest_(std::make_unique<AppIngest>(*this)) {}
+
+SharedState::~SharedState() = default;
 
 std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create) {
   std::lock_guard lock(sessions_mutex_);
@@ -99,6 +107,7 @@ bool SharedState::authorized(Role role, std::string_view token) const {
 }
 
 void SharedState::park_all(std::function<void()> done) {
+  app_ingest_->end_all();  // what the adapters still hold reaches the sessions before they park
   auto all = sessions();
   if (all.empty()) return done();
   auto remaining = std::make_shared<std::atomic<std::size_t>>(all.size());
@@ -110,7 +119,35 @@ void SharedState::park_all(std::function<void()> done) {
   }
 }
 
+void SharedState::add_connection(const std::shared_ptr<Connection>& connection) {
+  std::lock_guard lock(connections_mutex_);
+  // Forget closed connections now and then, so the list stays the size of the open ones.
+  if (connections_.size() >= 64 && connections_.size() == connections_.capacity()) {
+    std::erase_if(connections_, [](const auto& c) { return c.expired(); });
+  }
+  connections_.push_back(connection);
+}
+
+std::size_t SharedState::shut_down_connections() {
+  std::vector<std::shared_ptr<Connection>> open;
+  {
+    std::lock_guard lock(connections_mutex_);
+    for (const auto& weak : connections_) {
+      if (auto c = weak.lock()) open.push_back(std::move(c));
+    }
+  }
+  for (const auto& c : open) c->shut_down();
+  return open.size();
+}
+
+std::size_t SharedState::open_connections() {
+  std::lock_guard lock(connections_mutex_);
+  return static_cast<std::size_t>(std::count_if(connections_.begin(), connections_.end(),
+                                                 [](const auto& c) { return !c.expired(); }));
+}
+
 void SharedState::drop_sessions() {
+  app_ingest_->forget_devices();
   std::lock_guard lock(sessions_mutex_);
   sessions_.clear();
 }

@@ -31,11 +31,22 @@ class Subscriber {
   virtual void deliver(const std::string& user, bool is_position, std::shared_ptr<const std::string> message) = 0;
 };
 
+/// A connection that closes politely when the daemon stops (WebSocket: a close frame).
+class Connection {
+ public:
+  virtual ~Connection() = default;
+  /// Any thread: finish what is queued, then close.
+  virtual void shut_down() = 0;
+};
+
 enum class Role { phone, dashboard, admin };
+
+class AppIngest;
 
 class SharedState {
  public:
   SharedState(Config config, Store& store, boost::asio::io_context& io);
+  ~SharedState();
 
   const Config& config() const { return config_; }
   /// What every user's pipeline is built with (the mode model is loaded once, shared).
@@ -44,6 +55,8 @@ class SharedState {
   Metrics& metrics() { return metrics_; }
   boost::asio::io_context& io() { return io_; }
   std::chrono::steady_clock::time_point started() const { return started_; }
+  /// Where the phone-app adapters hand their readings over (server/app_ingest.hpp).
+  AppIngest& app_ingest() { return *app_ingest_; }
 
   /// The user's session, created on first use; null when `create` is false and there is
   /// none, or when max-users is reached (counted as a drop).
@@ -60,6 +73,13 @@ class SharedState {
 
   /// Parks every session (snapshots into the store) and calls `done` when all are saved.
   void park_all(std::function<void()> done);
+  /// Registers a connection for shut_down_connections(); at connect, never per message.
+  void add_connection(const std::shared_ptr<Connection>& connection);
+  /// Tells every open connection to close; returns how many were still open.
+  std::size_t shut_down_connections();
+  /// Connections registered and not yet destroyed.
+  std::size_t open_connections();
+
   /// Forgets every session; after the io_context stopped, before it is destroyed.
   void drop_sessions();
 
@@ -73,8 +93,13 @@ class SharedState {
   Metrics metrics_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 
+  std::unique_ptr<AppIngest> app_ingest_;
+
   std::mutex sessions_mutex_;  // session lookup and creation only, never per sample
   std::unordered_map<std::string, std::shared_ptr<UserSession>> sessions_;
+
+  std::mutex connections_mutex_;  // connect and shutdown only
+  std::vector<std::weak_ptr<Connection>> connections_;
 
   // Copy on write: publishers load it without locking; (un)subscribing swaps a new list.
   std::atomic<std::shared_ptr<const SubscriberList>> subscribers_{std::make_shared<const SubscriberList>()};

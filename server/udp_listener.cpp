@@ -52,8 +52,33 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
     if (!session) return do_receive();  // max-users: counted by session()
     it = sessions_.emplace(batch.user, std::move(session)).first;
   }
-  it->second->ingest({std::move(batch), Transport::udp, read_at, nullptr});
+  // The ack comes from the store's thread: hop onto this socket's strand to send it.
+  std::weak_ptr<UdpListener> weak = shared_from_this();
+  it->second->ingest({std::move(batch), Transport::udp, read_at,
+                      [weak, to = sender_](const protocol::Ack& ack, bool committed) {
+                        auto self = weak.lock();
+                        if (!self) return;
+                        std::string text = committed ? protocol::serialize_ack(ack)
+                                                     : protocol::serialize_error("store_failed", "not stored; send it again", ack.seq);
+                        net::post(self->socket_.get_executor(),
+                                  [self, to, text = std::move(text)]() mutable { self->send_reply(to, std::move(text)); });
+                      }});
   do_receive();
+}
+
+void UdpListener::send_reply(const udp::endpoint& to, std::string text) {
+  constexpr std::size_t kMaxRepliesInFlight = 4096;
+  if (!socket_.is_open() || replies_in_flight_ >= kMaxRepliesInFlight) {
+    state_.metrics().drop(DropReason::ack_not_sent);
+    return;
+  }
+  ++replies_in_flight_;
+  auto datagram = std::make_shared<const std::vector<std::byte>>(protocol::seal_datagram(text));
+  socket_.async_send_to(net::buffer(*datagram), to,
+                        [self = shared_from_this(), datagram](beast::error_code ec, std::size_t) {
+                          --self->replies_in_flight_;
+                          if (ec) self->state_.metrics().drop(DropReason::ack_not_sent);
+                        });
 }
 
 }  // namespace pdr::server

@@ -1,7 +1,9 @@
 #pragma once
 // UDP ingest: one datagram = one batch (protocol::parse_datagram). One socket, one strand;
 // datagrams go to the users' sessions, which put them back in sequence order and count
-// losses. No replies: UDP is for phones that prefer to lose a batch over waiting.
+// losses. Each accepted batch is acknowledged to its sender once committed, in a datagram
+// of its own; nothing else is ever sent, so a forged sender address gains an attacker at
+// most one small ack per valid, authorized batch.
 
 #include <array>
 #include <memory>
@@ -27,6 +29,7 @@ class UdpListener : public std::enable_shared_from_this<UdpListener> {
  private:
   void do_receive();
   void on_receive(beast::error_code ec, std::size_t bytes);
+  void send_reply(const udp::endpoint& to, std::string text);
 
   SharedState& state_;
   udp::socket socket_;
@@ -35,6 +38,7 @@ class UdpListener : public std::enable_shared_from_this<UdpListener> {
   std::array<std::byte, protocol::kMaxDatagramBytes + 1> buffer_;
   // Sessions looked up so far: this strand's own cache, so datagrams take no lock.
   std::unordered_map<std::string, std::shared_ptr<UserSession>> sessions_;
+  std::size_t replies_in_flight_ = 0;  // bounded: a burst of acks cannot grow memory
 };
 
 }  // namespace pdr::server

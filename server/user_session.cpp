@@ -23,7 +23,16 @@ Duration seconds(double s) {
 
 }  // namespace
 
-std::string_view to_string(Transport transport) { return transport == Transport::udp ? "udp" : "websocket"; }
+std::string_view to_string(Transport transport) {
+  switch (transport) {
+    case Transport::udp: return "udp";
+    case Transport::sensor_logger: return "sensor_logger";
+    case Transport::hyperimu: return "hyperimu";
+    case Transport::sensor_server: return "sensor_server";
+    case Transport::websocket: break;
+  }
+  return "websocket";
+}
 
 UserSession::UserSession(SharedState& state, std::string user)
     : state_(state),
@@ -60,7 +69,8 @@ void UserSession::on_ingest(Batch batch) {
   const auto lost_before = sequencer_.counters().lost;
   const std::uint64_t seq = b.seq;
   ready_.clear();
-  const bool reliable = batch->transport == Transport::websocket;
+  // Only UDP loses or reorders batches; the adapters number theirs without gaps, in order.
+  const bool reliable = batch->transport != Transport::udp;
   const auto verdict = sequencer_.offer(seq, batch, reliable, ready_);
   if (verdict == Sequencer<Batch>::Verdict::duplicate) {
     state_.metrics().drop(DropReason::duplicate);
@@ -79,7 +89,9 @@ void UserSession::process(const Batch& batch) {
   auto& metrics = state_.metrics();
   metrics.samples_in.fetch_add(batch->batch.samples.size(), std::memory_order_relaxed);
   metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
-  (batch->transport == Transport::udp ? metrics.batches_udp : metrics.batches_websocket)
+  (batch->transport == Transport::udp         ? metrics.batches_udp
+   : batch->transport == Transport::websocket ? metrics.batches_websocket
+                                              : metrics.batches_app)
       .fetch_add(1, std::memory_order_relaxed);
 
   Store::Write write{user_, {}, std::nullopt, nullptr};

@@ -23,7 +23,8 @@ namespace pdr::server {
 
 class SharedState;
 
-enum class Transport { websocket, udp };
+// The native protocol's two, and the phone-app adapters (server/app_ingest.hpp).
+enum class Transport { websocket, udp, sensor_logger, hyperimu, sensor_server };
 std::string_view to_string(Transport transport);
 
 /// A batch as a transport hands it over.

@@ -50,6 +50,7 @@ void WebSocketSession::run(http::request<http::string_body> req) {
 void WebSocketSession::on_accept(beast::error_code ec) {
   if (ec) return fail(ec, "websocket accept");
   ws_.text(true);
+  state_.add_connection(shared_from_this());
   if (role_ == Role::dashboard) {
     state_.subscribe(shared_from_this());
     subscribed_ = true;
@@ -193,8 +194,29 @@ void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
     state_.metrics().subscriber_queue_depth.fetch_sub(1, std::memory_order_relaxed);
     state_.metrics().messages_pushed.fetch_add(1, std::memory_order_relaxed);
   }
-  if (!queue_.empty()) do_write();
+  if (!queue_.empty()) {
+    do_write();
+  } else if (shutting_down_) {
+    return close_now();
+  }
   do_read();
+}
+
+void WebSocketSession::shut_down() {
+  net::post(ws_.get_executor(), [self = shared_from_this()] {
+    self->shutting_down_ = true;
+    if (self->queue_.empty()) self->close_now();  // else on_write closes after the last message
+  });
+}
+
+void WebSocketSession::close_now() {
+  if (closed_) return;
+  closed_ = true;
+  if (subscribed_) state_.unsubscribe(this);
+  subscribed_ = false;
+  // A pending read completes with websocket::error::closed once the peer answers.
+  ws_.async_close(websocket::close_code::going_away,
+                  [self = shared_from_this()](beast::error_code ec) { if (ec) fail(ec, "websocket close"); });
 }
 
 }  // namespace pdr::server

@@ -16,7 +16,9 @@
 
 namespace pdr::server {
 
-class WebSocketSession : public Subscriber, public std::enable_shared_from_this<WebSocketSession> {
+class WebSocketSession : public Subscriber,
+                         public Connection,
+                         public std::enable_shared_from_this<WebSocketSession> {
  public:
   enum class Role { phone, dashboard };
 
@@ -27,6 +29,8 @@ class WebSocketSession : public Subscriber, public std::enable_shared_from_this<
 
   bool wants(const std::string& user) const override;
   void deliver(const std::string& user, bool is_position, std::shared_ptr<const std::string> message) override;
+  /// Writes what is queued, then sends a close frame (1001, going away).
+  void shut_down() override;
 
  private:
   // A queued message. A user's queued position is one slot, overwritten by newer ones.
@@ -45,6 +49,7 @@ class WebSocketSession : public Subscriber, public std::enable_shared_from_this<
   void on_write(beast::error_code ec, std::size_t bytes);
   bool backlogged() const;
   void shrink_queue();
+  void close_now();
 
   SharedState& state_;
   websocket::stream<beast::tcp_stream> ws_;
@@ -53,6 +58,7 @@ class WebSocketSession : public Subscriber, public std::enable_shared_from_this<
   bool reading_ = false;  // a read is in flight
   bool closed_ = false;
   bool subscribed_ = false;
+  bool shutting_down_ = false;  // close once the queue is written
 
   // Phone: the user of the last batch and their session, looked up once per user change.
   std::shared_ptr<UserSession> session_;

@@ -75,6 +75,18 @@ TEST(ServerConfigTest, RejectsBadValuesNamingTheSetting) {
   EXPECT_THROW(validate(bad), ConfigError);
 }
 
+TEST(ServerConfigTest, GeoOriginIsLatitudeCommaLongitude) {
+  const auto cmd = parse({"--geo-origin", "48.8566, 2.3522"});
+  ASSERT_TRUE(cmd.config.geo_origin);
+  EXPECT_DOUBLE_EQ(cmd.config.geo_origin->lat_deg, 48.8566);
+  EXPECT_DOUBLE_EQ(cmd.config.geo_origin->lon_deg, 2.3522);
+  EXPECT_NE(format_config(cmd.config).find("geo-origin = 48.8566,2.3522"), std::string::npos);
+  EXPECT_FALSE(parse({}).config.geo_origin);
+  for (const char* bad : {"91,0", "0,181", "48.8", "a,b", "1,2,3", "nan,0"}) {
+    EXPECT_NE(error_of({"--geo-origin", bad}).find("latitude,longitude"), std::string::npos) << bad;
+  }
+}
+
 TEST(ServerConfigTest, HelpAndPrintConfigListEverySetting) {
   const std::string help = help_text();
   const std::string printed = format_config(Config{});

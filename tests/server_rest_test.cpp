@@ -169,11 +169,47 @@ TEST_F(ServerRestTest, TrackPagesThroughStoredPoints) {
   const auto rest = json::parse(call("GET", "/v1/users/alice/track?since=" + std::to_string(since)).body);
   ASSERT_EQ(rest.at("points").size(), 2u);
   EXPECT_EQ(rest.at("points")[0].at("t_s"), 3.0);
+  // Without the site's position there is no WGS-84 to give.
+  EXPECT_EQ(call("GET", "/v1/users/alice/track?format=geojson").status, 409);
+}
+
+namespace {
+
+Config at_the_equator() {
+  Config c;
+  c.geo_origin = pdr::GeoPoint{0.0, 0.0};
+  return c;
+}
+
+class ServerRestGeoTest : public ServerRestTest {
+ protected:
+  ServerRestGeoTest() : ServerRestTest(at_the_equator()) {}
+};
+
+}  // namespace
+
+TEST_F(ServerRestGeoTest, GeoJsonTrackIsInWgs84AroundTheSiteOrigin) {
+  std::atomic<int> committed{0};
+  pdr::PositionEvent p;
+  p.t_s = 1;
+  p.east_m = 100;
+  p.north_m = 50;
+  store_->submit({"alice", {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}}, std::nullopt,
+                  [&](bool ok) { committed += ok; }});
+  store_->flush();
+  ASSERT_EQ(committed.load(), 1);
   const auto geo = call("GET", "/v1/users/alice/track?format=geojson");
+  ASSERT_EQ(geo.status, 200);
   EXPECT_EQ(geo.content_type, "application/geo+json");
-  const auto line = json::parse(geo.body).at("features")[0].at("geometry");
+  const auto doc = json::parse(geo.body);
+  EXPECT_EQ(doc.at("complete"), true);
+  const auto line = doc.at("features")[0].at("geometry");
   EXPECT_EQ(line.at("type"), "LineString");
-  EXPECT_EQ(line.at("coordinates")[1], json::array({0.5, 1.0}));
+  // At the equator a metre east is 1/6378137 rad of longitude (equatorial radius) and a
+  // metre north 1/6335439 rad of latitude (meridional radius): [lon, lat] in degrees.
+  const auto point = line.at("coordinates")[0];
+  EXPECT_NEAR(point[0].get<double>(), 100.0 / 6378137.0 * 180.0 / M_PI, 1e-8);
+  EXPECT_NEAR(point[1].get<double>(), 50.0 / 6335439.0 * 180.0 / M_PI, 1e-8);
 }
 
 namespace {

@@ -39,6 +39,11 @@ int eval_steps(const Words& args);
 /// `pdr calibrate-stride`: fits the step-length model to walks with ground truth.
 int cmd_calibrate_stride(const Words& args);
 
+/// `pdr replay`: streams a recording to a running pdrd as a phone would (cmd_replay.cpp).
+int cmd_replay(const Words& args);
+/// `pdr load`: many simulated phones at once, with latency and throughput (cmd_load.cpp).
+int cmd_load(const Words& args);
+
 /// Every subcommand, in the order `pdr --help` lists them.
 const std::vector<Command>& commands();
 

@@ -1,0 +1,100 @@
+#include "protocol/hyperimu.hpp"
+
+#include <charconv>
+#include <limits>
+#include <stdexcept>
+
+#include "protocol/text_lines.hpp"
+
+namespace pdr::protocol {
+
+std::size_t HyperImuFormat::fields() const {
+  std::size_t n = timestamp ? 1 : 0;
+  for (const auto& s : sensors) n += s.values;
+  return n;
+}
+
+HyperImuFormat parse_hyperimu_format(std::string_view text) {
+  HyperImuFormat format;
+  std::vector<std::string_view> words;
+  split_fields(text, ',', words);
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::string_view w = words[i];
+    if (w == "timestamp" && i == 0) {
+      format.timestamp = true;
+    } else if (w == "accelerometer" || w == "acc") {
+      format.sensors.push_back({SensorType::Accelerometer, 3});
+    } else if (w == "gyroscope" || w == "gyr") {
+      format.sensors.push_back({SensorType::Gyroscope, 3});
+    } else if (w == "magnetometer" || w == "mag" || w == "magnetic_field") {
+      format.sensors.push_back({SensorType::Magnetometer, 3});
+    } else if (w == "pressure" || w == "pre" || w == "barometer") {
+      format.sensors.push_back({SensorType::Pressure, 1});
+    } else if (w.substr(0, 4) == "skip") {
+      std::size_t n = 0;
+      const auto digits = w.substr(4);
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+      if (ec != std::errc() || end != digits.data() + digits.size() || n == 0 || n > 64) {
+        throw std::invalid_argument("'" + std::string(w) + "': skipN needs N from 1 to 64");
+      }
+      format.sensors.push_back({std::nullopt, n});
+    } else {
+      throw std::invalid_argument("'" + std::string(w) +
+                                  "': expected timestamp (first), accelerometer, gyroscope, magnetometer, pressure "
+                                  "or skipN");
+    }
+  }
+  bool accelerometer = false;
+  for (const auto& s : format.sensors) accelerometer |= s.sensor == SensorType::Accelerometer;
+  if (!accelerometer) throw std::invalid_argument("the accelerometer is needed (add accelerometer)");
+  return format;
+}
+
+std::string to_string(const HyperImuFormat& format) {
+  std::string out = format.timestamp ? "timestamp" : "";
+  for (const auto& s : format.sensors) {
+    if (!out.empty()) out += ',';
+    if (!s.sensor) {
+      out += "skip" + std::to_string(s.values);
+      continue;
+    }
+    switch (*s.sensor) {
+      case SensorType::Accelerometer: out += "accelerometer"; break;
+      case SensorType::Gyroscope: out += "gyroscope"; break;
+      case SensorType::Magnetometer: out += "magnetometer"; break;
+      case SensorType::Pressure: out += "pressure"; break;
+    }
+  }
+  return out;
+}
+
+bool parse_hyperimu_line(std::string_view line, const HyperImuFormat& format, std::int64_t time_ns_if_untimed,
+                         std::vector<AppReading>& out) {
+  std::vector<std::string_view> fields;
+  split_fields(line, ',', fields);
+  if (fields.size() != format.fields()) return false;
+  std::size_t next = 0;
+  std::int64_t time_ns = time_ns_if_untimed;
+  if (format.timestamp) {
+    const auto ms = parse_int64(fields[next++]);
+    // Beyond this a time in ns no longer fits: not a real clock.
+    if (!ms || *ms < 0 || *ms > std::numeric_limits<std::int64_t>::max() / 1'000'000) return false;
+    time_ns = *ms * 1'000'000;
+  }
+  const std::size_t first = out.size();
+  for (const auto& s : format.sensors) {
+    AppReading r{s.sensor.value_or(SensorType::Accelerometer), time_ns, {0, 0, 0}};
+    for (std::size_t k = 0; k < s.values; ++k) {
+      const auto v = parse_double(fields[next++]);
+      if (!v) {
+        out.resize(first);
+        return false;
+      }
+      if (k < 3) r.value[static_cast<Eigen::Index>(k)] = *v;
+    }
+    if (s.sensor) out.push_back(r);
+  }
+  return true;
+}
+
+}  // namespace pdr::protocol

@@ -1,0 +1,81 @@
+#pragma once
+// HyperIMU (Android; ianovir) streams CSV over TCP or UDP: one line per sampling tick,
+// the values of the sensors the user ticked, in the app's order, optionally after a
+// timestamp (ms since the epoch); lines end with CRLF or '#'. The app sends no names, so
+// the order is configuration (pdrd's hyperimu-format). Pure parsing.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "protocol/sample_assembler.hpp"
+
+namespace pdr::protocol {
+
+/// What one line holds, in order.
+struct HyperImuFormat {
+  struct Sensor {
+    std::optional<SensorType> sensor;  // nullopt: a sensor pdrd does not use, skipped
+    std::size_t values = 3;
+  };
+  bool timestamp = false;  // a leading field: ms since the epoch
+  std::vector<Sensor> sensors;
+  std::size_t fields() const;
+};
+
+/// "timestamp,accelerometer,gyroscope,magnetometer": comma-separated, timestamp only first;
+/// sensors: accelerometer (acc), gyroscope (gyr), magnetometer (mag, magnetic_field),
+/// pressure (pre, barometer), skipN (N values of a sensor pdrd does not use, e.g. skip4 for
+/// a rotation vector). Throws std::invalid_argument naming the bad word.
+HyperImuFormat parse_hyperimu_format(std::string_view text);
+std::string to_string(const HyperImuFormat& format);
+
+/// One line (without its terminator) -> its readings, all at the line's time: the
+/// timestamp (ms -> ns) or, without one, `time_ns_if_untimed`. False, with nothing
+/// appended, for a line with the wrong number of fields or a field that is not a finite
+/// number (a blank line is not a line: the caller skips it).
+bool parse_hyperimu_line(std::string_view line, const HyperImuFormat& format, std::int64_t time_ns_if_untimed,
+                         std::vector<AppReading>& out);
+
+/// Cuts a byte stream (TCP reads, UDP datagrams) into lines ending in '\n' (an optional
+/// '\r' before it) or '#', whatever the read boundaries. A line longer than max_line_bytes
+/// is dropped up to its end and counted, so memory stays bounded.
+class LineSplitter {
+ public:
+  static constexpr std::size_t kMaxLineBytes = 4096;
+
+  /// Calls on_line(std::string_view) for each complete non-blank line in order.
+  template <class OnLine>
+  void feed(std::string_view bytes, OnLine&& on_line) {
+    for (char c : bytes) {
+      if (c == '\n' || c == '#') {
+        if (!discarding_) {
+          std::string_view line(partial_);
+          while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
+          if (!line.empty()) on_line(line);
+        }
+        partial_.clear();
+        discarding_ = false;
+      } else if (!discarding_) {
+        if (partial_.size() == kMaxLineBytes) {
+          discarding_ = true;
+          partial_.clear();
+          ++overlong_;
+        } else {
+          partial_ += c;
+        }
+      }
+    }
+  }
+  std::size_t overlong() const { return overlong_; }
+
+ private:
+  std::string partial_;
+  bool discarding_ = false;
+  std::size_t overlong_ = 0;
+};
+
+}  // namespace pdr::protocol

@@ -1,0 +1,37 @@
+#pragma once
+// Sensor Logger (Android, iOS; tszheichoi) "HTTP Push": every batch period the app POSTs
+//   {"messageId": 12, "sessionId": "...", "deviceId": "...",
+//    "payload": [{"name": "totalacceleration", "time": <UTC ns>, "values": {"x":..,"y":..,"z":..}}, ...]}
+// Pure parsing; which streams pdrd takes and why is in protocol/PHONE_APPS.md.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "protocol/sample_assembler.hpp"
+#include "protocol/wire_messages.hpp"
+
+namespace pdr::protocol {
+
+/// Larger bodies are refused unparsed: 10 s of 6 sensors at 100 Hz is about 700 KB.
+inline constexpr std::size_t kMaxSensorLoggerBodyBytes = 2 << 20;
+
+struct SensorLoggerPush {
+  std::uint64_t message_id = 0;  // counts the pushes of one session
+  std::string session_id;        // as the app sends it (a UUID); not yet an id
+  std::string device_id;         // as the app sends it (a UUID); not yet an id
+  /// The readings pdrd uses, each stream in the app's order: acceleration with gravity,
+  /// gyroscope (rad/s), magnetometer (uT), barometer (hPa).
+  std::vector<AppReading> readings;
+  std::size_t ignored = 0;  // entries of sensors pdrd does not use (location, battery, ...)
+  std::size_t dropped = 0;  // entries of used sensors with a missing, mistyped or non-finite field
+};
+
+/// Errors: too_large, malformed_json, wrong_type (not an object; payload not an array;
+/// messageId not a non-negative integer; ids not strings), missing_field. A bad entry in
+/// the payload is counted in `dropped`, not fatal: one odd reading never loses a push.
+Parsed<SensorLoggerPush> parse_sensor_logger(std::string_view body);
+
+}  // namespace pdr::protocol

@@ -1,0 +1,99 @@
+#include "server/app_ingest.hpp"
+
+#include <chrono>
+
+#include "server/shared_state.hpp"
+
+namespace pdr::server {
+
+namespace {
+
+// The batches' session: the app's, made unique per assembler, so that after a pdrd restart
+// a continuing app session (numbered from 0 again by a new assembler) is not taken for
+// batches already seen (the user's session resumes its sequence from its snapshot).
+std::string batch_session(const std::string& app_session) {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return app_session.substr(0, protocol::kMaxIdBytes - 15) + "-" + std::to_string(ms);
+}
+
+}  // namespace
+
+AppIngest::Outcome AppIngest::ingest(const AppInput& input) {
+  std::vector<protocol::IngestBatch> batches;
+  std::lock_guard lock(mutex_);
+  auto it = devices_.find(input.device);
+  if (it == devices_.end()) {
+    if (devices_.size() >= state_.config().max_users) {
+      state_.metrics().drop(DropReason::too_many_users);
+      return Outcome::refused;
+    }
+    it = devices_.emplace(input.device, Device{}).first;
+  }
+  Device& device = it->second;
+  if (device.assembler && (device.app_session != input.app_session || device.user != input.user)) {
+    // The app started a new session: what the old one held goes out first, to its user.
+    device.assembler->take_all(batches);
+    hand_over(device, batches);
+    batches.clear();
+    device.assembler.reset();
+    device.clock.new_session();
+  }
+  if (!device.session || device.user != input.user) {
+    device.session = state_.session(input.user, true);
+    device.user = input.user;
+    if (!device.session) return Outcome::refused;
+  }
+  if (!device.assembler) {
+    device.assembler = std::make_unique<protocol::SampleAssembler>(input.user, input.device,
+                                                                   batch_session(input.app_session));
+    device.app_session = input.app_session;
+    device.last_message_id.reset();
+  }
+  if (input.message_id) {
+    if (device.last_message_id && *input.message_id <= *device.last_message_id) {
+      state_.metrics().drop(DropReason::duplicate);
+      return Outcome::duplicate;
+    }
+    device.last_message_id = input.message_id;
+  }
+  for (const auto& r : input.readings) device.assembler->add({r.sensor, device.clock.to_seconds(r.time_ns), r.value});
+  device.assembler->take_ready(batches);
+  device.transport = input.transport;
+  hand_over(device, batches);
+  return Outcome::accepted;
+}
+
+void AppIngest::end_session(const std::string& device_id) {
+  std::vector<protocol::IngestBatch> batches;
+  std::lock_guard lock(mutex_);
+  const auto it = devices_.find(device_id);
+  if (it == devices_.end() || !it->second.assembler) return;
+  it->second.assembler->take_all(batches);
+  hand_over(it->second, batches);
+  // The next connection is a new app session, perhaps with a restarted clock.
+  it->second.assembler.reset();
+  it->second.clock.new_session();
+}
+
+void AppIngest::end_all() {
+  std::vector<std::string> ids;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, device] : devices_) ids.push_back(id);
+  }
+  for (const auto& id : ids) end_session(id);
+}
+
+void AppIngest::forget_devices() {
+  std::lock_guard lock(mutex_);
+  devices_.clear();
+}
+
+void AppIngest::hand_over(Device& device, std::vector<protocol::IngestBatch>& batches) {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto& b : batches) device.session->ingest({std::move(b), device.transport, now, nullptr});
+}
+
+}  // namespace pdr::server

@@ -1,0 +1,67 @@
+#pragma once
+// Where the phone-app adapters (Sensor Logger over HTTP, HyperIMU over TCP, SensorServer
+// over an outgoing WebSocket) hand their readings over: one state per device (its clock
+// and its SampleAssembler), batches out to the user's session exactly as a native phone's.
+// Any thread; one mutex, taken once per push, line chunk or message.
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+
+#include "protocol/sample_assembler.hpp"
+#include "server/user_session.hpp"
+
+namespace pdr::server {
+
+class SharedState;
+
+/// One app's readings of one device.
+struct AppInput {
+  Transport transport = Transport::sensor_logger;
+  std::string user;         // a valid id
+  std::string device;       // a valid id, the key of the device's state
+  std::string app_session;  // a valid id; a new one ends the device's previous session
+  std::span<const protocol::AppReading> readings;
+  /// Numbers the app's messages within app_session (Sensor Logger's messageId): a message
+  /// not after the last one taken is a repeat and is not used again.
+  std::optional<std::uint64_t> message_id;
+};
+
+class AppIngest {
+ public:
+  explicit AppIngest(SharedState& state) : state_(state) {}
+
+  enum class Outcome { accepted, duplicate, refused };
+  /// Converts the readings' clock, cuts what is complete into batches and hands them to
+  /// the user's session, in order. Refused when the user cannot have a session (max-users:
+  /// counted). The device's readings must come in each stream's order.
+  Outcome ingest(const AppInput& input);
+  /// The device's app session ended (connection closed): whatever is held goes out now.
+  void end_session(const std::string& device);
+  /// end_session for every device (shutdown).
+  void end_all();
+  /// Drops every device and its session reference (after the io_context stopped).
+  void forget_devices();
+
+ private:
+  struct Device {
+    protocol::DeviceClock clock;
+    std::unique_ptr<protocol::SampleAssembler> assembler;
+    std::string app_session;
+    std::optional<std::uint64_t> last_message_id;
+    std::string user;
+    std::shared_ptr<UserSession> session;
+    Transport transport = Transport::sensor_logger;  // of the last readings
+  };
+  void hand_over(Device& device, std::vector<protocol::IngestBatch>& batches);
+
+  SharedState& state_;
+  std::mutex mutex_;
+  std::unordered_map<std::string, Device> devices_;
+};
+
+}  // namespace pdr::server

@@ -1,0 +1,54 @@
+#include "server/sensor_logger_endpoint.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/sensor_logger.hpp"
+#include "server/app_ingest.hpp"
+#include "server/shared_state.hpp"
+
+namespace pdr::server {
+
+namespace {
+
+HttpResponse error(int status, std::string_view code, std::string_view detail) {
+  return {status, "application/json", nlohmann::json{{"error", code}, {"detail", detail}}.dump()};
+}
+
+}  // namespace
+
+HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& request) {
+  if (request.method != "POST") return error(405, "method_not_allowed", "POST only");
+  if (!state.authorized(Role::phone, request_token(request.authorization, request.target))) {
+    state.metrics().drop(DropReason::unauthorized);
+    return error(401, "unauthorized", "phone token required (?token= or Authorization: Bearer)");
+  }
+  auto parsed = protocol::parse_sensor_logger(request.body);
+  if (!parsed) {
+    state.metrics().drop(drop_reason(parsed.error.code));
+    return error(parsed.error.code == protocol::WireError::too_large ? 413 : 400,
+                 protocol::error_name(parsed.error.code), parsed.error.detail);
+  }
+  const auto& push = *parsed.value;
+  if (push.dropped) state.metrics().drop(DropReason::bad_reading, push.dropped);
+  const std::string device = protocol::sanitize_id(push.device_id);
+  std::string user = query_parameter(request.target, "user");
+  if (user.empty()) user = user_for_device(state.config(), device);
+  if (!protocol::valid_id(user)) {
+    state.metrics().drop(DropReason::bad_id);
+    return error(400, "bad_id", "user: 1 to 64 characters from A-Z a-z 0-9 . _ -");
+  }
+  const auto outcome = state.app_ingest().ingest({Transport::sensor_logger, user, device,
+                                                  protocol::sanitize_id(push.session_id), push.readings,
+                                                  push.message_id});
+  if (outcome == AppIngest::Outcome::refused) return error(503, "too_many_users", "the server's user limit is reached");
+  const bool duplicate = outcome == AppIngest::Outcome::duplicate;
+  return {200, "application/json",
+          nlohmann::json{{"user", user},
+                         {"accepted", duplicate ? 0 : push.readings.size()},
+                         {"dropped", push.dropped},
+                         {"ignored", push.ignored},
+                         {"duplicate", duplicate}}
+              .dump()};
+}
+
+}  // namespace pdr::server

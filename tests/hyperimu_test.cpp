@@ -1,0 +1,75 @@
+// HyperIMU's CSV stream: the configured format, lines, and a splitter that survives any
+// read boundaries.
+#include "protocol/hyperimu.hpp"
+
+#include <gtest/gtest.h>
+
+using pdr::SensorType;
+using namespace pdr::protocol;
+
+TEST(HyperImuTest, ParsesTheFormatInTheAppsOrder) {
+  const auto f = parse_hyperimu_format("timestamp, accelerometer,skip4,gyr,magnetic_field,pressure");
+  EXPECT_TRUE(f.timestamp);
+  ASSERT_EQ(f.sensors.size(), 5u);
+  EXPECT_EQ(f.sensors[1].sensor, std::nullopt);
+  EXPECT_EQ(f.sensors[1].values, 4u);
+  EXPECT_EQ(f.fields(), 1u + 3 + 4 + 3 + 3 + 1);
+  EXPECT_EQ(to_string(f), "timestamp,accelerometer,skip4,gyroscope,magnetometer,pressure");
+  EXPECT_FALSE(parse_hyperimu_format("acc").timestamp);
+  for (const char* bad : {"", "gyroscope", "acc,timestamp", "acc,compass", "acc,skip0", "acc,skip", "acc,skip99"}) {
+    EXPECT_THROW(parse_hyperimu_format(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(HyperImuTest, ALineGivesOneReadingPerUsedSensorAtItsTime) {
+  const auto f = parse_hyperimu_format("timestamp,accelerometer,skip4,gyroscope,pressure");
+  std::vector<AppReading> out;
+  ASSERT_TRUE(parse_hyperimu_line("1698501144401,0.1,9.7,1.0,0,0,0,1,0.01,-0.02,0.003,1013.25", f, 0, out));
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].sensor, SensorType::Accelerometer);
+  EXPECT_EQ(out[0].time_ns, 1698501144401'000'000);
+  EXPECT_EQ(out[0].value, Eigen::Vector3d(0.1, 9.7, 1.0));
+  EXPECT_EQ(out[1].sensor, SensorType::Gyroscope);
+  EXPECT_EQ(out[1].value, Eigen::Vector3d(0.01, -0.02, 0.003));
+  EXPECT_EQ(out[2].sensor, SensorType::Pressure);
+  EXPECT_EQ(out[2].value.x(), 1013.25);
+  // Without a timestamp the caller's time is used.
+  out.clear();
+  ASSERT_TRUE(parse_hyperimu_line("0.1, 9.7, 1.0", parse_hyperimu_format("acc"), 42, out));
+  EXPECT_EQ(out.at(0).time_ns, 42);
+}
+
+TEST(HyperImuTest, RefusesLinesWithTheWrongFieldsAppendingNothing) {
+  const auto f = parse_hyperimu_format("timestamp,accelerometer,gyroscope");
+  std::vector<AppReading> out;
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0", f, 0, out));          // one short
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,0,0", f, 0, out));      // one too many
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,NaN", f, 0, out));      // not finite
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,abc", f, 0, out));
+  EXPECT_FALSE(parse_hyperimu_line("1.5,0.1,9.7,1.0,0,0,0", f, 0, out));      // ms are integers
+  EXPECT_FALSE(parse_hyperimu_line("-1,0.1,9.7,1.0,0,0,0", f, 0, out));
+  EXPECT_FALSE(parse_hyperimu_line("99999999999999999,0.1,9.7,1.0,0,0,0", f, 0, out));  // beyond ns in int64
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(HyperImuTest, SplitterSurvivesAnyReadBoundaryAndEitherTerminator) {
+  const std::string stream = "1,2,3\r\n4,5,6#7,8,9\n\r\n#10,11,12\r\n13,14";
+  for (std::size_t chunk = 1; chunk <= stream.size(); ++chunk) {
+    LineSplitter splitter;
+    std::vector<std::string> lines;
+    for (std::size_t at = 0; at < stream.size(); at += chunk) {
+      splitter.feed(std::string_view(stream).substr(at, chunk), [&](std::string_view l) { lines.emplace_back(l); });
+    }
+    EXPECT_EQ(lines, (std::vector<std::string>{"1,2,3", "4,5,6", "7,8,9", "10,11,12"})) << chunk;  // 13,14 unfinished
+  }
+}
+
+TEST(HyperImuTest, SplitterDropsOverlongLinesAndKeepsGoing) {
+  LineSplitter splitter;
+  std::vector<std::string> lines;
+  const std::string huge(3 * LineSplitter::kMaxLineBytes, '1');
+  splitter.feed(huge, [&](std::string_view l) { lines.emplace_back(l); });
+  splitter.feed(huge + "\n1,2,3\n", [&](std::string_view l) { lines.emplace_back(l); });
+  EXPECT_EQ(lines, (std::vector<std::string>{"1,2,3"}));
+  EXPECT_EQ(splitter.overlong(), 1u);
+}

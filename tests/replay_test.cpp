@@ -1,0 +1,188 @@
+// `pdr replay` and `pdr load` as binaries against the real pdrd: what the daemon stores
+// must be what the pipeline gives offline, acks must match batches, and the load generator
+// must account for every batch and position. No timing assertions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "clients/io/datasets.hpp"
+#include "clients/io/files.hpp"
+#include "clients/io/load_recording.hpp"
+#include "clients/pdr/phone_stream.hpp"
+#include "core/recording_replay.hpp"
+#include "protocol/recording_formats.hpp"
+#include "server/sequencer.hpp"
+#include "tests/daemon_fixture.hpp"
+
+using namespace pdr::test;
+using nlohmann::json;
+
+namespace {
+
+struct PdrRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+// Runs the pdr binary with `args` (already quoted where needed), capturing stdout.
+PdrRun run_pdr(const std::string& args) {
+  const std::string command = std::string(PDR_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot run " + command);
+  PdrRun run;
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+json run_pdr_json(const std::string& args) {
+  const PdrRun run = run_pdr(args);
+  const json out = json::parse(run.out, nullptr, false);
+  if (!out.is_object()) throw std::runtime_error("pdr " + args + " printed no JSON object: " + run.out);
+  return out;
+}
+
+std::string daemon_flags(const Daemon& d) {
+  return " --port " + std::to_string(d.http_port) + " --udp-port " + std::to_string(d.udp_port) + " --token " +
+         kPhoneToken + " --dashboard-token " + kDashboardToken;
+}
+
+// 20 s of a phone held flat by someone walking at 2 steps/s, 100 Hz, as a pdr-recording file.
+std::filesystem::path synthetic_walk(const std::filesystem::path& dir) {
+  pdr::Recording r;
+  r.name = "synthetic-walk";
+  r.format = "pdr-recording";
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 10 + k * 0.01;
+    const double bounce = 2.5 * std::sin(2 * std::numbers::pi * 2 * t);
+    r.accelerometer.push_back({t, {0.3 * bounce, 0.2, 9.81 + bounce}});
+    r.gyroscope.push_back({t + 0.002, {0.01, 0.0, 0.02 * std::sin(0.5 * t)}});
+    r.magnetometer.push_back({t + 0.004, {20.0, 5.0, -40.0}});
+  }
+  const auto path = dir / "walk.pdrrec";
+  pdr::io::write_file(path, pdr::protocol::serialize_pdr_recording(r));
+  return path;
+}
+
+std::vector<pdr::PositionEvent> offline_positions(const std::filesystem::path& recording) {
+  pdr::Pipeline pipeline;  // what `pdr run --model none` and a pdrd without --mode-model run
+  std::vector<pdr::PositionEvent> out;
+  for (const auto& e : pdr::run_recording(pipeline, pdr::io::load_recording(recording))) {
+    if (const auto* p = std::get_if<pdr::PositionEvent>(&e)) out.push_back(*p);
+  }
+  return out;
+}
+
+// The daemon's stored track equals the offline positions; the offline run also flushes the
+// filters at the end of the recording (Pipeline::finish), a live daemon never does, so it
+// may hold a last step more.
+void expect_stored_track_matches(const Daemon& d, const std::string& user,
+                                 const std::vector<pdr::PositionEvent>& want) {
+  const auto points = d.get_json("/v1/users/" + user + "/track").at("points");
+  ASSERT_GT(points.size(), 5u);
+  ASSERT_LE(points.size(), want.size());
+  EXPECT_GE(points.size() + 1, want.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(points[i].at("t_s").get<double>(), want[i].t_s) << i;
+    EXPECT_EQ(points[i].at("east_m").get<double>(), want[i].east_m) << i;
+    EXPECT_EQ(points[i].at("north_m").get<double>(), want[i].north_m) << i;
+  }
+}
+
+TEST(ReplayDaemonTest, WebSocketReplayIsFullyAckedAndStoresWhatThePipelineGives) {
+  const auto dir = fresh_dir("pdr-replay-ws");
+  Daemon d(dir);
+  const auto recording = synthetic_walk(dir);
+  const json r = run_pdr_json("replay " + recording.string() + daemon_flags(d) +
+                              " --user walker --session s1 --speed 0 --batch-s 0.25 --json");
+  EXPECT_EQ(r.at("batches"), 80);
+  EXPECT_EQ(r.at("sent"), 80);
+  EXPECT_EQ(r.at("acked"), 80);
+  EXPECT_EQ(r.at("duplicates"), 0);
+  EXPECT_EQ(r.at("missing_acks"), 0);
+  EXPECT_EQ(r.at("errors").size(), 0u);
+  EXPECT_EQ(r.at("samples_sent"), 6000);
+  EXPECT_EQ(r.at("daemon").at("batches"), 80);
+  expect_stored_track_matches(d, "walker", offline_positions(recording));
+
+  // The same session again: every batch is a duplicate, nothing is processed twice.
+  const json again = run_pdr_json("replay " + recording.string() + daemon_flags(d) +
+                                  " --user walker --session s1 --speed 0 --batch-s 0.25 --json");
+  EXPECT_EQ(again.at("acked"), 80);
+  EXPECT_EQ(again.at("duplicates"), 80);
+  expect_stored_track_matches(d, "walker", offline_positions(recording));
+}
+
+TEST(ReplayDaemonTest, UdpReplayWithLossLosesExactlyTheScheduledBatches) {
+  const auto dir = fresh_dir("pdr-replay-udp");
+  Daemon d(dir);
+  const auto recording = synthetic_walk(dir);
+  const json r = run_pdr_json("replay " + recording.string() + daemon_flags(d) +
+                              " --transport udp --user lossy --speed 40 --loss 0.1 --seed 3 --json");
+  // The same plan, computed here: which batches --loss 0.1 --seed 3 drops.
+  const auto samples = pdr::interleave_samples(pdr::io::load_recording(recording));
+  const auto batches = pdr::cli::make_batches(samples, 0.1, "lossy", "d", "s");
+  std::vector<double> ready(batches.size(), 0.0);
+  std::size_t lost = 0;
+  // The daemon's sequencer on what arrives: the batches after the last gap stay held while
+  // fewer than reorder-window (16) of them have come.
+  pdr::server::Sequencer<std::uint64_t> sequencer(16);
+  std::vector<std::uint64_t> released;
+  for (const auto& slot : pdr::cli::schedule_sends(ready, 0, 0.1, 0, 3)) {
+    if (slot.lost) {
+      ++lost;
+    } else {
+      sequencer.offer(slot.batch, slot.batch, false, released);
+    }
+  }
+  ASSERT_GT(lost, 0u);
+  EXPECT_EQ(r.at("batches"), batches.size());
+  EXPECT_EQ(r.at("lost_by_loss"), lost);
+  EXPECT_EQ(r.at("sent"), batches.size() - lost);
+  EXPECT_FALSE(r.contains("acked"));  // UDP has no acks
+  EXPECT_EQ(r.at("daemon").at("batches"), sequencer.counters().released);
+  EXPECT_EQ(r.at("daemon").at("lost"), sequencer.counters().lost);
+}
+
+TEST(ReplayDaemonTest, ReplayToNoDaemonFailsClearly) {
+  const auto dir = fresh_dir("pdr-replay-none");
+  const PdrRun run = run_pdr("replay " + synthetic_walk(dir).string() + " --port 1 --speed 0");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.out.find("error"), std::string::npos) << run.out;
+}
+
+TEST(LoadDaemonTest, TinyLoadAccountsForEveryBatchAndPosition) {
+  const auto dir = fresh_dir("pdr-load");
+  Daemon d(dir);
+  const auto recording = synthetic_walk(dir);
+  const json r = run_pdr_json("load --phones 5 --duration 4 --model none --grace-s 5 " + recording.string() +
+                              daemon_flags(d) + " --json");
+  EXPECT_EQ(r.at("connected"), 5);
+  EXPECT_GT(r.at("batches_sent").get<int>(), 50);
+  EXPECT_EQ(r.at("acked"), r.at("batches_sent"));
+  EXPECT_EQ(r.at("missing_acks"), 0);
+  EXPECT_EQ(r.at("ack_errors"), 0);
+  EXPECT_EQ(r.at("daemon_batches_in"), r.at("batches_sent"));
+  EXPECT_GT(r.at("positions_expected").get<int>(), 5);
+  EXPECT_EQ(r.at("positions_received"), r.at("positions_expected"));
+  EXPECT_EQ(r.at("positions_unexpected"), 0);  // the offline pipeline predicted every one
+  EXPECT_EQ(r.at("dropped"), 0);
+  EXPECT_TRUE(r.at("latency_ms_p99").is_number());
+}
+
+TEST(ReplayDatasetTest, TyrexRecordingOverWebSocketMatchesTheOfflinePipeline) {
+  const auto datasets = pdr::io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const auto recording = *datasets / "tyrex-attitude" / "Guillaume_Nexus5_NoDist_Texting";
+  Daemon d(fresh_dir("pdr-replay-tyrex"));
+  const json r = run_pdr_json("replay " + recording.string() + daemon_flags(d) + " --user tyrex --speed 0 --json");
+  EXPECT_EQ(r.at("acked"), r.at("batches"));
+  EXPECT_EQ(r.at("missing_acks"), 0);
+  expect_stored_track_matches(d, "tyrex", offline_positions(recording));
+}
+
+}  // namespace
