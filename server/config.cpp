@@ -149,6 +149,9 @@ const std::vector<Setting>& settings() {
        "fields of a HyperIMU line in the app's order: timestamp (first, if sent), accelerometer, gyroscope, "
        "magnetometer, pressure, skipN",
        PDR_STRING(hyperimu_format)},
+      {"hyperimu-device-formats",
+       "comma-separated DEVICE=FIELD;FIELD;...: a phone's own hyperimu-format (DEVICE: hyperimu-<its address>)",
+       PDR_LIST(hyperimu_device_formats)},
       {"hyperimu-sampling-ms", "HyperIMU's sampling period, ms: the line spacing when the format has no timestamp",
        PDR_UINT(hyperimu_sampling_ms, 60000)},
       {"sensorserver-phones", "comma-separated USER@HOST:PORT of phones running SensorServer; pdrd connects to them",
@@ -263,8 +266,9 @@ CommandLine parse_command_line(int argc, const char* const* argv, const char* co
 
 namespace {
 
-const std::string* device_entry(const Config& config, const std::string& device) {
-  for (const auto& entry : config.device_users) {
+// The entry "DEVICE=..." of a per-device list, or null.
+const std::string* device_entry(const std::vector<std::string>& list, const std::string& device) {
+  for (const auto& entry : list) {
     if (entry.size() > device.size() && entry.compare(0, device.size(), device) == 0 && entry[device.size()] == '=') {
       return &entry;
     }
@@ -275,11 +279,21 @@ const std::string* device_entry(const Config& config, const std::string& device)
 }  // namespace
 
 std::string user_for_device(const Config& config, const std::string& device) {
-  const std::string* entry = device_entry(config, device);
+  const std::string* entry = device_entry(config.device_users, device);
   return entry ? entry->substr(device.size() + 1) : device;
 }
 
-bool device_listed(const Config& config, const std::string& device) { return device_entry(config, device) != nullptr; }
+bool device_listed(const Config& config, const std::string& device) {
+  return device_entry(config.device_users, device) != nullptr;
+}
+
+std::string hyperimu_format_for(const Config& config, const std::string& device) {
+  const std::string* entry = device_entry(config.hyperimu_device_formats, device);
+  if (!entry) return config.hyperimu_format;
+  std::string format = entry->substr(device.size() + 1);
+  std::replace(format.begin(), format.end(), ';', ',');
+  return format;
+}
 
 SensorServerPhone parse_sensor_server_phone(const std::string& entry) {
   const auto at = entry.find('@');
@@ -351,6 +365,16 @@ void validate(const Config& config) {
     protocol::parse_hyperimu_format(config.hyperimu_format);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("hyperimu-format: ") + e.what());
+  }
+  for (const auto& entry : config.hyperimu_device_formats) {
+    const auto eq = entry.find('=');
+    const std::string device = entry.substr(0, eq);
+    try {
+      if (eq == std::string::npos || !protocol::valid_id(device)) throw std::invalid_argument("expected DEVICE=FIELD;FIELD;...");
+      protocol::parse_hyperimu_format(hyperimu_format_for(config, device));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError("hyperimu-device-formats: '" + entry + "': " + e.what());
+    }
   }
   if (config.hyperimu_sampling_ms == 0) throw ConfigError("hyperimu-sampling-ms: must be at least 1");
   for (const auto& entry : config.sensorserver_phones) parse_sensor_server_phone(entry);

@@ -51,6 +51,9 @@ struct Config {
   std::uint16_t hyperimu_port = 0;        // HyperIMU over TCP (unauthenticated); 0 = off
   std::string hyperimu_format = "timestamp,accelerometer,gyroscope,magnetometer";  // fields of one line
   unsigned hyperimu_sampling_ms = 10;     // line spacing when the format has no timestamp
+  // Per phone: "hyperimu-<address>=FIELD;FIELD;..." (';' between fields, the list being
+  // comma-separated), for phones whose app sends other sensors than hyperimu-format says.
+  std::vector<std::string> hyperimu_device_formats;
   std::vector<std::string> sensorserver_phones;  // USER@HOST:PORT of phones running SensorServer
   // Asked of each phone; one the phone lacks makes SensorServer refuse the connection.
   std::vector<std::string> sensorserver_types{"android.sensor.accelerometer", "android.sensor.gyroscope",
@@ -84,6 +87,9 @@ CommandLine parse_command_line(int argc, const char* const* argv, const char* co
 std::string user_for_device(const Config& config, const std::string& device);
 /// True when device-users has an entry for `device`.
 bool device_listed(const Config& config, const std::string& device);
+/// The HyperIMU line format of `device` ("hyperimu-<address>"): its hyperimu-device-formats
+/// entry, else hyperimu-format; comma-separated fields, for protocol::parse_hyperimu_format.
+std::string hyperimu_format_for(const Config& config, const std::string& device);
 
 /// A sensorserver-phones entry, USER@HOST:PORT.
 struct SensorServerPhone {

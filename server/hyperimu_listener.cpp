@@ -5,13 +5,23 @@
 
 namespace pdr::server {
 
+namespace {
+
+std::string device_of(const tcp::socket& socket) {
+  beast::error_code ec;
+  const auto peer = socket.remote_endpoint(ec);
+  return protocol::sanitize_id("hyperimu-" + (ec ? std::string("unknown") : peer.address().to_string()));
+}
+
+}  // namespace
+
 HyperImuConnection::HyperImuConnection(SharedState& state, tcp::socket&& socket)
     : state_(state),
       stream_(std::move(socket)),
-      format_(protocol::parse_hyperimu_format(state.config().hyperimu_format)) {
+      device_(device_of(stream_.socket())),
+      format_(protocol::parse_hyperimu_format(hyperimu_format_for(state.config(), device_))) {
   beast::error_code ec;
   const auto peer = stream_.socket().remote_endpoint(ec);
-  device_ = protocol::sanitize_id("hyperimu-" + (ec ? std::string("unknown") : peer.address().to_string()));
   user_ = user_for_device(state_.config(), device_);
   app_session_ = "tcp-" + std::to_string(ec ? 0 : peer.port());
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);

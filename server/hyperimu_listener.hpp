@@ -26,8 +26,8 @@ class HyperImuConnection : public std::enable_shared_from_this<HyperImuConnectio
 
   SharedState& state_;
   beast::tcp_stream stream_;
-  const protocol::HyperImuFormat format_;
-  std::string device_;   // "hyperimu-" + the peer's address
+  const std::string device_;  // "hyperimu-" + the peer's address
+  const protocol::HyperImuFormat format_;  // hyperimu-device-formats for device_, else hyperimu-format
   std::string user_;
   std::string app_session_;
   std::array<char, 4096> buffer_;

@@ -249,7 +249,11 @@ TEST(ServerAdaptersDatasetTest, HyperImuLinesGiveThePipelinesPositions) {
   const auto want = reference_positions(as_the_adapter_converts(sent, time_ns, time_ns.front()));
 
   const auto dir = fresh_dir("pdrd-hyperimu");
-  Daemon daemon(dir, {"--hyperimu-port=" + std::to_string(free_tcp_port()), "--device-users=hyperimu-127.0.0.1=bob"});
+  // The phone's own field order (hyperimu-device-formats) wins over the global one, which
+  // would read these lines wrongly.
+  Daemon daemon(dir, {"--hyperimu-port=" + std::to_string(free_tcp_port()), "--device-users=hyperimu-127.0.0.1=bob",
+                      "--hyperimu-format=accelerometer",
+                      "--hyperimu-device-formats=hyperimu-127.0.0.1=timestamp;accelerometer;gyroscope;magnetometer"});
   {
     TcpClient phone(hyperimu_port(dir));
     std::mt19937 random(7);
@@ -405,6 +409,15 @@ TEST(ServerAdaptersTest, AdapterSettingsAreValidated) {
     EXPECT_THROW(pdr::server::validate(b), ConfigError) << bad;
   }
   Config f;
+  f.hyperimu_device_formats = {"hyperimu-10.0.0.2=timestamp;accelerometer;pressure"};
+  EXPECT_EQ(pdr::server::hyperimu_format_for(f, "hyperimu-10.0.0.2"), "timestamp,accelerometer,pressure");
+  EXPECT_EQ(pdr::server::hyperimu_format_for(f, "hyperimu-10.0.0.3"), f.hyperimu_format);
+  EXPECT_NO_THROW(pdr::server::validate(f));
+  for (const char* bad : {"hyperimu-10.0.0.2", "hyperimu-10.0.0.2=compass", "=accelerometer"}) {
+    Config b;
+    b.hyperimu_device_formats = {bad};
+    EXPECT_THROW(pdr::server::validate(b), ConfigError) << bad;
+  }
   f.hyperimu_format = "timestamp,compass";
   EXPECT_THROW(pdr::server::validate(f), ConfigError);
   const auto phone = pdr::server::parse_sensor_server_phone("carol@192.168.1.20:8080");
