@@ -16,6 +16,20 @@ namespace {
   throw std::runtime_error(what + ": " + ec.message());
 }
 
+// Runs the client's handlers until `ready()` holds (true) or `timeout` has passed (false).
+// An operation still pending at the timeout stays pending: a later call completes it.
+template <class Ready>
+bool run_until(net::io_context& io, Ready ready, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::steady_clock::duration::zero()) return false;
+    io.restart();
+    io.run_one_for(left);
+  }
+  return true;
+}
+
 }  // namespace
 
 HttpReply http_request(const std::string& host, std::uint16_t port, const std::string& method,
@@ -56,14 +70,8 @@ struct WebSocketClient::Impl {
   std::optional<beast::error_code> read_result;
 
   void run_until(const bool& done, std::chrono::milliseconds timeout, const char* what) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (!done) {
-      io.restart();
-      const auto left = deadline - std::chrono::steady_clock::now();
-      if (left <= std::chrono::steady_clock::duration::zero()) {
-        throw std::runtime_error(std::string("websocket ") + what + ": timed out");
-      }
-      io.run_one_for(left);
+    if (!client::run_until(io, [&done] { return done; }, timeout)) {
+      throw std::runtime_error(std::string("websocket ") + what + ": timed out");
     }
   }
 };
@@ -108,12 +116,7 @@ std::optional<std::string> WebSocketClient::receive(std::chrono::milliseconds ti
     m.read_result.reset();
     m.ws.async_read(m.buffer, [&m](beast::error_code ec, std::size_t) { m.read_result = ec; });
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!m.read_result && std::chrono::steady_clock::now() < deadline) {
-    m.io.restart();
-    m.io.run_one_for(deadline - std::chrono::steady_clock::now());
-  }
-  if (!m.read_result) return std::nullopt;
+  if (!run_until(m.io, [&m] { return m.read_result.has_value(); }, timeout)) return std::nullopt;
   m.reading = false;
   if (*m.read_result) throw_error(*m.read_result, "websocket receive");
   std::string text = beast::buffers_to_string(m.buffer.data());
@@ -162,12 +165,7 @@ std::optional<std::vector<std::byte>> UdpClient::receive(std::chrono::millisecon
     m.socket.async_receive_from(net::buffer(m.buffer), m.sender,
                                 [&m](beast::error_code ec, std::size_t bytes) { m.received.emplace(ec, bytes); });
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!m.received && std::chrono::steady_clock::now() < deadline) {
-    m.io.restart();
-    m.io.run_one_for(deadline - std::chrono::steady_clock::now());
-  }
-  if (!m.received) return std::nullopt;
+  if (!run_until(m.io, [&m] { return m.received.has_value(); }, timeout)) return std::nullopt;
   m.receiving = false;
   if (m.received->first) throw_error(m.received->first, "udp receive");
   return std::vector<std::byte>(m.buffer.begin(), m.buffer.begin() + static_cast<std::ptrdiff_t>(m.received->second));
