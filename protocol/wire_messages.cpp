@@ -66,36 +66,6 @@ std::optional<ParseError> read_number(const json& v, const std::string& where, d
   return std::nullopt;
 }
 
-// Reads one stream, keeping the phone's order.
-std::optional<ParseError> read_stream(const json& samples, const StreamName& stream,
-                                      std::size_t& total, std::vector<RawSample>& out) {
-  const json* rows = find(samples, stream.key);
-  if (!rows) return std::nullopt;
-  const std::string name = std::string("samples.") + stream.key;
-  if (!rows->is_array()) return ParseError{WireError::wrong_type, name + ": must be an array"};
-  total += rows->size();
-  if (total > kMaxSamplesPerBatch) {
-    return ParseError{WireError::too_large,
-                      "samples: more than " + std::to_string(kMaxSamplesPerBatch) + " in one batch"};
-  }
-  out.reserve(rows->size());
-  for (std::size_t i = 0; i < rows->size(); ++i) {
-    const json& row = (*rows)[i];
-    const std::string where = name + "[" + std::to_string(i) + "]";
-    if (!row.is_array() || row.size() != stream.values + 1) {
-      return ParseError{WireError::wrong_type,
-                        where + ": must be [t_s, " + (stream.values == 3 ? "x, y, z]" : "value]")};
-    }
-    RawSample s{stream.sensor, 0, {0, 0, 0}};
-    if (auto e = read_number(row[0], where + "[0]", s.t_s)) return e;
-    for (std::size_t k = 0; k < stream.values; ++k) {
-      if (auto e = read_number(row[k + 1], where + "[" + std::to_string(k + 1) + "]", s.value[k])) return e;
-    }
-    out.push_back(s);
-  }
-  return std::nullopt;
-}
-
 // Merges per-stream sequences by time without reordering any stream; at equal times the
 // earlier stream in kStreams goes first. This is what interleave_samples' stable sort gives
 // for a recording, so a recording sent in batches reaches the pipeline in the same order.
@@ -115,6 +85,295 @@ std::vector<RawSample> merge_streams(std::array<std::vector<RawSample>, kStreams
   }
   return out;
 }
+
+// A batch read in one pass with nlohmann's SAX interface: no JSON tree, no allocation per
+// number. This is pdrd's hottest path under load (each phone sends ten batches a second).
+// Errors are remembered, not returned at once, so that the error reported is the one a
+// check of the whole document in field order (type, v, ids, seq, samples, streams in kStreams
+// order) finds first; a malformed document is reported as such whatever else is wrong with it.
+class BatchReader : public nlohmann::json_sax<json> {
+ public:
+  Parsed<IngestBatch> result() {
+    auto fail = [](WireError code, std::string detail) { return failure<IngestBatch>(code, std::move(detail)); };
+    if (!top_is_object_) return fail(WireError::wrong_type, "message: must be a JSON object");
+    if (!type_seen_) return fail(WireError::missing_field, "type: required");
+    if (!type_is_batch_) return fail(WireError::wrong_type, "type: must be \"batch\"");
+    if (!version_seen_) return fail(WireError::missing_field, "v: required");
+    if (!version_ok_) {
+      return fail(WireError::unsupported_version, "v: this server speaks version " + std::to_string(kProtocolVersion));
+    }
+    for (auto& id : ids_) {
+      if (auto e = id.check()) return {std::nullopt, std::move(*e)};
+    }
+    if (!seq_seen_) return fail(WireError::missing_field, "seq: required");
+    if (!seq_ok_) return fail(WireError::wrong_type, "seq: must be a non-negative integer");
+    if (!samples_seen_) return fail(WireError::missing_field, "samples: required");
+    if (!samples_is_object_) return fail(WireError::wrong_type, "samples: must be an object");
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < kStreams.size(); ++k) {
+      const Stream& stream = streams_[k];
+      if (stream.not_array) {
+        return fail(WireError::wrong_type, std::string("samples.") + kStreams[k].key + ": must be an array");
+      }
+      total += stream.rows;
+      if (total > kMaxSamplesPerBatch) {
+        return fail(WireError::too_large, "samples: more than " + std::to_string(kMaxSamplesPerBatch) + " in one batch");
+      }
+      if (stream.error) return {std::nullopt, *stream.error};
+    }
+    std::array<std::vector<RawSample>, kStreams.size()> samples;
+    for (std::size_t k = 0; k < kStreams.size(); ++k) samples[k] = std::move(streams_[k].samples);
+    IngestBatch batch;
+    batch.user = std::move(ids_[0].value);
+    batch.device = std::move(ids_[1].value);
+    batch.session = std::move(ids_[2].value);
+    batch.token = std::move(ids_[3].value);
+    batch.seq = seq_;
+    batch.samples = merge_streams(samples);
+    return {std::move(batch), {}};
+  }
+
+  bool null() override { return scalar(Scalar::other); }
+  bool boolean(bool) override { return scalar(Scalar::other); }
+  bool number_integer(number_integer_t v) override {
+    number_ = static_cast<double>(v);
+    return scalar(Scalar::number);
+  }
+  bool number_unsigned(number_unsigned_t v) override {
+    number_ = static_cast<double>(v);
+    unsigned_ = v;
+    return scalar(Scalar::unsigned_number);
+  }
+  bool number_float(number_float_t v, const string_t&) override {
+    number_ = v;
+    return scalar(Scalar::number);
+  }
+  bool string(string_t& v) override {
+    string_ = &v;
+    return scalar(Scalar::string);
+  }
+  bool binary(binary_t&) override { return scalar(Scalar::other); }
+  bool key(string_t& k) override {
+    if (skip_ == 0) key_ = std::move(k);
+    return true;
+  }
+  bool start_object(std::size_t) override { return container(true); }
+  bool start_array(std::size_t) override { return container(false); }
+  bool end_object() override { return end_container(); }
+  bool end_array() override { return end_container(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
+  enum class Scalar { number, unsigned_number, string, other };
+  // Where the reader is: each level is entered by a container that matters to a batch;
+  // containers anywhere else are skipped whole.
+  enum class Level { none, top, samples, stream, row };
+
+  struct Id {
+    const char* key;
+    bool required;
+    bool seen = false;
+    bool is_string = false;
+    std::string value;
+    std::optional<ParseError> check() const {
+      if (!seen) {
+        if (!required) return std::nullopt;
+        return ParseError{WireError::missing_field, std::string(key) + ": required"};
+      }
+      if (!is_string) return ParseError{WireError::wrong_type, std::string(key) + ": must be a string"};
+      if (!valid_id(value)) {
+        return ParseError{WireError::bad_id, std::string(key) + ": 1 to " + std::to_string(kMaxIdBytes) +
+                                                 " characters from A-Z a-z 0-9 . _ -"};
+      }
+      return std::nullopt;
+    }
+  };
+
+  struct Stream {
+    bool not_array = false;
+    std::size_t rows = 0;
+    std::optional<ParseError> error;  // the first, in the phone's row order
+    std::vector<RawSample> samples;
+  };
+
+  std::string where(std::size_t row) const {
+    return std::string("samples.") + kStreams[stream_].key + "[" + std::to_string(row) + "]";
+  }
+  void row_error(std::string detail) {
+    Stream& s = streams_[stream_];
+    if (!s.error) s.error = ParseError{WireError::wrong_type, std::move(detail)};
+  }
+  std::string row_shape() const {
+    return kStreams[stream_].values == 3 ? ": must be [t_s, x, y, z]" : ": must be [t_s, value]";
+  }
+
+  bool scalar(Scalar kind) {
+    if (skip_ > 0) return true;
+    switch (level_) {
+      case Level::none: break;  // a bare scalar document: top_is_object_ stays false
+      case Level::top: top_value(kind); break;
+      case Level::samples:
+        if (select_stream()) streams_[stream_].not_array = true;
+        break;
+      case Level::stream:
+        row_error(where(streams_[stream_].rows) + row_shape());
+        ++streams_[stream_].rows;
+        break;
+      case Level::row:
+        if (kind == Scalar::number || kind == Scalar::unsigned_number) {
+          if (column_ < 4) row_values_[column_] = number_;
+        } else if (!bad_column_) {
+          bad_column_ = column_;
+        }
+        ++column_;
+        break;
+    }
+    return true;
+  }
+
+  void top_value(Scalar kind) {
+    if (key_ == "type") {
+      type_seen_ = true;
+      type_is_batch_ = kind == Scalar::string && *string_ == "batch";
+    } else if (key_ == "v") {
+      version_seen_ = true;
+      version_ok_ = kind != Scalar::string && kind != Scalar::other && number_ == kProtocolVersion;
+    } else if (key_ == "seq") {
+      seq_seen_ = true;
+      seq_ok_ = kind == Scalar::unsigned_number;
+      seq_ = unsigned_;
+    } else if (key_ == "samples") {
+      samples_seen_ = true;
+      samples_is_object_ = false;
+    } else {
+      for (auto& id : ids_) {
+        if (key_ != id.key) continue;
+        id.seen = true;
+        id.is_string = kind == Scalar::string;
+        if (id.is_string) id.value = std::move(*string_);
+      }
+    }
+  }
+
+  // The stream named by key_ becomes current, starting afresh (a repeated key: the last wins).
+  bool select_stream() {
+    for (std::size_t k = 0; k < kStreams.size(); ++k) {
+      if (key_ == kStreams[k].key) {
+        stream_ = k;
+        streams_[k] = Stream{};
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool container(bool object) {
+    if (skip_ > 0) {
+      ++skip_;
+      return true;
+    }
+    switch (level_) {
+      case Level::none:
+        if (object) {
+          top_is_object_ = true;
+          level_ = Level::top;
+        } else {
+          skip_ = 1;
+        }
+        return true;
+      case Level::top:
+        if (key_ == "samples") {
+          samples_seen_ = true;
+          samples_is_object_ = object;
+          if (object) {
+            level_ = Level::samples;
+            return true;
+          }
+        } else {
+          top_value(Scalar::other);
+        }
+        break;
+      case Level::samples:
+        if (select_stream()) {
+          if (!object) {
+            level_ = Level::stream;
+            return true;
+          }
+          streams_[stream_].not_array = true;
+        }
+        break;
+      case Level::stream:
+        if (!object) {
+          level_ = Level::row;
+          column_ = 0;
+          bad_column_.reset();
+          return true;
+        }
+        row_error(where(streams_[stream_].rows) + row_shape());
+        ++streams_[stream_].rows;
+        break;
+      case Level::row:
+        if (!bad_column_) bad_column_ = column_;
+        ++column_;
+        break;
+    }
+    skip_ = 1;
+    return true;
+  }
+
+  bool end_container() {
+    if (skip_ > 0) {
+      --skip_;
+      return true;
+    }
+    switch (level_) {
+      case Level::none: break;
+      case Level::top: level_ = Level::none; break;
+      case Level::samples: level_ = Level::top; break;
+      case Level::stream: level_ = Level::samples; break;
+      case Level::row: end_row(); level_ = Level::stream; break;
+    }
+    return true;
+  }
+
+  void end_row() {
+    Stream& s = streams_[stream_];
+    const StreamName& name = kStreams[stream_];
+    const std::size_t row = s.rows++;
+    if (column_ != name.values + 1) {
+      row_error(where(row) + row_shape());
+    } else if (bad_column_) {
+      row_error(where(row) + "[" + std::to_string(*bad_column_) + "]: must be a number");
+    } else if (!s.error && s.rows <= kMaxSamplesPerBatch) {
+      s.samples.push_back({name.sensor, row_values_[0], {row_values_[1], name.values == 3 ? row_values_[2] : 0,
+                                                        name.values == 3 ? row_values_[3] : 0}});
+    }
+  }
+
+  Level level_ = Level::none;
+  int skip_ = 0;  // depth inside a container being skipped
+  std::string key_;
+  double number_ = 0;
+  std::uint64_t unsigned_ = 0;
+  string_t* string_ = nullptr;
+
+  bool top_is_object_ = false;
+  bool type_seen_ = false, type_is_batch_ = false;
+  bool version_seen_ = false, version_ok_ = false;
+  bool seq_seen_ = false, seq_ok_ = false;
+  std::uint64_t seq_ = 0;
+  bool samples_seen_ = false, samples_is_object_ = false;
+  std::array<Id, 4> ids_{{{"user", true, false, false, {}},
+                           {"device", true, false, false, {}},
+                           {"session", true, false, false, {}},
+                           {"token", false, false, false, {}}}};
+
+  std::array<Stream, kStreams.size()> streams_{};
+  std::size_t stream_ = 0;
+  std::size_t column_ = 0;
+  std::optional<std::size_t> bad_column_;
+  std::array<double, 4> row_values_{};
+};
 
 std::size_t stream_index(SensorType sensor) {
   for (std::size_t k = 0; k < kStreams.size(); ++k) {
@@ -173,34 +432,11 @@ Parsed<IngestBatch> parse_batch(std::string_view text) {
     return failure<IngestBatch>(WireError::too_large,
                                 "message: more than " + std::to_string(kMaxBatchBytes) + " bytes");
   }
-  const json doc = parse_object(text);
-  if (doc.is_discarded()) return failure<IngestBatch>(WireError::malformed_json, "message: not valid JSON");
-  if (!doc.is_object()) return failure<IngestBatch>(WireError::wrong_type, "message: must be a JSON object");
-  const json* type = find(doc, "type");
-  if (!type) return failure<IngestBatch>(WireError::missing_field, "type: required");
-  if (*type != "batch") return failure<IngestBatch>(WireError::wrong_type, "type: must be \"batch\"");
-  const json* version = find(doc, "v");
-  if (!version) return failure<IngestBatch>(WireError::missing_field, "v: required");
-  if (*version != kProtocolVersion) {
-    return failure<IngestBatch>(WireError::unsupported_version,
-                                "v: this server speaks version " + std::to_string(kProtocolVersion));
+  BatchReader reader;
+  if (!json::sax_parse(text.begin(), text.end(), &reader)) {
+    return failure<IngestBatch>(WireError::malformed_json, "message: not valid JSON");
   }
-  IngestBatch batch;
-  for (auto e : {read_id(doc, "user", true, batch.user), read_id(doc, "device", true, batch.device),
-                 read_id(doc, "session", true, batch.session), read_id(doc, "token", false, batch.token),
-                 read_seq(doc, batch.seq)}) {
-    if (e) return {std::nullopt, std::move(*e)};
-  }
-  const json* samples = find(doc, "samples");
-  if (!samples) return failure<IngestBatch>(WireError::missing_field, "samples: required");
-  if (!samples->is_object()) return failure<IngestBatch>(WireError::wrong_type, "samples: must be an object");
-  std::array<std::vector<RawSample>, kStreams.size()> streams;
-  std::size_t total = 0;
-  for (std::size_t k = 0; k < kStreams.size(); ++k) {
-    if (auto e = read_stream(*samples, kStreams[k], total, streams[k])) return {std::nullopt, std::move(*e)};
-  }
-  batch.samples = merge_streams(streams);
-  return {std::move(batch), {}};
+  return reader.result();
 }
 
 std::string serialize_batch(const IngestBatch& batch) {

@@ -48,6 +48,9 @@ void Listener::do_accept() {
 
 void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted) return;  // closed: shutting down
+  // Positions and acks are small messages that must leave at once: Nagle's algorithm would hold
+  // one back until the peer's (delayed, up to 40 ms) ACK of the previous one.
+  if (!ec) socket.set_option(tcp::no_delay(true), ec);
   if (ec) {
     fail(ec, "accept");
   } else if (on_connection_) {

@@ -55,6 +55,7 @@ void SensorServerConnector::on_resolve(beast::error_code ec, tcp::resolver::resu
 
 void SensorServerConnector::on_connect(beast::error_code ec, tcp::endpoint) {
   if (ec) return retry_later(ec, "connect");
+  beast::get_lowest_layer(*ws_).socket().set_option(tcp::no_delay(true), ec);  // readings leave at once
   beast::get_lowest_layer(*ws_).expires_never();  // the websocket stream's own timeouts from here
   auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::client);
   timeouts.handshake_timeout = seconds(state_.config().read_timeout_s);
