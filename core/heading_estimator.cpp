@@ -19,6 +19,7 @@ HeadingEstimator::HeadingEstimator(const HeadingEstimatorSettings& settings)
     : settings_(settings),
       attitude_(settings.attitude),
       offset_(settings.offset),
+      vote_(settings.ambiguity_vote),
       disturbance_(settings.magnetic_reference, settings.disturbance),
       buffer_(kBufferFrames) {
   horizontal_.reserve(kBufferFrames);
@@ -27,6 +28,7 @@ HeadingEstimator::HeadingEstimator(const HeadingEstimatorSettings& settings)
 void HeadingEstimator::reset() {
   attitude_.reset();
   offset_.reset();
+  vote_.reset();
   buffer_.clear();
   last_vertical_rotation_rad_ = 0;
   last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
@@ -46,6 +48,7 @@ void HeadingEstimator::feed(const ImuFrame& frame) {
   b.mag_device = b.has_mag ? frame.mag : Eigen::Vector3d::Zero();
   b.mag_world = to_world * b.mag_device;
   b.up_device = attitude_.up_in_device();
+  b.vertical_rotation_rad = attitude_.vertical_rotation_rad();
   buffer_.push_back(b);
 }
 
@@ -132,8 +135,15 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
   stride = stride.subspan(static_cast<std::size_t>(recent - stride.begin()));
 
   if (attitude_.initialised()) {
-    e.gyro_heading_change_rad = -(attitude_.vertical_rotation_rad() - last_vertical_rotation_rad_);
-    last_vertical_rotation_rad_ = attitude_.vertical_rotation_rad();
+    double sum = 0;
+    int n = 0;
+    for_each_buffered(stride.front().t_s, stride.back().t_s, [&](const Buffered& b) {
+      sum += b.vertical_rotation_rad;
+      ++n;
+    });
+    const double mean = n > 0 ? sum / n : attitude_.vertical_rotation_rad();
+    e.gyro_heading_change_rad = -(mean - last_vertical_rotation_rad_);
+    last_vertical_rotation_rad_ = mean;
   }
   e.field = stride_field(stride);
   if (settings_.magnetic_reference.field_ut > 0 && e.field) {
@@ -145,15 +155,21 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
   double offset = HeadingEstimate::kNone, pca = HeadingEstimate::kNone, pca_ga = HeadingEstimate::kNone;
   if (const auto axes = stride_axes(stride)) {
     e.pca_ga = pca_ga_heading(stride, *axes, pose);
-    if (e.pca_ga) pca_ga = e.pca_ga->heading_rad;
+    if (e.pca_ga) {
+      vote_.apply(pose, *e.pca_ga);
+      pca_ga = e.pca_ga->heading_rad;
+    }
     if (const auto h = stride_pca(stride, *axes, e.pca_ga ? pca_ga : heading_rad_)) pca = *h;
     // The offset learns only from strides where PCA and PCA-GA agree: on a held phone each
     // alone is often tens of degrees off (tyrex-attitude Texting, Phoning).
     const bool agree = std::abs(wrap_angle(pca - pca_ga)) < settings_.offset_reference_agreement_rad;
     if (const auto h = offset_.update(pose, *axes, agree ? std::optional<double>(pca_ga) : std::nullopt)) offset = *h;
   }
-  const bool offset_pose = pose == Pose::Holding || pose == Pose::Calling;
-  const double magnetic = offset_pose && std::isfinite(offset) ? offset : pca_ga;
+  // The offset method in every pose once it has learnt: on tyrex-attitude a device direction
+  // with a constant offset follows the walk within 5-14 degrees (median, every pose but
+  // Swinging), while a single stride's PCA-GA right vector is 20-75 degrees off even with the
+  // captured attitude. PCA-GA remains the offset's reference and the fallback.
+  const double magnetic = std::isfinite(offset) ? offset : pca_ga;
 
   fuse(e, magnetic, pose);
   const auto true_north = [&](double h) { return std::isfinite(h) ? wrap_angle(h + settings_.declination_rad) : h; };

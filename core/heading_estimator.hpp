@@ -6,8 +6,8 @@
 //
 // Robust heading: a one-state Kalman filter on the heading. Each stride it is predicted
 // with the gyro-integrated rotation about the vertical since the previous stride, and
-// corrected with the magnetic heading of the pose's method (offset for Holding and Calling,
-// PCA-GA for Swinging and Pocket) unless the stride's field is disturbed; once the field is
+// corrected with the magnetic heading of the offset method once it has learnt (in every pose:
+// see update()), PCA-GA before, unless the stride's field is disturbed; once the field is
 // clean again the correction pulls the heading back to magnetic.
 
 #include <Eigen/Core>
@@ -24,6 +24,7 @@
 #include "core/magnetic_disturbance.hpp"
 #include "core/motion_mode.hpp"
 #include "core/pca_heading.hpp"
+#include "core/right_vector_vote.hpp"
 #include "core/ring_buffer.hpp"
 
 namespace pdr {
@@ -46,8 +47,8 @@ struct HeadingEstimate {
   // had none (e.g. the offset is not learnt yet, the right vector was vertical).
   double offset_rad = kNone;    // heading-offset method
   double pca_rad = kNone;       // traditional PCA, ambiguity resolved towards PCA-GA
-  double pca_ga_rad = kNone;    // PCA-GA with the pose's ambiguity cue
-  double magnetic_rad = kNone;  // the pose's method: offset (Holding, Calling) else PCA-GA
+  double pca_ga_rad = kNone;    // PCA-GA, sign by the pose's ambiguity cue voted over the pose
+  double magnetic_rad = kNone;  // the robust heading's input: offset once learnt, else PCA-GA
 
   double gyro_heading_change_rad = 0;  // clockwise rotation since the previous stride
   std::optional<PcaGaResult> pca_ga;   // PCA-GA details (right vector, cue margin)
@@ -60,6 +61,7 @@ struct HeadingEstimatorSettings {
   GravitySource gravity = GravitySource::StrideMean;
   AttitudeFilterSettings attitude = kDefaultAttitudeFilterSettings;
   HeadingOffsetSettings offset = kDefaultHeadingOffsetSettings;
+  RightVectorVoteSettings ambiguity_vote = kDefaultRightVectorVoteSettings;
   double offset_reference_agreement_rad = 0.35;  // PCA and PCA-GA within this (20 degrees)
                                                  // make a stride a reference for the offset
   MagneticReference magnetic_reference{};  // field_ut = 0 turns disturbance detection off
@@ -95,6 +97,7 @@ class HeadingEstimator {
     Eigen::Vector3d mag_world{0, 0, 0};
     Eigen::Vector3d up_device{0, 0, 1};
     Eigen::Vector3d mag_device{0, 0, 0};
+    double vertical_rotation_rad = 0;  // the filter's accumulated rotation about the vertical
     bool has_mag = false;
   };
 
@@ -111,9 +114,12 @@ class HeadingEstimator {
   HeadingEstimatorSettings settings_;
   AttitudeFilter attitude_;
   HeadingOffset offset_;
+  RightVectorVote vote_;
   MagneticDisturbance disturbance_;
   RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames
   std::vector<Eigen::Vector2d> horizontal_;  // scratch for PCA, capacity kBufferFrames
+  // The filter's vertical rotation averaged over the previous stride: the magnetic headings
+  // describe a whole stride, so the gyro carries the heading from stride mean to stride mean.
   double last_vertical_rotation_rad_ = 0;
   double last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
   double heading_rad_ = 0;   // Kalman state: robust heading, magnetic north

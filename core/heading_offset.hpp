@@ -1,16 +1,23 @@
 #pragma once
 // Heading-offset method (the paper's choice for Holding and Calling): the heading of a
-// device axis that is fixed relative to the walker while the pose is stable, minus the
-// offset between that axis and the walking direction. The offset is learnt while the pose
-// is stable, as the circular mean of (device axis heading - an independent per-stride
-// walking direction), and re-learnt from scratch when the pose changes. Both headings come
-// from the same earth axes, so a disturbed magnetic field cancels out of the offset.
+// device direction that is fixed relative to the walker while the pose is stable. The offset
+// between the device and the walking direction is learnt while the pose is stable and
+// re-learnt from scratch when the pose changes.
 //
-// The followed axis: Holding, the top of the screen (+y); Calling, the bottom of the phone
-// (-y, at the mouth). Both point roughly forward, so their offset starts from a prior of
-// zero worth prior_strides strides (on tyrex-attitude, +y and -y alone are within 9 degrees
-// of the walking direction at the median, better than any per-stride reference). Swinging
-// and Pocket: the most horizontal device axis when the pose starts, with no prior.
+// The offset is learnt as a direction in device axes, not as an angle about one device
+// axis: each reference stride's walking direction (an independent per-stride estimate) is
+// expressed in device axes, and the learnt forward vector is their running mean. Its
+// heading is then the walker's heading, whatever the pose: at the ear (Calling) the phone's
+// long axis is within 40 degrees of vertical (tyrex-attitude Phoning), so the heading of any
+// single device axis swings with every small tilt, while the learnt forward vector stays
+// near horizontal, where neither pitch nor roll of the phone move its heading. Both the
+// reference and the device direction come from the same earth axes, so a disturbed magnetic
+// field cancels out of the learnt vector.
+//
+// Prior: Holding, the top of the screen (+y) points forward; Calling, the bottom of the
+// phone (-y, at the mouth) points forward and down: its horizontal part when the pose
+// starts. Each is worth prior_strides strides (on tyrex-attitude Texting, +y alone is within
+// 9 degrees of the walking direction at the median). Swinging and Pocket: no prior.
 
 #include <Eigen/Core>
 #include <optional>
@@ -21,8 +28,8 @@
 namespace pdr {
 
 struct HeadingOffsetSettings {
-  int window_strides = 20;  // strides: the offset averages about this many latest ones
-  int prior_strides = 10;   // strides: weight of the zero-offset prior (Holding, Calling)
+  int window_strides = 100;  // strides: the forward vector averages about this many latest ones
+  int prior_strides = 10;   // strides: weight of the pose's prior (Holding, Calling)
 };
 inline constexpr HeadingOffsetSettings kDefaultHeadingOffsetSettings{};
 
@@ -34,23 +41,21 @@ class HeadingOffset {
 
   /// One stride: `axes` are the stride's earth axes, `walking_reference_rad` an independent
   /// walking heading for this stride (clockwise from the axes' north) or nullopt. Returns the
-  /// offset-corrected heading, radians clockwise from the axes' north, or nullopt while no
-  /// offset has been learnt in this pose or the device axis is vertical.
+  /// heading of the learnt forward vector, radians clockwise from the axes' north, or nullopt
+  /// while nothing has been learnt in this pose or the forward vector is vertical.
   std::optional<double> update(Pose pose, const EarthAxes& axes,
                                std::optional<double> walking_reference_rad);
 
   struct State {
-    Eigen::Vector3d device_axis{0, 1, 0};  // the device axis followed in this pose
-    std::optional<double> offset_rad;      // device axis heading minus walking heading
-    int strides_learnt = 0;                // references averaged since the pose changed
+    std::optional<Eigen::Vector3d> forward_device;  // unit, device axes; nullopt: nothing learnt
+    int strides_learnt = 0;                         // weight of the mean since the pose changed
   };
   State state() const;
 
  private:
   HeadingOffsetSettings settings_;
   std::optional<Pose> pose_;
-  Eigen::Vector3d device_axis_{0, 1, 0};
-  Eigen::Vector2d offset_sum_{0, 0};  // exponentially weighted (cos, sin) of the offset
+  Eigen::Vector3d forward_sum_{0, 0, 0};  // exponentially weighted mean forward, device axes
   int strides_learnt_ = 0;
 };
 

@@ -29,15 +29,29 @@ Sign forward_axis_sign(const Eigen::Vector3d& right, const EarthAxes& axes,
   return {d < 0 ? -1.0 : 1.0, std::min(1.0, std::abs(d))};
 }
 
-Sign swing_hand_sign(std::span<const ImuFrame> frames, const Eigen::Vector3d& right) {
-  // The phone is held along the hanging arm, so the mean x acceleration (the reaction to
-  // gravity plus the swing's centripetal pull, towards the shoulder) says which end of the
-  // phone is up; with the screen facing the thigh that fixes the right vector to +-x.
-  double mean_x = 0;
-  for (const auto& f : frames) mean_x += f.acc.x();
-  mean_x /= static_cast<double>(frames.size());
-  const double d = right.x() * (mean_x < 0 ? -1.0 : 1.0);
-  return {d < 0 ? -1.0 : 1.0, std::min(1.0, std::abs(mean_x) / 9.81) * std::min(1.0, std::abs(right.x()))};
+Sign arm_swing_sign(std::span<const ImuFrame> frames, const Eigen::Vector3d& right, const EarthAxes& axes) {
+  // The paper's cue (which hand, from the sign of the mean x acceleration) assumes a grip
+  // with x along the arm; on tyrex-attitude the phone hangs along y in 3 of 4 recordings and
+  // that cue is a coin toss. This one does not depend on the grip: the angular rate about
+  // the right vector (positive while the hand swings forward) against the vertical
+  // acceleration a quarter step (an eighth of the stride) earlier is positive on 66-81% of
+  // the strides of every tyrex-attitude Swinging recording. Weak per stride: the pose-level
+  // vote (RightVectorVote) turns it into one decision per grip.
+  const std::size_t lag = frames.size() / 8;
+  double mean_vertical = 0;
+  for (const auto& f : frames) mean_vertical += f.acc.dot(axes.up);
+  mean_vertical /= static_cast<double>(frames.size());
+  double c = 0, ww = 0, vv = 0;
+  for (std::size_t i = lag; i < frames.size(); ++i) {
+    if (!frames[i].has_gyro || !frames[i].gyro.allFinite()) continue;
+    const double w = frames[i].gyro.dot(right);
+    const double v = frames[i - lag].acc.dot(axes.up) - mean_vertical;
+    c += w * v;
+    ww += w * w;
+    vv += v * v;
+  }
+  if (!(ww > 0 && vv > 0)) return {};
+  return {c < 0 ? -1.0 : 1.0, std::min(1.0, std::abs(c) / std::sqrt(ww * vv))};
 }
 
 Sign thigh_flexion_sign(std::span<const ImuFrame> frames, const Eigen::Vector3d& right) {
@@ -85,7 +99,7 @@ AmbiguityCue ambiguity_cue(Pose pose) {
   switch (pose) {
     case Pose::Holding: return AmbiguityCue::ScreenForward;
     case Pose::Calling: return AmbiguityCue::MouthForward;
-    case Pose::Swinging: return AmbiguityCue::SwingHand;
+    case Pose::Swinging: return AmbiguityCue::ArmSwing;
     case Pose::Pocket: return AmbiguityCue::ThighFlexion;
   }
   return AmbiguityCue::ScreenForward;
@@ -111,7 +125,7 @@ std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, cons
   switch (r.cue) {
     case AmbiguityCue::ScreenForward: s = forward_axis_sign(raw, axes, Eigen::Vector3d::UnitY()); break;
     case AmbiguityCue::MouthForward: s = forward_axis_sign(raw, axes, -Eigen::Vector3d::UnitY()); break;
-    case AmbiguityCue::SwingHand: s = swing_hand_sign(frames, raw); break;
+    case AmbiguityCue::ArmSwing: s = arm_swing_sign(frames, raw, axes); break;
     case AmbiguityCue::ThighFlexion: s = thigh_flexion_sign(frames, raw); break;
   }
   r.right = s.sign * raw;

@@ -30,7 +30,7 @@ std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_ac
 enum class AmbiguityCue {
   ScreenForward,  // Holding: the top of the screen (+y) points forward
   MouthForward,   // Calling: the bottom of the phone (-y, at the mouth) points forward
-  SwingHand,      // Swinging: which hand, from the sign of the mean x acceleration
+  ArmSwing,       // Swinging: the arm's rotation against the vertical acceleration
   ThighFlexion,   // Pocket: the thigh flexes (swings forward) faster than it extends
 };
 AmbiguityCue ambiguity_cue(Pose pose);
@@ -46,7 +46,8 @@ struct PcaGaResult {
 
 /// PCA-GA over one stride. `axes` are the stride's earth axes (up from the same stride).
 /// nullopt for fewer than 3 frames, non-finite readings, or a right vector nearly vertical.
-/// The ThighFlexion cue needs gyroscope frames; without them the sign is left as computed.
+/// The ArmSwing and ThighFlexion cues need gyroscope frames; without them the sign is left as
+/// computed.
 std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes,
                                           Pose pose);
 

@@ -24,15 +24,20 @@ HeadingEstimatorSettings with_reference(const synthetic::SyntheticWalk& walk) {
 
 }  // namespace
 
-// Known defect (issue 5 stays open): on this synthetic walk at 30 degrees every method comes
-// out 180 degrees off and the stride is flagged as disturbed. Disabled rather than deleted so
-// that the expectation stays written down; enable it with the fix.
-TEST(HeadingEstimatorTest, DISABLED_EveryMethodFindsAStraightWalk) {
+// Each pose with its own ambiguity cue in the gyroscope. The synthetic phone keeps its
+// orientation while its gyroscope reports the thigh's or arm's rotation, and the attitude
+// filter believes the gyroscope: the rotation must return to zero within each stride and stay
+// small, or the filter's up tilts (a thigh at 3 and -1 rad/s turns 26 degrees net per stride
+// and tilts it by about 20) and the field's dip looks disturbed.
+TEST(HeadingEstimatorTest, EveryMethodFindsAStraightWalk) {
   for (Pose pose : {Pose::Holding, Pose::Swinging, Pose::Pocket}) {
     synthetic::SyntheticWalk walk;
     walk.heading_rad = deg_to_rad(30);
-    walk.thigh_peak_rad_s = 3;  // the pocket cue; it does not move the synthetic phone
-    walk.thigh_trough_rad_s = -1;
+    if (pose == Pose::Pocket) {
+      walk.thigh_peak_rad_s = 1.2;  // 40% of the stride at 1.2, 60% at -0.8: no net rotation
+      walk.thigh_trough_rad_s = -0.8;
+    }
+    if (pose == Pose::Swinging) walk.arm_rate_rad_s = 0.5;
     HeadingEstimator estimator(with_reference(walk));
     HeadingEstimate e;
     for (int i = 0; i < 10; ++i) e = estimator.update(walk.stride(i * walk.stride_s), pose);
@@ -106,10 +111,12 @@ TEST(HeadingDatasetTest, FrontPocketPcaGaResolvesTheAmbiguity) {
   const auto result = cli::run_heading_eval(options);
   const auto& r = result.at("recordings").at(0);
   // Measured 2026-12-12 with the step detector as merged: 88 strides, ambiguity resolved on
-  // more than 85%, PCA-GA p50 31.8 degrees. Regression guards, not the issue's targets.
+  // 95% (against the capture, in device axes), PCA-GA p50 9.3 degrees with its rotation fitted
+  // in hindsight (31.8 before the session calibration and the hindsight fit). Regression
+  // guards, not the issue's targets.
   EXPECT_GT(r.at("strides").get<int>(), 80);
   EXPECT_GT(r.at("ambiguity_correct").get<double>(), 0.85);
-  EXPECT_LT(r.at("methods").at("PCA-GA").at("p50_deg").get<double>(), 35);
+  EXPECT_LT(r.at("methods").at("PCA-GA").at("p50_deg").get<double>(), 15);
 }
 
 TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
@@ -120,6 +127,8 @@ TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
   options.only = "Jakob_Nexus5_NoDist_Texting";
   const auto result = cli::run_heading_eval(options);
   const auto& offset = result.at("recordings").at(0).at("methods").at("offset");
-  // Measured 2026-12-12: p50 23.4 degrees (a regression guard; the issue asks for 8).
-  EXPECT_LT(offset.at("p50_deg").get<double>(), 26);
+  // Measured 2026-12-12: p50 12.0 degrees with its rotation fitted in hindsight (23.4 with the
+  // offset learnt over 20 strides and the field-derived north). A regression guard; the issue
+  // asks for 8.
+  EXPECT_LT(offset.at("p50_deg").get<double>(), 16);
 }

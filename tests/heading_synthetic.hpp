@@ -25,6 +25,11 @@ struct SyntheticWalk {
   // thigh_trough_rad_s (negative). The orientation itself is kept fixed.
   double thigh_peak_rad_s = 0;
   double thigh_trough_rad_s = 0;
+  // Gyro about the walker's right axis at the step frequency, rad/s: the part of a swinging
+  // arm's rotation that the ArmSwing cue reads, a quarter step ahead of the vertical
+  // acceleration (as measured on tyrex-attitude Swinging). Zero-mean, and kept small so that
+  // the phone the synthetic holds still barely moves the attitude filter.
+  double arm_rate_rad_s = 0;
 
   // Device axes to ENU: walker (right, forward, up) to ENU is a rotation by -heading about up.
   Eigen::Matrix3d device_to_enu() const {
@@ -51,7 +56,7 @@ struct SyntheticWalk {
       const double u = (t - t0_s) / stride_s;
       const double w = u < 0.4 ? thigh_peak_rad_s * std::sin(std::numbers::pi * u / 0.4)
                                : thigh_trough_rad_s * std::sin(std::numbers::pi * (u - 0.4) / 0.6);
-      f.gyro = to_device * walker_to_enu * Eigen::Vector3d(w, 0, 0);
+      f.gyro = to_device * walker_to_enu * Eigen::Vector3d(w + arm_rate_rad_s * std::sin(2 * phase), 0, 0);
       frames.push_back(f);
     }
     return frames;

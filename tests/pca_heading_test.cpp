@@ -82,6 +82,26 @@ TEST(PcaHeadingTest, PocketSignFollowsTheLargerThighRotation) {
   EXPECT_LT(error_deg(reversed->heading_rad, walk.heading_rad + std::numbers::pi), 0.5);
 }
 
+TEST(PcaHeadingTest, SwingingSignFromTheArmRotationWhateverTheGrip) {
+  // Two grips of a hanging phone: along the arm upside down (y down, screen facing out to
+  // the right), and sideways (x down, y forward). The paper's which-hand cue needs x along
+  // the arm; the arm's rotation does not care.
+  const Eigen::Matrix3d upside_down = (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
+  const Eigen::Matrix3d sideways = (Eigen::Matrix3d() << 0, 0, 1, 0, 1, 0, -1, 0, 0).finished();
+  for (const Eigen::Matrix3d& grip : {upside_down, sideways}) {
+    ASSERT_NEAR(grip.determinant(), 1, 1e-12);
+    synthetic::SyntheticWalk walk;
+    walk.heading_rad = deg_to_rad(-35);
+    walk.device_in_walker = grip;
+    walk.arm_rate_rad_s = 0.8;
+    const auto r = pca_ga_heading(walk.stride(0), axes_of(walk), Pose::Swinging);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->cue, AmbiguityCue::ArmSwing);
+    EXPECT_LT(error_deg(r->heading_rad, walk.heading_rad), 0.5);
+    EXPECT_GT(r->cue_margin, 0.5);
+  }
+}
+
 TEST(PcaHeadingTest, PcaGaRejectsTooFewOrBadFrames) {
   synthetic::SyntheticWalk walk;
   auto frames = walk.stride(0);

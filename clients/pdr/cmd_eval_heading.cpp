@@ -6,7 +6,8 @@
 // stride (shifted by the conditioning delay). One constant rotation per recording links the
 // capture room to magnetic north, the same for every method: the circular mean of the
 // calibrated field's horizontal direction seen in the room frame through the captured phone
-// orientation (samples more than 30 degrees off the first mean left out).
+// orientation (samples more than 30 degrees off the first mean left out). The metric
+// instead fits that rotation in hindsight per recording and method (see evaluate_recording).
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -26,6 +27,7 @@
 #include "core/angle.hpp"
 #include "core/conditioning.hpp"
 #include "core/error_stats.hpp"
+#include "core/magnetometer_calibration.hpp"
 #include "core/step_detector.hpp"
 
 namespace pdr::cli {
@@ -42,33 +44,50 @@ constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this c
 constexpr double kMinStrideDisplacement_m = 0.3;  // shorter: standing, no direction
 
 struct StrideResult {
-  double error_rad[kMethods];  // estimate minus truth, NaN where the method had none
+  // Estimate minus truth, NaN where the method had none: against the recording's hindsight
+  // rotation for that method (the metric) and against the field-derived one.
+  double error_rad[kMethods];
+  double field_north_error_rad[kMethods];
   bool disturbed_flag = false;
-  bool ambiguity_ok = false;  // PCA-GA within 90 degrees of the truth
+  bool ambiguity_ok = false;  // PCA-GA's forward (up x right) within 90 degrees of the truth
   double uncertainty_rad = 0;
   double tilt_error_rad = 0;  // stride-mean gravity against the captured phone's
 };
 
-// Hard-iron sphere fit, |m - c|^2 = r^2, linear least squares.
-// TEMPORARY until core/magnetometer_calibration lands.
-struct SphereFit {
-  Eigen::Vector3d center{0, 0, 0};
-  double radius_ut = 0;
-};
-SphereFit fit_sphere(const std::vector<ImuFrame>& frames) {
-  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
-  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
-  for (const auto& f : frames) {
-    if (!f.has_mag || !f.mag.allFinite()) continue;
-    const Eigen::Vector4d row(2 * f.mag.x(), 2 * f.mag.y(), 2 * f.mag.z(), 1);
-    ata += row * row.transpose();
-    atb += row * f.mag.squaredNorm();
+// Magnetometer calibration per recording: the walking recordings turn the phone about the
+// vertical only, too little for a fit of their own (most are rejected or settle on a 25-42
+// microtesla "field" in a room where every calibration session finds 47), so the candidates are
+// the dataset's own calibration sessions (calib_mag_*: the phone rotated in all directions)
+// and the recording's own fit when it passes the gates. The hard iron moves by up to 20
+// microtesla between sessions, so each recording takes the candidate that makes its own field
+// strength the most constant: no ground truth involved.
+std::vector<MagCalibration> session_calibrations(const fs::path& dataset_dir) {
+  std::vector<MagCalibration> out;
+  for (const auto& entry : fs::directory_iterator(dataset_dir)) {
+    if (!entry.is_directory() || !entry.path().filename().string().starts_with("calib_mag_")) continue;
+    const Recording r = io::load_recording(entry.path());
+    std::vector<Eigen::Vector3d> raw;
+    for (const auto& m : r.magnetometer) raw.push_back(m.value);
+    if (const MagCalibration c = fit_mag_calibration(raw); c.model != MagModel::None) out.push_back(c);
   }
-  const Eigen::Vector4d x = ata.ldlt().solve(atb);
-  SphereFit s;
-  s.center = x.head<3>();
-  s.radius_ut = std::sqrt(std::max(0.0, x(3) + s.center.squaredNorm()));
-  return s;
+  return out;
+}
+
+MagCalibration choose_calibration(const Recording& recording, std::vector<MagCalibration> candidates) {
+  std::vector<Eigen::Vector3d> raw;
+  for (const auto& m : recording.magnetometer) raw.push_back(m.value);
+  if (const MagCalibration own = fit_mag_calibration(raw); own.model != MagModel::None) candidates.push_back(own);
+  MagCalibration best;
+  double best_cv = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector3d> calibrated(raw.size());
+  for (const auto& c : candidates) {
+    std::transform(raw.begin(), raw.end(), calibrated.begin(), [&](const Eigen::Vector3d& m) { return apply(c, m); });
+    if (const double cv = magnitude_cv(calibrated); cv < best_cv) {
+      best_cv = cv;
+      best = c;
+    }
+  }
+  return best;
 }
 
 // The capture at t: linear position, nearest rotation; nullopt in a capture gap.
@@ -119,18 +138,23 @@ double fit_room_north(const std::vector<ImuFrame>& frames, const std::vector<Moc
   return circular_mean(first, deg_to_rad(30));
 }
 
-// Offline reference for disturbance detection, from the recording itself: the sphere radius,
-// and the median dip seen with the attitude filter's gravity.
-MagneticReference fit_reference(const std::vector<ImuFrame>& frames, double radius_ut,
-                                const AttitudeFilterSettings& settings) {
+// Offline reference for disturbance detection: the recording's median calibrated field
+// strength and median dip seen with the attitude filter's gravity. The median, not the
+// calibration's field: a session calibration leaves a few microtesla of hard iron on another
+// day, enough to flag most clean strides.
+MagneticReference fit_reference(const std::vector<ImuFrame>& frames, const AttitudeFilterSettings& settings) {
   AttitudeFilter filter(settings);
-  std::vector<double> dips;
+  std::vector<double> fields, dips;
   for (const auto& f : frames) {
     filter.update(f);
     if (!filter.initialised() || !f.has_mag) continue;
-    if (const auto g = field_geometry(f.mag, filter.up_in_device())) dips.push_back(g->dip_rad);
+    if (const auto g = field_geometry(f.mag, filter.up_in_device())) {
+      fields.push_back(g->field_ut);
+      dips.push_back(g->dip_rad);
+    }
   }
-  return {radius_ut, percentile(dips, 50)};
+  if (fields.empty()) return {};
+  return {percentile(fields, 50), percentile(dips, 50)};
 }
 
 // TEMPORARY stride segmentation: the step detector's events mark the strides' ends; one
@@ -162,6 +186,22 @@ double stride_period_s(const std::vector<ImuFrame>& frames, const std::vector<St
   return best_lag_s;
 }
 
+// The angle c minimising sum |wrap(a - c)| over the samples (searched among the samples
+// themselves): unlike the circular mean it ignores strides whose direction came out reversed.
+// 0 when empty.
+double circular_median(const std::vector<double>& angles) {
+  double best = 0, best_cost = std::numeric_limits<double>::infinity();
+  for (double c : angles) {
+    double cost = 0;
+    for (double a : angles) cost += std::abs(wrap_angle(a - c));
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = c;
+    }
+  }
+  return best;
+}
+
 struct RecordingResult {
   std::string name;
   io::TyrexName tyrex;
@@ -169,11 +209,14 @@ struct RecordingResult {
   std::size_t step_events = 0;
   double stride_period_s = 0;
   double room_north_rad = 0;
+  double fitted_rotation_rad[kMethods] = {};  // per method: hindsight minus field-derived north
   MagneticReference reference;
+  MagCalibration calibration;
 };
 
 RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyrex,
-                                   const HeadingEstimatorSettings& base_settings) {
+                                   const HeadingEstimatorSettings& base_settings,
+                                   const std::vector<MagCalibration>& sessions) {
   const Recording recording = io::load_recording(dir);
   RecordingResult r;
   r.name = dir.filename().string();
@@ -181,11 +224,11 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
   const Pose pose = tyrex.mode ? tyrex.mode->pose : Pose::Holding;  // AR: held in front
 
   std::vector<ImuFrame> frames = condition_recording(recording);
-  const SphereFit sphere = fit_sphere(frames);
-  for (auto& f : frames) f.mag -= sphere.center;
+  r.calibration = choose_calibration(recording, sessions);
+  for (auto& f : frames) f.mag = apply(r.calibration, f.mag);
 
   HeadingEstimatorSettings settings = base_settings;
-  r.reference = settings.magnetic_reference = fit_reference(frames, sphere.radius_ut, settings.attitude);
+  r.reference = settings.magnetic_reference = fit_reference(frames, settings.attitude);
   r.room_north_rad = fit_room_north(frames, recording.mocap);
 
   StepDetector detector;
@@ -214,9 +257,14 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
 
     StrideResult s;
     const double estimates[kMethods] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
-    for (int m = 0; m < kMethods; ++m) s.error_rad[m] = wrap_angle(estimates[m] - truth);
+    for (int m = 0; m < kMethods; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
     s.disturbed_flag = h.magnetically_disturbed;
-    s.ambiguity_ok = std::abs(s.error_rad[kPcaGa]) < std::numbers::pi / 2;
+    const auto middle = mocap_at(recording.mocap, (stride.front().t_s + stride.back().t_s) / 2 - delay_s);
+    if (h.pca_ga && middle) {
+      // In device axes, against the capture: independent of the magnetometer and of any fit.
+      const Eigen::Vector3d forward = true_up_device(*middle).cross(h.pca_ga->right);
+      s.ambiguity_ok = forward.dot(middle->rotation * d) > 0;
+    }
     s.uncertainty_rad = h.uncertainty_rad;
     Eigen::Vector3d true_up = Eigen::Vector3d::Zero();
     for (const auto& f : stride) {
@@ -227,21 +275,38 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     }
     r.strides.push_back(s);
   }
+  for (int m = 0; m < kMethods; ++m) {
+    std::vector<double> errors;
+    for (const auto& s : r.strides) {
+      if (std::isfinite(s.field_north_error_rad[m])) errors.push_back(s.field_north_error_rad[m]);
+    }
+    r.fitted_rotation_rad[m] = circular_median(errors);
+    for (auto& s : r.strides) s.error_rad[m] = wrap_angle(s.field_north_error_rad[m] - r.fitted_rotation_rad[m]);
+  }
   return r;
+}
+
+using MethodErrors = double[kMethods];
+
+json method_stats_json(const std::vector<const StrideResult*>& strides, MethodErrors StrideResult::*errors) {
+  json out = json::object();
+  for (int m = 0; m < kMethods; ++m) {
+    std::vector<double> errors_deg;
+    for (const auto* s : strides) {
+      if (const double e = (s->*errors)[m]; std::isfinite(e)) errors_deg.push_back(rad_to_deg(e));
+    }
+    const ErrorStats st = error_stats(errors_deg);
+    out[kMethodNames[m]] = {{"n", st.count}, {"p50_deg", st.p50}, {"p75_deg", st.p75},
+                            {"p95_deg", st.p95}, {"mean_deg", st.mean}};
+  }
+  return out;
 }
 
 json stats_json(const std::vector<const StrideResult*>& strides) {
   json out = json::object();
   out["strides"] = strides.size();
-  for (int m = 0; m < kMethods; ++m) {
-    std::vector<double> errors_deg;
-    for (const auto* s : strides) {
-      if (std::isfinite(s->error_rad[m])) errors_deg.push_back(rad_to_deg(s->error_rad[m]));
-    }
-    const ErrorStats st = error_stats(errors_deg);
-    out["methods"][kMethodNames[m]] = {{"n", st.count}, {"p50_deg", st.p50}, {"p75_deg", st.p75},
-                                       {"p95_deg", st.p95}, {"mean_deg", st.mean}};
-  }
+  out["methods"] = method_stats_json(strides, &StrideResult::error_rad);
+  out["methods_field_north"] = method_stats_json(strides, &StrideResult::field_north_error_rad);
   std::size_t ok = 0, flagged = 0, pca_ga = 0;
   std::vector<double> tilt_deg, sigma_deg;
   for (const auto* s : strides) {
@@ -282,20 +347,26 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     if (entry.is_directory()) dirs.push_back(entry.path());
   }
   std::sort(dirs.begin(), dirs.end());
+  const std::vector<MagCalibration> sessions = session_calibrations(options.dataset_dir);
   std::vector<RecordingResult> results;
   for (const auto& dir : dirs) {
     const std::string name = dir.filename().string();
     const auto tyrex = io::parse_tyrex_name(name);
     if (!tyrex || name.find(options.only) == std::string::npos) continue;
     if (!(is_walking_target(*tyrex) || tyrex->motion == "AR")) continue;
-    results.push_back(evaluate_recording(dir, *tyrex, options.settings));
+    results.push_back(evaluate_recording(dir, *tyrex, options.settings, sessions));
   }
   if (results.empty()) throw std::runtime_error("no walking recordings in " + options.dataset_dir.string());
 
   json out;
   out["truth"] = "direction of the captured phone's horizontal displacement over each stride";
-  out["north_fit"] = "one rotation per recording, all methods: calibrated field direction in the room frame";
-  out["magnetometer_calibration"] = "hard-iron sphere fitted on each recording itself";
+  out["north_fit"] =
+      "methods: one rotation per recording and method fitted in hindsight (circular median of the signed "
+      "error); methods_field_north: one rotation per recording from the calibrated field's direction in the "
+      "room frame, the same for every method";
+  out["magnetometer_calibration"] =
+      "core MagnetometerCalibration: of the dataset's calibration sessions and the recording's own fit, the one "
+      "that makes the recording's field strength the most constant";
   out["gravity"] = options.settings.gravity == GravitySource::Filter ? "attitude filter" : "stride mean (eq. 5)";
   std::map<std::string, std::vector<const StrideResult*>> groups;
   for (const auto& r : results) {
@@ -306,7 +377,10 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     j["step_events"] = r.step_events;
     j["stride_period_s"] = r.stride_period_s;
     j["room_north_deg"] = rad_to_deg(r.room_north_rad);
+    for (int m = 0; m < kMethods; ++m) j["fitted_rotation_deg"][kMethodNames[m]] = rad_to_deg(r.fitted_rotation_rad[m]);
     j["reference_field_ut"] = r.reference.field_ut;
+    j["calibration_offset_ut"] = {r.calibration.offset_ut.x(), r.calibration.offset_ut.y(), r.calibration.offset_ut.z()};
+    j["calibration_model"] = std::string(to_string(r.calibration.model));
     j["reference_dip_deg"] = rad_to_deg(r.reference.dip_rad);
     out["recordings"].push_back(j);
     const std::string condition = r.tyrex.disturbed ? "Dist" : "NoDist";
@@ -356,7 +430,7 @@ std::string heading_error_plot_svg(const json& result) {
 
 namespace {
 
-void print_table(const json& rows, const std::string& title) {
+void print_table(const json& rows, const std::string& title, const std::string& methods_key = "methods") {
   std::cout << "\n" << title << ": absolute heading error p50 / p75 / p95 (deg), PCA-GA ambiguity resolved\n";
   std::cout << std::left << std::setw(36) << "" << std::right << std::setw(6) << "n";
   for (const char* m : kMethodNames) std::cout << std::setw(22) << m;
@@ -365,7 +439,7 @@ void print_table(const json& rows, const std::string& title) {
     std::cout << std::left << std::setw(36) << r.at("name").get<std::string>() << std::right << std::setw(6)
               << r.at("strides").get<int>();
     for (const char* m : kMethodNames) {
-      const auto& s = r.at("methods").at(m);
+      const auto& s = r.at(methods_key).at(m);
       std::ostringstream cell;
       cell << std::fixed << std::setprecision(1) << s.at("p50_deg").get<double>() << " / "
            << s.at("p75_deg").get<double>() << " / " << s.at("p95_deg").get<double>();
@@ -402,6 +476,9 @@ int eval_heading(const Words& words) {
   print_table(result.at("recordings"), "per recording");
   print_table(result.at("by_motion"), "per motion");
   print_table(result.at("pooled"), "pooled walking (Texting, Phoning, Swinging, FrontPocket, BackPocket)");
+  print_table(result.at("by_motion"), "per motion, field-derived north (one rotation for all methods)",
+              "methods_field_north");
+  print_table(result.at("pooled"), "pooled walking, field-derived north", "methods_field_north");
   return 0;
 }
 
