@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <Eigen/Core>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -34,7 +35,10 @@ constexpr Channel kSpectrumChannels[] = {AccX, AccY, AccZ, AccNorm, GyroX, GyroY
 constexpr std::size_t kSpectrumFeatures = 1 + kBands;
 constexpr std::size_t kSpectra = std::size(kSpectrumChannels) + 1;  // + the gyro total
 constexpr std::size_t kGravityFeatures = 3;
-static_assert(kModeFeatureCount == kChannels * 3 + kGravityFeatures + 1 + kSpectra * kSpectrumFeatures);
+static_assert(kModeFeatureCount == kChannels * 3 + kGravityFeatures + 1 + kSpectra * kSpectrumFeatures + kModeGeometryFeatureCount);
+// Keeps the shares and the spread finite for a phone that does not move at all.
+constexpr double kShareFloor = 1e-9;    // (unit)^2
+constexpr double kMaxStrideRatio = 10;  // gyro peak at 10 Hz over |acc| peak at 1 Hz: noise
 
 bool is_gyro(Channel c) { return c >= GyroX; }
 using PowerSpectrum = std::array<double, kModeWindowFrames / 2 + 1>;
@@ -74,6 +78,17 @@ struct FeatureTable {
     };
     for (Channel c : kSpectrumChannels) spectrum(kChannelNames[c], is_gyro(c));
     spectrum("gyro_total", true);
+    // In the order compute_mode_features fills them; the gyro ones last.
+    const ModeFeatureInfo geometry[] = {
+        {"gravity_y_abs_cos", true, false},  {"gravity_z_abs_cos", true, false}, {"gravity_log_spread", true, false},
+        {"acc_vertical_share", true, false}, {"gyro_vertical_share", true, true}, {"gyro_x_share", true, true},
+        {"gyro_y_share", true, true},        {"gyro_z_share", true, true},        {"gyro_stride_ratio", false, true}};
+    static_assert(std::size(geometry) == kModeGeometryFeatureCount);
+    for (const ModeFeatureInfo& g : geometry) {
+      names[i] = g.name;
+      info[i] = {names[i], g.time_domain, g.needs_gyro};
+      ++i;
+    }
   }
 };
 
@@ -213,6 +228,7 @@ ModeFeatureVector compute_mode_features(std::span<const ImuFrame> window) {
   out[i++] = means[AccZ] * inverse_gravity;
   out[i++] = has_gyro ? log_power(variances[GyroX] + variances[GyroY] + variances[GyroZ]) : 0.0;
   PowerSpectrum gyro_total{};
+  double acc_norm_dominant_hz = 0;
   for (Channel c : kSpectrumChannels) {
     if (is_gyro(c) && !has_gyro) {
       i += kSpectrumFeatures;  // stays zero: meaningless, and the model knows not to use it
@@ -223,9 +239,35 @@ ModeFeatureVector compute_mode_features(std::span<const ImuFrame> window) {
       for (std::size_t k = 0; k < power.size(); ++k) gyro_total[k] += power[k];
     }
     spectrum_features(power, &out[i]);
+    if (c == AccNorm) acc_norm_dominant_hz = out[i];
     i += kSpectrumFeatures;
   }
   if (has_gyro) spectrum_features(gyro_total, &out[i]);
+  const double gyro_total_dominant_hz = out[i];
+  i += kSpectrumFeatures;
+
+  // Pose geometry (see the header). g: unit vector of the mean acceleration, device axes.
+  const Eigen::Vector3d g = Eigen::Vector3d(means[AccX], means[AccY], means[AccZ]) * inverse_gravity;
+  out[i++] = std::abs(g.y());
+  out[i++] = std::abs(g.z());
+  Eigen::Vector3d unit_sum = Eigen::Vector3d::Zero();
+  // The mean of acc.g is gravity itself (the mean is linear), so this is already two-pass.
+  double vertical_var = 0, gyro_vertical_sq = 0, gyro_sq = 0;
+  for (const ImuFrame& f : window) {
+    const double norm = f.acc.norm();
+    if (norm > 0) unit_sum += f.acc / norm;
+    vertical_var += (f.acc.dot(g) - gravity) * (f.acc.dot(g) - gravity) / double(kN);
+    gyro_vertical_sq += f.gyro.dot(g) * f.gyro.dot(g);
+    gyro_sq += f.gyro.squaredNorm();
+  }
+  out[i++] = log_power(std::max(0.0, 1 - unit_sum.norm() / double(kN)));
+  const double acc_var = variances[AccX] + variances[AccY] + variances[AccZ];
+  out[i++] = std::min(1.0, vertical_var / (acc_var + kShareFloor));
+  if (!has_gyro) return out;  // the gyro geometry stays zero, like the other gyro features
+  out[i++] = gyro_vertical_sq / (gyro_sq + kShareFloor);
+  const double gyro_var = variances[GyroX] + variances[GyroY] + variances[GyroZ];
+  for (Channel c : {GyroX, GyroY, GyroZ}) out[i++] = variances[c] / (gyro_var + kShareFloor);
+  out[i++] = std::clamp(gyro_total_dominant_hz / acc_norm_dominant_hz, 0.0, kMaxStrideRatio);
   return out;
 }
 

@@ -13,7 +13,17 @@ bool usable(const ModeFeatureInfo& f, bool uses_gyro) { return uses_gyro || !f.n
 
 bool is_variance(std::string_view name) { return name.ends_with("_log_var"); }
 bool is_mean(std::string_view name) { return name.ends_with("_mean"); }
+// The pose geometry block, the last kModeGeometryFeatureCount features.
+bool is_pose_geometry(std::string_view name) {
+  const auto table = mode_feature_table();
+  for (std::size_t i = kModeFeatureCount - kModeGeometryFeatureCount; i < table.size(); ++i) {
+    if (table[i].name == name) return true;
+  }
+  return false;
+}
+bool is_magnitude(std::string_view name) { return name.starts_with("acc_norm") || name.starts_with("gyro_total"); }
 bool is_orientation_free(std::string_view name) {
+  if (is_pose_geometry(name)) return false;  // made for the pose stage, not in the older sets
   for (std::string_view part : {"acc_norm", "gyro_norm", "gyro_total", "gravity_"}) {
     if (name.starts_with(part)) return true;
   }
@@ -85,6 +95,10 @@ std::vector<std::size_t> pose_feature_indices(PoseFeatureSet set, bool uses_gyro
       case PoseFeatureSet::SpectrumAndVariances: wanted = !f.time_domain || is_variance(f.name); break;
       case PoseFeatureSet::SpectrumVariancesAndMeans: wanted = !f.time_domain || is_variance(f.name) || is_mean(f.name); break;
       case PoseFeatureSet::OrientationFree: wanted = is_orientation_free(f.name); break;
+      case PoseFeatureSet::GeometryAndCadence:
+        wanted = is_pose_geometry(f.name) || f.name == "gravity_x_abs_cos" ||
+                 (is_magnitude(f.name) && (!f.time_domain || is_variance(f.name)));
+        break;
     }
     if (wanted && usable(f, uses_gyro)) out.push_back(i);
   }
@@ -105,6 +119,7 @@ std::string_view to_string(PoseFeatureSet set) {
     case PoseFeatureSet::SpectrumAndVariances: return "spectrum+variances";
     case PoseFeatureSet::SpectrumVariancesAndMeans: return "spectrum+variances+means";
     case PoseFeatureSet::OrientationFree: return "orientation-free";
+    case PoseFeatureSet::GeometryAndCadence: return "geometry+cadence";
   }
   return "?";
 }
@@ -156,10 +171,11 @@ std::vector<double> cross_validate_mode_settings(std::span<const LabelledWindow>
 std::vector<ModeTrainingSettings> mode_settings_grid() {
   std::vector<ModeTrainingSettings> grid;
   for (auto state_features : {StateFeatureSet::AllTime, StateFeatureSet::OrientationFree, StateFeatureSet::OrientationFreeAndCadence}) {
-    for (auto pose_features : {PoseFeatureSet::SpectrumVariancesAndMeans, PoseFeatureSet::OrientationFree}) {
+    for (auto pose_features : {PoseFeatureSet::SpectrumVariancesAndMeans, PoseFeatureSet::OrientationFree,
+                               PoseFeatureSet::GeometryAndCadence}) {
       for (double c : {1.0, 10.0}) {
         for (double gamma : {0.01, 0.04}) {  // on standardised features: 1/100 and 1/25
-          for (int depth : {4, 8}) {
+          for (int depth : {3, 4, 8}) {  // shallow trees carry over to another walker better
             ModeTrainingSettings s;
             s.state_features = state_features;
             s.pose_features = pose_features;

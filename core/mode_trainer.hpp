@@ -40,14 +40,20 @@ enum class PoseFeatureSet {
   SpectrumAndVariances,      // the paper's choice: frequency features and variances
   SpectrumVariancesAndMeans, // plus the axis means (gravity direction: screen up vs at the ear)
   OrientationFree,           // magnitudes, gyro totals and gravity cosines, time and spectrum
+  // How the phone sits and moves relative to gravity (the pose geometry of mode_features.hpp,
+  // with |gravity x|) plus the variances and spectra of |acc| and of the gyro total: nothing
+  // that changes sign when the phone is upside down or at the other ear, so a tree learnt on
+  // one walker's grip has less of it to memorise.
+  GeometryAndCadence,
 };
 
 struct ModeTrainingSettings {
-  // Defaults: what selection by leave-one-subject-out on tyrex-attitude picked (pdr train).
-  SvmSettings state_svm{.c = 1, .gamma = 0.01, .probability = true, .seed = 1};
-  DecisionTreeSettings pose_tree{.max_depth = 8, .min_samples_leaf = 20, .min_samples_split = 40};
+  // Defaults: what selection by leave-one-subject-out on tyrex-attitude alone picked (pdr eval
+  // modes). pdr train --shared, which also holds out each IPIN log, picked C = 1 and depth 8.
+  SvmSettings state_svm{.c = 10, .gamma = 0.01, .probability = true, .seed = 1};
+  DecisionTreeSettings pose_tree{.max_depth = 3, .min_samples_leaf = 20, .min_samples_split = 40};
   StateFeatureSet state_features = StateFeatureSet::OrientationFreeAndCadence;
-  PoseFeatureSet pose_features = PoseFeatureSet::SpectrumVariancesAndMeans;
+  PoseFeatureSet pose_features = PoseFeatureSet::GeometryAndCadence;
   // Bounds the model's size (the SVM keeps support vectors) and balances the datasets:
   // at most this many windows per (state, pose) and sensor set, evenly spaced in input order.
   std::size_t max_windows_per_mode = 300;

@@ -49,6 +49,36 @@ TEST(ModeFeaturesTest, SineGivesKnownStatisticsAndSpectrum) {
   EXPECT_NEAR(feature(f, "gravity_x_abs_cos"), 0.0, 1e-6);
 }
 
+TEST(ModeFeaturesTest, PoseGeometryOfAKnownMotion) {
+  // Bounce along gravity at 2 Hz, rotation about device x (horizontal) at 1 Hz: a thigh-like
+  // swing once per stride over a body bouncing once per step.
+  const auto f = compute_mode_features(sine_window(2.0, 1.0));
+  EXPECT_NEAR(feature(f, "gravity_z_abs_cos"), 1.0, 1e-3);
+  EXPECT_NEAR(feature(f, "gravity_y_abs_cos"), 0.0, 1e-9);
+  EXPECT_NEAR(feature(f, "gravity_log_spread"), -6, 0.01);  // the direction never changes: the floor
+  EXPECT_NEAR(feature(f, "acc_vertical_share"), 1.0, 1e-6);
+  EXPECT_NEAR(feature(f, "gyro_vertical_share"), 0.0, 1e-9);
+  EXPECT_NEAR(feature(f, "gyro_x_share"), 1.0, 1e-6);
+  EXPECT_NEAR(feature(f, "gyro_z_share"), 0.0, 1e-9);
+  EXPECT_NEAR(feature(f, "gyro_stride_ratio"), 0.5, 0.05);
+}
+
+TEST(ModeFeaturesTest, PoseGeometryIgnoresWhichWayUpThePhoneIs) {
+  // Turned 180 degrees about y (upside down in the pocket, or the other ear): x and z flip sign.
+  auto w = sine_window(2.0, 1.0);
+  const auto upright = compute_mode_features(w);
+  for (auto& frame : w) {
+    frame.acc = {-frame.acc.x(), frame.acc.y(), -frame.acc.z()};
+    frame.gyro = {-frame.gyro.x(), frame.gyro.y(), -frame.gyro.z()};
+  }
+  const auto turned = compute_mode_features(w);
+  const auto table = mode_feature_table();
+  for (std::size_t i = kModeFeatureCount - kModeGeometryFeatureCount; i < kModeFeatureCount; ++i) {
+    EXPECT_NEAR(turned[i], upright[i], 1e-9) << table[i].name;
+  }
+  EXPECT_NEAR(feature(turned, "gravity_z_cos"), -1.0, 1e-3);  // the signed cosine does see it
+}
+
 TEST(ModeFeaturesTest, WithoutGyroTheGyroFeaturesAreZero) {
   const auto f = compute_mode_features(sine_window(2.0, 1.0, false));
   const auto table = mode_feature_table();

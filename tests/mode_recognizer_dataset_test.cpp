@@ -70,7 +70,7 @@ TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
     }
   }
   const auto c = confusion(truth, predicted);
-  EXPECT_GT(c.state.accuracy(), 0.95);
-  EXPECT_GT(c.combined.accuracy(), 0.68);
-  EXPECT_GT(c.pose.accuracy(), 0.70);
+  EXPECT_GT(c.state.accuracy(), 0.95);     // measured 0.967
+  EXPECT_GT(c.combined.accuracy(), 0.78);  // measured 0.822 (0.730 before the pose geometry features)
+  EXPECT_GT(c.pose.accuracy(), 0.80);      // measured 0.845 (0.744 before)
 }

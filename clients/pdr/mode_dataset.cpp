@@ -110,13 +110,12 @@ std::vector<Eigen::Matrix3d> pose_rotations(Pose pose) {
       return {about(180 * deg, y), about(-20 * deg, z), about(20 * deg, z)};
     case Pose::Pocket:  // upside down, screen towards or away from the leg
       return {about(180 * deg, x), about(180 * deg, y), about(180 * deg, z)};
-    case Pose::Swinging: {  // any grip
-      std::vector<Eigen::Matrix3d> out;
-      for (const auto& axis : {x, y, z}) {
-        for (double angle : {90.0, 180.0, 270.0}) out.push_back(about(angle * deg, axis));
-      }
-      return out;
-    }
+    case Pose::Swinging:
+      // The hanging hand holds the phone flat against the palm, face parallel to the thigh:
+      // the screen normal (z) stays across the body, and the phone's top may point down the arm,
+      // forwards, backwards (tyrex has both x and y down) or up, screen in or out. Turning z
+      // down would make it a phone lying flat, which is Holding's signature.
+      return {about(90 * deg, z), about(180 * deg, z), about(270 * deg, z), about(180 * deg, x), about(180 * deg, y)};
   }
   return {};
 }

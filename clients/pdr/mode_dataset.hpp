@@ -16,7 +16,8 @@
 // - Augmentation (training only): each posed window is repeated with the phone turned the
 //   ways that pose allows, since two walkers never hold a phone alike: Holding tilted
 //   +-15..30 degrees, Calling at the other ear and tilted, Pocket upside down or screen in or
-//   out, Swinging in any 90-degree orientation. The copies have LabelledWindow::augmented.
+//   out, Swinging with the screen still facing across the body (any end first, screen in or
+//   out). The copies have LabelledWindow::augmented.
 
 #include <Eigen/Core>
 #include <filesystem>
