@@ -61,6 +61,7 @@ AppIngest::Outcome AppIngest::ingest(const AppInput& input) {
   for (const auto& r : input.readings) device.assembler->add({r.sensor, device.clock.to_seconds(r.time_ns), r.value});
   device.assembler->take_ready(batches);
   device.transport = input.transport;
+  device.last_input = std::chrono::steady_clock::now();
   hand_over(device, batches);
   return Outcome::accepted;
 }
@@ -84,6 +85,17 @@ void AppIngest::end_all() {
     for (const auto& [id, device] : devices_) ids.push_back(id);
   }
   for (const auto& id : ids) end_session(id);
+}
+
+void AppIngest::flush_idle(std::chrono::steady_clock::time_point now) {
+  std::vector<protocol::IngestBatch> batches;
+  std::lock_guard lock(mutex_);
+  for (auto& [id, device] : devices_) {
+    if (!device.assembler || device.assembler->held() == 0 || now - device.last_input < kIdleFlush) continue;
+    device.assembler->take_all(batches);
+    hand_over(device, batches);
+    batches.clear();
+  }
 }
 
 void AppIngest::forget_devices() {

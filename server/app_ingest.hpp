@@ -4,6 +4,7 @@
 // and its SampleAssembler), batches out to the user's session exactly as a native phone's.
 // Any thread; one mutex, taken once per push, line chunk or message.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -44,6 +45,13 @@ class AppIngest {
   void end_session(const std::string& device);
   /// end_session for every device (shutdown).
   void end_all();
+  /// Hands over what each device holds once it has sent nothing for kIdleFlush: an app that
+  /// just stops pushing (Sensor Logger has no connection to close) does not keep its last
+  /// readings back until its next session. The device's app session and clock go on.
+  void flush_idle(std::chrono::steady_clock::time_point now);
+  /// Longer than any app's push interval (Sensor Logger's default is 1 s), so that a
+  /// device still sending is never cut between two pushes.
+  static constexpr std::chrono::seconds kIdleFlush{5};
   /// Drops every device and its session reference (after the io_context stopped).
   void forget_devices();
 
@@ -56,6 +64,7 @@ class AppIngest {
     std::string user;
     std::shared_ptr<UserSession> session;
     Transport transport = Transport::sensor_logger;  // of the last readings
+    std::chrono::steady_clock::time_point last_input;
   };
   void hand_over(Device& device, std::vector<protocol::IngestBatch>& batches);
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <thread>
 
+#include "server/app_ingest.hpp"
 #include "server/hyperimu_listener.hpp"
 #include "server/listener.hpp"
 #include "server/sensor_server_connector.hpp"
@@ -38,6 +39,16 @@ void wait_for_closes(SharedState& state, std::shared_ptr<net::steady_timer> time
   timer->async_wait([&state, timer, deadline](beast::error_code) { wait_for_closes(state, timer, deadline); });
 }
 
+// Once a second: what the phone apps left held reaches its sessions (AppIngest::flush_idle).
+void flush_idle_apps(SharedState& state, std::shared_ptr<net::steady_timer> timer) {
+  timer->expires_after(std::chrono::seconds(1));
+  timer->async_wait([&state, timer](beast::error_code ec) {
+    if (ec) return;  // cancelled: shutting down
+    state.app_ingest().flush_idle(std::chrono::steady_clock::now());
+    flush_idle_apps(state, timer);
+  });
+}
+
 }  // namespace
 
 int run_daemon(const Config& config) {
@@ -69,6 +80,8 @@ int run_daemon(const Config& config) {
   udp_listener->run();
   if (hyperimu_listener) hyperimu_listener->run();
   for (const auto& phone : sensor_server_phones) phone->run();
+  auto idle_flush = std::make_shared<net::steady_timer>(io);
+  flush_idle_apps(state, idle_flush);
   const auto http_port = listener->local_endpoint().port();
   const auto udp_port = udp_listener->local_endpoint().port();
   const unsigned short hyperimu_port = hyperimu_listener ? hyperimu_listener->local_endpoint().port() : 0;
@@ -86,6 +99,7 @@ int run_daemon(const Config& config) {
     udp_listener->stop();
     if (hyperimu_listener) hyperimu_listener->stop();
     for (const auto& phone : sensor_server_phones) phone->stop();
+    idle_flush->cancel();
     state.park_all([&] {
       store.flush();  // every ack is now queued on its connection
       if (state.shut_down_connections() == 0) return io.stop();

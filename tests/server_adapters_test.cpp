@@ -150,8 +150,10 @@ std::string number(double v) { return json(v).dump(); }
 
 // Sensor Logger: one push per second of the recording, its entries grouped by sensor (as
 // the app sends them), Android names (totalacceleration, magnetometeruncalibrated, ...).
-// The stream is never ended (the app just stops pushing), so the daemon holds the last
-// slice back: its positions are the reference's, all but the last ones.
+// The stream is never ended (the app just stops pushing): once the app has been silent for
+// AppIngest::kIdleFlush the daemon hands over the last slice it held, so every sample
+// reaches the pipeline; the positions are the reference's (but the last ones, which only
+// the end of the input would release).
 TEST(ServerAdaptersDatasetTest, SensorLoggerPushesGiveThePipelinesPositions) {
   const auto rec = tyrex_or_skip();
   if (rec.accelerometer.empty()) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
@@ -208,7 +210,8 @@ TEST(ServerAdaptersDatasetTest, SensorLoggerPushesGiveThePipelinesPositions) {
   ASSERT_EQ(again.status, 200);
   EXPECT_TRUE(json::parse(again.body).at("duplicate").get<bool>());
 
-  const json status = wait_for_samples(daemon, "alice", samples.size() * 9 / 10);
+  const json status = wait_for_samples(daemon, "alice", samples.size());
+  EXPECT_EQ(status.at("samples_in"), samples.size());
   EXPECT_EQ(status.at("transport"), "sensor_logger");
   EXPECT_EQ(status.at("lost"), 0);
   const auto got = stored_positions(daemon, "alice");
