@@ -125,6 +125,7 @@ int run_daemon(const Config& config) {
   // Commit the last writes while their acks can still be posted (io stopped, not destroyed).
   store.flush();
   signals.reset();
+  idle_flush.reset();
   listener.reset();
   udp_listener.reset();
   hyperimu_listener.reset();
