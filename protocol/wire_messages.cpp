@@ -1,5 +1,7 @@
 #include "protocol/wire_messages.hpp"
 
+#include "protocol/json_events.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -33,20 +35,27 @@ const json* find(const json& object, const char* key) {
   return it == object.end() ? nullptr : &*it;
 }
 
-std::optional<ParseError> read_id(const json& object, const char* key, bool required,
-                                  std::string& out) {
-  const json* v = find(object, key);
-  if (!v) {
+// The one rule for an id, however it was read: present when required, a string, and valid_id.
+std::optional<ParseError> check_id(const char* key, bool required, bool present, bool is_string,
+                                   const std::string& value) {
+  if (!present) {
     if (!required) return std::nullopt;
     return ParseError{WireError::missing_field, std::string(key) + ": required"};
   }
-  if (!v->is_string()) return ParseError{WireError::wrong_type, std::string(key) + ": must be a string"};
-  out = v->get<std::string>();
-  if (!valid_id(out)) {
+  if (!is_string) return ParseError{WireError::wrong_type, std::string(key) + ": must be a string"};
+  if (!valid_id(value)) {
     return ParseError{WireError::bad_id, std::string(key) + ": 1 to " + std::to_string(kMaxIdBytes) +
                                              " characters from A-Z a-z 0-9 . _ -"};
   }
   return std::nullopt;
+}
+
+std::optional<ParseError> read_id(const json& object, const char* key, bool required,
+                                  std::string& out) {
+  const json* v = find(object, key);
+  const bool is_string = v && v->is_string();
+  if (is_string) out = v->get<std::string>();
+  return check_id(key, required, v != nullptr, is_string, out);
 }
 
 std::optional<ParseError> read_seq(const json& object, std::uint64_t& out) {
@@ -86,12 +95,12 @@ std::vector<RawSample> merge_streams(std::array<std::vector<RawSample>, kStreams
   return out;
 }
 
-// A batch read in one pass with nlohmann's SAX interface: no JSON tree, no allocation per
-// number. This is pdrd's hottest path under load (each phone sends ten batches a second).
+// A batch read in one pass as read_json reports it: no JSON tree, no allocation per number.
+// This is pdrd's hottest path under load (each phone sends ten batches a second).
 // Errors are remembered, not returned at once, so that the error reported is the one a
 // check of the whole document in field order (type, v, ids, seq, samples, streams in kStreams
 // order) finds first; a malformed document is reported as such whatever else is wrong with it.
-class BatchReader : public nlohmann::json_sax<json> {
+class BatchReader : public JsonHandler {
  public:
   Parsed<IngestBatch> result() {
     auto fail = [](WireError code, std::string detail) { return failure<IngestBatch>(code, std::move(detail)); };
@@ -133,35 +142,21 @@ class BatchReader : public nlohmann::json_sax<json> {
     return {std::move(batch), {}};
   }
 
-  bool null() override { return scalar(Scalar::other); }
-  bool boolean(bool) override { return scalar(Scalar::other); }
-  bool number_integer(number_integer_t v) override {
-    number_ = static_cast<double>(v);
-    return scalar(Scalar::number);
+  void literal() override { scalar(Scalar::other); }
+  void number(double value, bool is_unsigned, std::uint64_t unsigned_value) override {
+    number_ = value;
+    unsigned_ = unsigned_value;
+    scalar(is_unsigned ? Scalar::unsigned_number : Scalar::number);
   }
-  bool number_unsigned(number_unsigned_t v) override {
-    number_ = static_cast<double>(v);
-    unsigned_ = v;
-    return scalar(Scalar::unsigned_number);
+  void string(std::string& value) override {
+    string_ = &value;
+    scalar(Scalar::string);
   }
-  bool number_float(number_float_t v, const string_t&) override {
-    number_ = v;
-    return scalar(Scalar::number);
+  void key(std::string& name) override {
+    if (skip_ == 0) key_.assign(name);
   }
-  bool string(string_t& v) override {
-    string_ = &v;
-    return scalar(Scalar::string);
-  }
-  bool binary(binary_t&) override { return scalar(Scalar::other); }
-  bool key(string_t& k) override {
-    if (skip_ == 0) key_ = std::move(k);
-    return true;
-  }
-  bool start_object(std::size_t) override { return container(true); }
-  bool start_array(std::size_t) override { return container(false); }
-  bool end_object() override { return end_container(); }
-  bool end_array() override { return end_container(); }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+  void start_container(bool object) override { enter(object); }
+  void end_container() override { leave(); }
 
  private:
   enum class Scalar { number, unsigned_number, string, other };
@@ -175,18 +170,7 @@ class BatchReader : public nlohmann::json_sax<json> {
     bool seen = false;
     bool is_string = false;
     std::string value;
-    std::optional<ParseError> check() const {
-      if (!seen) {
-        if (!required) return std::nullopt;
-        return ParseError{WireError::missing_field, std::string(key) + ": required"};
-      }
-      if (!is_string) return ParseError{WireError::wrong_type, std::string(key) + ": must be a string"};
-      if (!valid_id(value)) {
-        return ParseError{WireError::bad_id, std::string(key) + ": 1 to " + std::to_string(kMaxIdBytes) +
-                                                 " characters from A-Z a-z 0-9 . _ -"};
-      }
-      return std::nullopt;
-    }
+    std::optional<ParseError> check() const { return check_id(key, required, seen, is_string, value); }
   };
 
   struct Stream {
@@ -207,8 +191,8 @@ class BatchReader : public nlohmann::json_sax<json> {
     return kStreams[stream_].values == 3 ? ": must be [t_s, x, y, z]" : ": must be [t_s, value]";
   }
 
-  bool scalar(Scalar kind) {
-    if (skip_ > 0) return true;
+  void scalar(Scalar kind) {
+    if (skip_ > 0) return;
     switch (level_) {
       case Level::none: break;  // a bare scalar document: top_is_object_ stays false
       case Level::top: top_value(kind); break;
@@ -228,7 +212,6 @@ class BatchReader : public nlohmann::json_sax<json> {
         ++column_;
         break;
     }
-    return true;
   }
 
   void top_value(Scalar kind) {
@@ -267,10 +250,10 @@ class BatchReader : public nlohmann::json_sax<json> {
     return false;
   }
 
-  bool container(bool object) {
+  void enter(bool object) {
     if (skip_ > 0) {
       ++skip_;
-      return true;
+      return;
     }
     switch (level_) {
       case Level::none:
@@ -280,14 +263,14 @@ class BatchReader : public nlohmann::json_sax<json> {
         } else {
           skip_ = 1;
         }
-        return true;
+        return;
       case Level::top:
         if (key_ == "samples") {
           samples_seen_ = true;
           samples_is_object_ = object;
           if (object) {
             level_ = Level::samples;
-            return true;
+            return;
           }
         } else {
           top_value(Scalar::other);
@@ -297,7 +280,7 @@ class BatchReader : public nlohmann::json_sax<json> {
         if (select_stream()) {
           if (!object) {
             level_ = Level::stream;
-            return true;
+            return;
           }
           streams_[stream_].not_array = true;
         }
@@ -307,7 +290,7 @@ class BatchReader : public nlohmann::json_sax<json> {
           level_ = Level::row;
           column_ = 0;
           bad_column_.reset();
-          return true;
+          return;
         }
         row_error(where(streams_[stream_].rows) + row_shape());
         ++streams_[stream_].rows;
@@ -318,13 +301,12 @@ class BatchReader : public nlohmann::json_sax<json> {
         break;
     }
     skip_ = 1;
-    return true;
   }
 
-  bool end_container() {
+  void leave() {
     if (skip_ > 0) {
       --skip_;
-      return true;
+      return;
     }
     switch (level_) {
       case Level::none: break;
@@ -333,7 +315,6 @@ class BatchReader : public nlohmann::json_sax<json> {
       case Level::stream: level_ = Level::samples; break;
       case Level::row: end_row(); level_ = Level::stream; break;
     }
-    return true;
   }
 
   void end_row() {
@@ -355,7 +336,7 @@ class BatchReader : public nlohmann::json_sax<json> {
   std::string key_;
   double number_ = 0;
   std::uint64_t unsigned_ = 0;
-  string_t* string_ = nullptr;
+  std::string* string_ = nullptr;
 
   bool top_is_object_ = false;
   bool type_seen_ = false, type_is_batch_ = false;
@@ -433,7 +414,7 @@ Parsed<IngestBatch> parse_batch(std::string_view text) {
                                 "message: more than " + std::to_string(kMaxBatchBytes) + " bytes");
   }
   BatchReader reader;
-  if (!json::sax_parse(text.begin(), text.end(), &reader)) {
+  if (!read_json(text, reader)) {
     return failure<IngestBatch>(WireError::malformed_json, "message: not valid JSON");
   }
   return reader.result();

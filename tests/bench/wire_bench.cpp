@@ -1,7 +1,8 @@
 // Reading one ingest batch: what pdrd does ten times a second per phone. A typical batch is
 // 0.1 s of a 100 Hz phone: 10 accelerometer, 10 gyroscope and 10 magnetometer rows.
-// BM_JsonTreeOfABatch is only nlohmann's DOM parse of the same text, for scale: the cost of
-// any parser that first builds the JSON tree.
+// For scale, nlohmann on the same text: BM_JsonTreeOfABatch builds its DOM (the cost of any
+// parser that starts from the tree), BM_JsonAcceptOfABatch only checks it (nlohmann's lexer
+// alone, what the batch parser cost while it ran on nlohmann's SAX interface).
 #include <benchmark/benchmark.h>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,12 @@ std::string typical_batch() {
   return pdr::protocol::serialize_batch(batch);
 }
 
+// Items are samples (30 per batch).
+void report_batches(benchmark::State& state, const std::string& text) {
+  state.SetItemsProcessed(state.iterations() * 30);
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(text.size()));
+}
+
 void BM_ParseBatch(benchmark::State& state) {
   const std::string text = typical_batch();
   for (auto _ : state) {
@@ -28,17 +35,22 @@ void BM_ParseBatch(benchmark::State& state) {
     if (!parsed) state.SkipWithError(parsed.error.detail.c_str());
     benchmark::DoNotOptimize(parsed);
   }
-  state.SetItemsProcessed(state.iterations() * 30);  // samples
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(text.size()));
+  report_batches(state, text);
 }
 BENCHMARK(BM_ParseBatch);
 
 void BM_JsonTreeOfABatch(benchmark::State& state) {
   const std::string text = typical_batch();
   for (auto _ : state) benchmark::DoNotOptimize(nlohmann::json::parse(text));
-  state.SetItemsProcessed(state.iterations() * 30);
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(text.size()));
+  report_batches(state, text);
 }
 BENCHMARK(BM_JsonTreeOfABatch);
+
+void BM_JsonAcceptOfABatch(benchmark::State& state) {
+  const std::string text = typical_batch();
+  for (auto _ : state) benchmark::DoNotOptimize(nlohmann::json::accept(text));
+  report_batches(state, text);
+}
+BENCHMARK(BM_JsonAcceptOfABatch);
 
 }  // namespace
