@@ -2,7 +2,9 @@
 // Where the phone-app adapters (Sensor Logger over HTTP, HyperIMU over TCP, SensorServer
 // over an outgoing WebSocket) hand their readings over: one state per device (its clock
 // and its SampleAssembler), batches out to the user's session exactly as a native phone's.
-// Any thread; one mutex, taken once per push, line chunk or message.
+// Any thread; one mutex, taken once per push, line chunk or message. Batches are handed over
+// under it, so that each device's reach its session in order (the session may process them
+// there and then: see UserSession::ingest).
 
 #include <chrono>
 #include <cstdint>

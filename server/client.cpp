@@ -86,7 +86,7 @@ WebSocketClient::WebSocketClient(const std::string& host, std::uint16_t port, co
   layer.expires_after(timeout);
   layer.connect(endpoints, ec);
   if (ec) throw_error(ec, "connect " + host + ":" + std::to_string(port));
-  layer.socket().set_option(tcp::no_delay(true), ec);  // small messages leave at once (no Nagle)
+  send_small_messages_at_once(layer.socket(), ec);
   websocket::response_type res;
   impl_->ws.handshake(res, host + ":" + std::to_string(port), target, ec);
   if (ec) {

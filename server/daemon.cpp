@@ -58,7 +58,7 @@ int run_daemon(const Config& config) {
 
   Store store(config.data_dir, std::chrono::milliseconds(config.commit_interval_ms));
   // Destroyed before `state`: pending handlers own connections that refer to it.
-  auto io_owner = std::make_unique<net::io_context>(static_cast<int>(threads));
+  auto io_owner = std::make_unique<IoContexts>(threads);
   auto& io = *io_owner;
   SharedState state(config, store, io);
 
@@ -80,7 +80,7 @@ int run_daemon(const Config& config) {
   udp_listener->run();
   if (hyperimu_listener) hyperimu_listener->run();
   for (const auto& phone : sensor_server_phones) phone->run();
-  auto idle_flush = std::make_shared<net::steady_timer>(io);
+  auto idle_flush = std::make_shared<net::steady_timer>(io.control());
   flush_idle_apps(state, idle_flush);
   const auto http_port = listener->local_endpoint().port();
   const auto udp_port = udp_listener->local_endpoint().port();
@@ -91,7 +91,7 @@ int run_daemon(const Config& config) {
                config.data_dir, threads);
 
   // Shutdown: stop taking input, save every session, commit everything, then stop.
-  auto signals = std::make_unique<net::signal_set>(io, SIGINT, SIGTERM);
+  auto signals = std::make_unique<net::signal_set>(io.control(), SIGINT, SIGTERM);
   signals->async_wait([&](beast::error_code ec, int signal) {
     if (ec) return;
     spdlog::info("signal {}: shutting down", signal);
@@ -103,25 +103,11 @@ int run_daemon(const Config& config) {
     state.park_all([&] {
       store.flush();  // every ack is now queued on its connection
       if (state.shut_down_connections() == 0) return io.stop();
-      wait_for_closes(state, std::make_shared<net::steady_timer>(io), std::chrono::steady_clock::now() + kCloseGrace);
+      wait_for_closes(state, std::make_shared<net::steady_timer>(io.control()), std::chrono::steady_clock::now() + kCloseGrace);
     });
   });
 
-  // A handler that throws is a bug, but one user's bad moment must not stop everyone's.
-  auto run = [&io] {
-    for (;;) {
-      try {
-        io.run();
-        return;
-      } catch (const std::exception& e) {
-        spdlog::error("handler failed: {}", e.what());
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(run);
-  run();
-  for (auto& t : pool) t.join();
+  io.run();
   // Commit the last writes while their acks can still be posted (io stopped, not destroyed).
   store.flush();
   signals.reset();

@@ -17,7 +17,7 @@ void fail(beast::error_code ec, std::string_view what) {
 }
 
 Listener::Listener(SharedState& state, tcp::endpoint endpoint, OnConnection on_connection)
-    : state_(state), acceptor_(net::make_strand(state.io())), on_connection_(std::move(on_connection)) {
+    : state_(state), acceptor_(net::make_strand(state.io().control())), on_connection_(std::move(on_connection)) {
   auto check = [](beast::error_code ec, const char* what) {
     if (ec) throw boost::system::system_error(ec, what);
   };
@@ -42,15 +42,14 @@ void Listener::stop() {
 }
 
 void Listener::do_accept() {
-  // Each connection gets its own strand: its handlers never run concurrently.
-  acceptor_.async_accept(net::make_strand(state_.io()), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
+  // Each connection gets its own strand (its handlers never run concurrently), on the next
+  // thread's io_context.
+  acceptor_.async_accept(net::make_strand(state_.io().next()), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
 }
 
 void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   if (ec == net::error::operation_aborted) return;  // closed: shutting down
-  // Positions and acks are small messages that must leave at once: Nagle's algorithm would hold
-  // one back until the peer's (delayed, up to 40 ms) ACK of the previous one.
-  if (!ec) socket.set_option(tcp::no_delay(true), ec);
+  if (!ec) send_small_messages_at_once(socket, ec);
   if (ec) {
     fail(ec, "accept");
   } else if (on_connection_) {

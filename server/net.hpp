@@ -23,4 +23,11 @@ using udp = net::ip::udp;
 /// at shutdown are not failures and are not logged.
 void fail(beast::error_code ec, std::string_view what);
 
+/// For every TCP connection, accepted or made: batches, acks and positions are small messages
+/// that must leave at once, and Nagle's algorithm would hold one back until the peer's
+/// (delayed, up to 40 ms) ACK of the previous one.
+inline void send_small_messages_at_once(tcp::socket& socket, beast::error_code& ec) {
+  socket.set_option(tcp::no_delay(true), ec);
+}
+
 }  // namespace pdr::server

@@ -21,7 +21,7 @@ SensorServerConnector::SensorServerConnector(SharedState& state, SensorServerPho
       phone_(std::move(phone)),
       device_(protocol::sanitize_id("sensorserver-" + phone_.host + "-" + std::to_string(phone_.port))),
       target_(protocol::sensor_server_target(state.config().sensorserver_types)),
-      strand_(net::make_strand(state.io())),
+      strand_(net::make_strand(state.io().next())),
       resolver_(strand_),
       retry_timer_(strand_) {}
 
@@ -55,7 +55,7 @@ void SensorServerConnector::on_resolve(beast::error_code ec, tcp::resolver::resu
 
 void SensorServerConnector::on_connect(beast::error_code ec, tcp::endpoint) {
   if (ec) return retry_later(ec, "connect");
-  beast::get_lowest_layer(*ws_).socket().set_option(tcp::no_delay(true), ec);  // readings leave at once
+  send_small_messages_at_once(beast::get_lowest_layer(*ws_).socket(), ec);
   beast::get_lowest_layer(*ws_).expires_never();  // the websocket stream's own timeouts from here
   auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::client);
   timeouts.handshake_timeout = seconds(state_.config().read_timeout_s);

@@ -28,7 +28,7 @@ PipelineSettings load_pipeline_settings(const Config& config) {
 
 }  // namespace
 
-SharedState::SharedState(Config config, Store& store, boost::asio::io_context& io)
+SharedState::SharedState(Config config, Store& store, IoContexts& io)
     : config_(std::move(config)),
       pipeline_settings_(load_pipeline_settings(config_)),
       store_(store),
@@ -37,7 +37,8 @@ SharedState::SharedState(Config config, Store& store, boost::asio::io_context& i
 
 SharedState::~SharedState() = default;
 
-std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create) {
+std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create,
+                                                  boost::asio::io_context* home) {
   std::lock_guard lock(sessions_mutex_);
   if (auto it = sessions_.find(user); it != sessions_.end()) return it->second;
   if (!create) return nullptr;
@@ -45,7 +46,7 @@ std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool 
     metrics_.drop(DropReason::too_many_users);
     return nullptr;
   }
-  auto s = std::make_shared<UserSession>(*this, user);
+  auto s = std::make_shared<UserSession>(*this, user, home ? *home : io_.next());
   sessions_.emplace(user, s);
   metrics_.users_known.fetch_add(1, std::memory_order_relaxed);
   return s;

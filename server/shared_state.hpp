@@ -4,7 +4,6 @@
 // user's session up once and keeps it; publishing reads an immutable subscriber list.
 
 #include <atomic>
-#include <boost/asio/io_context.hpp>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -15,6 +14,7 @@
 
 #include "core/pipeline.hpp"
 #include "server/config.hpp"
+#include "server/io_contexts.hpp"
 #include "server/metrics.hpp"
 #include "server/store.hpp"
 #include "server/user_session.hpp"
@@ -45,7 +45,7 @@ class AppIngest;
 
 class SharedState {
  public:
-  SharedState(Config config, Store& store, boost::asio::io_context& io);
+  SharedState(Config config, Store& store, IoContexts& io);
   ~SharedState();
 
   const Config& config() const { return config_; }
@@ -53,14 +53,17 @@ class SharedState {
   const PipelineSettings& pipeline_settings() const { return pipeline_settings_; }
   Store& store() { return store_; }
   Metrics& metrics() { return metrics_; }
-  boost::asio::io_context& io() { return io_; }
+  IoContexts& io() { return io_; }
   std::chrono::steady_clock::time_point started() const { return started_; }
   /// Where the phone-app adapters hand their readings over (server/app_ingest.hpp).
   AppIngest& app_ingest() { return *app_ingest_; }
 
   /// The user's session, created on first use; null when `create` is false and there is
-  /// none, or when max-users is reached (counted as a drop).
-  std::shared_ptr<UserSession> session(const std::string& user, bool create);
+  /// none, or when max-users is reached (counted as a drop). A session created runs on
+  /// `home` (the asking connection's io_context: its batches stay on one thread), or on the
+  /// next io_context when there is none.
+  std::shared_ptr<UserSession> session(const std::string& user, bool create,
+                                       boost::asio::io_context* home = nullptr);
   std::vector<std::shared_ptr<UserSession>> sessions();
 
   void subscribe(const std::shared_ptr<Subscriber>& subscriber);
@@ -89,7 +92,7 @@ class SharedState {
   const Config config_;
   const PipelineSettings pipeline_settings_;
   Store& store_;
-  boost::asio::io_context& io_;
+  IoContexts& io_;
   Metrics metrics_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 

@@ -128,12 +128,16 @@ Store::~Store() {
 }
 
 void Store::submit(Write write) {
+  bool first;
   {
     std::lock_guard lock(mutex_);
+    first = queue_.empty();
     queue_.push_back(std::move(write));
     ++submitted_;
   }
-  wake_.notify_one();
+  // Only the first write of a commit wakes the writer; it then sleeps out the commit interval.
+  // Waking it for every write would cost a context switch per batch and gain nothing.
+  if (first) wake_.notify_one();
 }
 
 void Store::flush() {

@@ -5,7 +5,7 @@
 namespace pdr::server {
 
 UdpListener::UdpListener(SharedState& state, udp::endpoint endpoint)
-    : state_(state), socket_(net::make_strand(state.io())) {
+    : state_(state), socket_(net::make_strand(state.io().control())) {
   beast::error_code ec;
   socket_.open(endpoint.protocol(), ec);
   if (ec) throw boost::system::system_error(ec, "udp open");

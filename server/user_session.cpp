@@ -1,5 +1,6 @@
 #include "server/user_session.hpp"
 
+#include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
@@ -34,10 +35,10 @@ std::string_view to_string(Transport transport) {
   return "websocket";
 }
 
-UserSession::UserSession(SharedState& state, std::string user)
+UserSession::UserSession(SharedState& state, std::string user, net::io_context& io)
     : state_(state),
       user_(std::move(user)),
-      strand_(net::make_strand(state.io())),
+      strand_(net::make_strand(io)),
       idle_timer_(strand_),
       sequencer_(state.config().reorder_window) {
   auto initial = std::make_shared<SessionStatus>();
@@ -46,7 +47,7 @@ UserSession::UserSession(SharedState& state, std::string user)
 }
 
 void UserSession::ingest(ReceivedBatch batch) {
-  net::post(strand_, [self = shared_from_this(), b = std::make_shared<ReceivedBatch>(std::move(batch))]() mutable {
+  net::dispatch(strand_, [self = shared_from_this(), b = std::make_shared<ReceivedBatch>(std::move(batch))]() mutable {
     self->on_ingest(std::move(b));
   });
 }

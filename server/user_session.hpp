@@ -57,11 +57,14 @@ struct SessionStatus {
 
 class UserSession : public std::enable_shared_from_this<UserSession> {
  public:
-  UserSession(SharedState& state, std::string user);
+  /// Runs on `io` (on a strand of it).
+  UserSession(SharedState& state, std::string user, boost::asio::io_context& io);
 
   const std::string& user() const { return user_; }
 
-  /// Any thread.
+  /// Any thread. On an io thread with the session's strand idle, the batch is processed at
+  /// once, inside the call (no hand-off to another thread, and no wake-up of one): the caller
+  /// must not hold a lock that the session's work needs (it needs none of the callers').
   void ingest(ReceivedBatch batch);
   /// Any thread. `calibration` was validated on a scratch pipeline and stored as `revision`.
   void apply_calibration(nlohmann::json calibration, std::int64_t revision);

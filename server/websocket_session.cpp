@@ -17,7 +17,7 @@ constexpr std::size_t kDashboardMessageMax = 4096;  // dashboards send nothing b
 }  // namespace
 
 WebSocketSession::WebSocketSession(SharedState& state, tcp::socket&& socket, Role role)
-    : state_(state), ws_(std::move(socket)), role_(role) {
+    : state_(state), ws_(std::move(socket)), home_(state.io().of(ws_.get_executor())), role_(role) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -91,7 +91,7 @@ void WebSocketSession::on_batch(std::string_view text) {
                      protocol::serialize_error(protocol::error_name(parsed.error.code), parsed.error.detail))}));
   }
   auto& batch = *parsed.value;
-  if (!session_ || session_->user() != batch.user) session_ = state_.session(batch.user, true);
+  if (!session_ || session_->user() != batch.user) session_ = state_.session(batch.user, true, &home_);
   if (!session_) {
     return send(std::make_shared<Slot>(Slot{
         "", std::make_shared<const std::string>(protocol::serialize_error("too_many_users", "max-users reached", batch.seq))}));

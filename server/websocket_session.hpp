@@ -53,6 +53,7 @@ class WebSocketSession : public Subscriber,
 
   SharedState& state_;
   websocket::stream<beast::tcp_stream> ws_;
+  net::io_context& home_;  // the thread this connection runs on: a session it creates runs there too
   const Role role_;
   beast::flat_buffer buffer_;
   bool reading_ = false;  // a read is in flight

@@ -51,8 +51,8 @@ class ServerRestTest : public ::testing::Test {
 
   // Runs every ready handler (not the idle timers, which wait minutes).
   void settle() {
-    io_.restart();
-    io_.poll();
+    io_.control().restart();
+    io_.control().poll();
   }
 
   // Sends one batch into alice's session and waits for its commit.
@@ -68,7 +68,7 @@ class ServerRestTest : public ::testing::Test {
 
   Config config_;
   std::filesystem::path dir_;
-  boost::asio::io_context io_;
+  IoContexts io_{1};
   std::unique_ptr<Store> store_;
   std::unique_ptr<SharedState> state_;
 };

@@ -175,7 +175,7 @@ void Generator::connect(Phone& p, const tcp::resolver::results_type& endpoints) 
       ++totals_.connect_failures;
       return;
     }
-    beast::get_lowest_layer(p.ws).socket().set_option(tcp::no_delay(true), ec);  // a phone's batches leave at once
+    send_small_messages_at_once(beast::get_lowest_layer(p.ws).socket(), ec);
     const std::string target = o_.token.empty() ? "/v1/ingest" : "/v1/ingest?token=" + o_.token;
     p.ws.async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this, &p](beast::error_code ec) {
       if (ec) {
@@ -282,7 +282,7 @@ void Generator::subscribe(const tcp::resolver::results_type& endpoints) {
       dashboard_failed_ = true;
       return;
     }
-    beast::get_lowest_layer(*dashboard_).socket().set_option(tcp::no_delay(true), ec);
+    send_small_messages_at_once(beast::get_lowest_layer(*dashboard_).socket(), ec);
     const std::string target =
         o_.dashboard_token.empty() ? "/v1/subscribe" : "/v1/subscribe?token=" + o_.dashboard_token;
     dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this](beast::error_code ec) {
