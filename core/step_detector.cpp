@@ -27,16 +27,20 @@ void StepDetector::set_settings(const StepDetectorSettings& settings) {
       !std::isfinite(settings.threshold_deviations) || !std::isfinite(settings.min_peak_rise_mps2)) {
     throw std::invalid_argument("step detector thresholds must be finite and not negative");
   }
-  if (settings.min_walk_peaks < 1 || settings.min_walk_peaks > kMaxWalkPeaks) {
-    throw std::invalid_argument("step detector min_walk_peaks must be 1 to " + std::to_string(kMaxWalkPeaks));
+  if (settings.min_walk_peaks < 1 || settings.min_walk_peaks > kMaxHeldPeaks) {
+    throw std::invalid_argument("step detector min_walk_peaks must be 1 to " + std::to_string(kMaxHeldPeaks));
   }
   if (!(settings.max_interval_ratio >= 1) || !std::isfinite(settings.max_interval_ratio)) {
     throw std::invalid_argument("step detector max_interval_ratio must be finite and at least 1");
   }
-  // A stride's variance window (two maximal step periods) must fit in the history.
+  if (!(settings.min_stride_correlation >= -1 && settings.min_stride_correlation <= 1)) {
+    throw std::invalid_argument("step detector min_stride_correlation must be -1 to 1");
+  }
+  // A stride's variance window (two maximal step periods), and the walk gate's row (its
+  // peaks wait one adjacent-peak window each), must fit in the history.
   const double history_s = static_cast<double>(kHistory) / settings.sample_rate_hz;
-  if (2 * settings.max_step_period_s + settings.smoothing_window_s + 4 * settings.min_step_interval_s >
-      history_s) {
+  const double row_s = std::max(2, settings.min_walk_peaks - 1) * settings.max_step_period_s;
+  if (row_s + settings.smoothing_window_s + 4 * settings.min_step_interval_s > history_s) {
     throw std::invalid_argument("step detector windows exceed its history at this sample rate");
   }
   settings_ = settings;
@@ -66,7 +70,7 @@ void StepDetector::reset() {
 }
 
 void StepDetector::restart_signal() {
-  count_ = 0;
+  history_start_ = count_;
   last_frame_t_s_.reset();
   stats_count_ = 0;
   mean_ = variance_ = 0;
@@ -95,6 +99,7 @@ double StepDetector::interval_for(const Peak& peak) const { return settings_.min
 void StepDetector::confirm(const Peak& peak) {
   Piece piece;
   piece.stride_pose = peak.stride_pose;
+  piece.index = peak.index;
   StepEvent& event = piece.event;
   event.t_s = peak.t_s;
   event.steps = steps_of(peak);
@@ -110,7 +115,7 @@ void StepDetector::confirm(const Peak& peak) {
   const auto period_samples = static_cast<std::size_t>(std::lround(event.period_s * settings_.sample_rate_hz));
   std::size_t first = peak.index >= period_samples ? peak.index - period_samples + 1 : 0;
   if (last_peak_index_ && !after_pause) first = std::max(first, *last_peak_index_ + 1);
-  first = std::min(std::max(first, count_ > kHistory ? count_ - kHistory : std::size_t{0}), peak.index);
+  first = std::min(std::max(first, oldest_sample()), peak.index);
   double sum = 0, squares = 0;
   for (std::size_t i = first; i <= peak.index; ++i) sum += magnitude_[i % kHistory];
   piece.samples = static_cast<double>(peak.index - first + 1);
@@ -129,25 +134,71 @@ void StepDetector::confirm(const Peak& peak) {
     give_out(piece);
     return;
   }
-  // Intervals spanning two peaks are compared, not single ones: left and right steps differ
-  // (a phone in a trouser pocket peaks early in one step and late in the other).
-  if (provisional_count_ >= 3) {
-    const auto per_step = [](const Piece& p) { return p.event.period_s / p.event.steps; };
-    const Piece& last = provisional_[provisional_count_ - 1];
-    const Piece& before = provisional_[provisional_count_ - 2];
-    const double ratio = (per_step(piece) + per_step(last)) / (per_step(last) + per_step(before));
-    if (ratio > settings_.max_interval_ratio || ratio < 1 / settings_.max_interval_ratio) {
-      provisional_[0] = before;  // the row restarts with the last interval
-      provisional_[1] = last;
-      provisional_count_ = 2;
-    }
+  if (provisional_count_ == kMaxHeldPeaks) {  // the oldest held peak can no longer start a walk
+    std::copy(provisional_.begin() + 1, provisional_.end(), provisional_.begin());
+    --provisional_count_;
   }
   provisional_[provisional_count_++] = piece;
-  if (provisional_count_ >= settings_.min_walk_peaks) {
-    walking_ = true;
-    for (int i = 0; i < provisional_count_; ++i) give_out(provisional_[i]);
-    provisional_count_ = 0;
+  if (provisional_count_ < settings_.min_walk_peaks || !held_row_is_walk()) return;
+  // The walk started where the held peaks first kept the row's cadence: earlier ones (the
+  // phone handled just before the walk) are dropped, the walk's first steps are not.
+  const int row_start = provisional_count_ - settings_.min_walk_peaks;
+  const double span_s = 2 * (provisional_[provisional_count_ - 1].event.t_s - provisional_[row_start].event.t_s) /
+                        std::max(1, settings_.min_walk_peaks - 1);
+  int walk_start = row_start;
+  while (walk_start > 0 && walk_start + 1 < provisional_count_ &&
+         keeps_cadence(provisional_[walk_start + 1].event.t_s - provisional_[walk_start - 1].event.t_s, span_s)) {
+    --walk_start;
   }
+  walking_ = true;
+  for (int i = walk_start; i < provisional_count_; ++i) give_out(provisional_[i]);
+  provisional_count_ = 0;
+}
+
+bool StepDetector::held_row_is_walk() const {
+  const int n = settings_.min_walk_peaks;
+  if (n < 2) return true;
+  const Piece* row = provisional_.data() + provisional_count_ - n;
+  const double mean_s = (row[n - 1].event.t_s - row[0].event.t_s) / (n - 1);
+  for (int i = 2; i < n; ++i) {
+    const double interval_s = row[i].event.t_s - row[i - 2].event.t_s;
+    if (!keeps_cadence(interval_s, 2 * mean_s)) {
+      return false;
+    }
+  }
+  // The shape repeats every stride: two peaks apart, or one where a peak is a stride.
+  const double stride_s = mean_s * 2 / row[n - 1].event.steps;
+  const auto lag = static_cast<std::size_t>(std::lround(stride_s * settings_.sample_rate_hz));
+  return correlation(row[0].index, row[n - 1].index, lag) >= settings_.min_stride_correlation;
+}
+
+bool StepDetector::keeps_cadence(double span_s, double mean_span_s) const {
+  return span_s <= mean_span_s * settings_.max_interval_ratio && span_s >= mean_span_s / settings_.max_interval_ratio;
+}
+
+double StepDetector::correlation(std::size_t first, std::size_t last, std::size_t lag) const {
+  // Smoothed values exist from half a window after the restart to half a window before now.
+  const std::size_t half = window_samples_ / 2;
+  if (first < oldest_sample() + half || last + half + 1 > count_ || lag == 0 || last < first + lag + 1) return -1;
+  const auto n = static_cast<double>(last - first - lag + 1);
+  double sx = 0, sy = 0;
+  for (std::size_t i = first; i + lag <= last; ++i) {
+    sx += smoothed_[i % kHistory];
+    sy += smoothed_[(i + lag) % kHistory];
+  }
+  const double mx = sx / n, my = sy / n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = first; i + lag <= last; ++i) {
+    const double x = smoothed_[i % kHistory] - mx, y = smoothed_[(i + lag) % kHistory] - my;
+    sxy += x * y;
+    sxx += x * x;
+    syy += y * y;
+  }
+  return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : -1;
+}
+
+std::size_t StepDetector::oldest_sample() const {
+  return std::max(history_start_, count_ > kHistory ? count_ - kHistory : std::size_t{0});
 }
 
 void StepDetector::give_out(const Piece& piece) {
@@ -181,7 +232,7 @@ void StepDetector::flush_half_stride() {
 }
 
 void StepDetector::queue(const StepEvent& event) {
-  // Cannot overflow: at most min_walk_peaks + 1 arrive at once, and one leaves per frame.
+  // Cannot overflow: at most kMaxHeldPeaks + 1 arrive at once, and one leaves per frame.
   out_[(out_head_ + out_count_) % out_.size()] = event;
   ++out_count_;
 }
@@ -224,7 +275,7 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
   if (half_stride_ && frame.t_s - half_stride_->event.t_s > settings_.max_step_period_s + settings_.smoothing_window_s) {
     flush_half_stride();
   }
-  if (count_ < window_samples_) return next_out();
+  if (count_ - history_start_ < window_samples_) return next_out();
 
   // Centred moving average: the smoothed value belongs to the window's middle sample.
   double sum = 0;
@@ -232,6 +283,7 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
   const double smoothed = sum / static_cast<double>(window_samples_);
   const std::size_t centre = count_ - 1 - window_samples_ / 2;
   const double centre_t_s = time_s_[centre % kHistory];
+  smoothed_[centre % kHistory] = smoothed;
 
   // Running mean and variance; 1/n weights until the time constant is reached, so that the
   // start-up uses every sample seen rather than a zero-initialised average.

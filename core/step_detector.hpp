@@ -2,7 +2,10 @@
 // Streaming step detector: peaks of the conditioned acceleration magnitude, driven by the
 // current motion mode. The paper's three modules (candidate peaks above an adaptive
 // threshold, adjacent-peak selection, interval check) plus a walk gate: after a pause, only
-// a regular row of peaks starts a walk, so a phone being put away is not counted.
+// a regular row of peaks whose shape repeats stride after stride starts a walk, so a phone
+// being taken out or put away is not counted. The gate holds the peaks since the pause and
+// slides over them; when a row qualifies, it and the held peaks just before it that keep its
+// cadence (the walk's first steps) are given out, the handling before them is not.
 //
 // One frame in, at most one event out. Causal, with a latency of half the smoothing window
 // plus one minimum interval (more for the first peaks of a walk, which wait for the gate);
@@ -59,10 +62,22 @@ struct StepDetectorSettings {
   double nominal_step_period_s = 0.55;  // seconds per step: period of a walk's first step
   double max_frame_gap_s = 0.5;       // seconds: a longer gap in the frames, or time going
                                       // backwards, restarts the signal history
-  int min_walk_peaks = 4;             // a walk (re)starts only after this many peaks in a
-                                      // regular row, which are then all given out (1 = off)
-  double max_interval_ratio = 1.3;    // "regular": each interval spanning two peaks differs from
-                                      // the previous one by at most this factor
+  int min_walk_peaks = 5;             // a walk (re)starts only after this many peaks in a
+                                      // regular row (1 = off); the row's peaks, and the held ones
+                                      // before it that keep its cadence, are then all given out
+  double max_interval_ratio = 1.3;    // "regular": every interval spanning two peaks (one
+                                      // stride) is within this factor of the row's mean. Single
+                                      // intervals are not compared: a phone in a back pocket
+                                      // peaks early in one step and late in the other (0.33 s and
+                                      // 0.8 s, tyrex)
+  double min_stride_correlation = 0.5;  // ... and the smoothed |acc| over the row repeats itself
+                                        // one stride (two steps) later: normalised correlation at
+                                        // least this (-1 = off). oxford-steps: rows of walking
+                                        // measure 0.9-1.0 (median 0.98, 1% below 0.7), a walk's
+                                        // first row 0.3-0.96; a phone being handled (taken out,
+                                        // pocketed) has bursts at step-like intervals but no
+                                        // repeating shape: median 0.0, 90% below 0.33. A first
+                                        // row below it is not lost: the gate slides on
   StrideRule stride_rule = StrideRule::PairStepPeaks;
 };
 
@@ -107,9 +122,10 @@ class StepDetector {
   InternalState internal_state() const;
 
  private:
-  // Ring buffer of |acc| (m/s^2) and frame times; enough for a stride's variance at 100 Hz.
-  static constexpr std::size_t kHistory = 512;
-  static constexpr int kMaxWalkPeaks = 8;  // upper bound of min_walk_peaks
+  // Ring buffers of |acc| and its smoothed value (m/s^2) and frame times; enough for a
+  // stride's variance, and for a regular row of min_walk_peaks slow steps, at 100 Hz.
+  static constexpr std::size_t kHistory = 1024;
+  static constexpr int kMaxHeldPeaks = 12;  // peaks held by the walk gate; bounds min_walk_peaks
 
   struct Peak {
     double t_s = 0;
@@ -123,6 +139,7 @@ class StepDetector {
     bool stride_pose = false;
     double acc_mean = 0;  // m/s^2 over the period
     double samples = 0;
+    std::size_t index = 0;  // of the peak, as in Peak
   };
 
   double threshold() const;
@@ -130,6 +147,13 @@ class StepDetector {
   int steps_of(const Peak& peak) const;
   // The adjacent-peak window of `peak` has passed: it becomes an event, through the walk gate.
   void confirm(const Peak& peak);
+  // Walk gate: the last min_walk_peaks held peaks are a regular row of steps.
+  bool held_row_is_walk() const;
+  bool keeps_cadence(double span_s, double mean_span_s) const;
+  // Normalised correlation of the smoothed |acc| over samples [first, last] with itself `lag`
+  // samples later; -1 when the history does not hold them.
+  double correlation(std::size_t first, std::size_t last, std::size_t lag) const;
+  std::size_t oldest_sample() const;  // the oldest index the history still holds
   // Out of the gate: pairing into strides where the pose asks for it, then the output queue.
   void give_out(const Piece& piece);
   void flush_half_stride();
@@ -142,8 +166,12 @@ class StepDetector {
   std::size_t window_samples_ = 1;  // odd
 
   std::array<double, kHistory> magnitude_{};
+  std::array<double, kHistory> smoothed_{};  // at the index of the smoothing window's centre
   std::array<double, kHistory> time_s_{};
-  std::size_t count_ = 0;  // samples pushed since the last restart
+  // Sample indices run on through restarts of the signal history, so that a held peak's
+  // index never points at samples of a later signal.
+  std::size_t count_ = 0;          // samples pushed
+  std::size_t history_start_ = 0;  // index of the first sample since the last restart
   std::optional<double> last_frame_t_s_;
 
   // Running statistics of the smoothed magnitude.
@@ -162,13 +190,13 @@ class StepDetector {
   std::optional<std::size_t> last_peak_index_;
   std::optional<double> last_step_period_s_;  // per step, of the last event not after a pause
 
-  // Walk gate: peaks of a walk not yet confirmed.
+  // Walk gate: peaks since the last pause, of a walk not yet confirmed (the oldest first).
   bool walking_ = false;
-  std::array<Piece, kMaxWalkPeaks> provisional_{};
+  std::array<Piece, kMaxHeldPeaks> provisional_{};
   int provisional_count_ = 0;
 
   std::optional<Piece> half_stride_;  // the first step of a stride being paired
-  std::array<StepEvent, kMaxWalkPeaks + 2> out_{};  // ring of events ready to give out
+  std::array<StepEvent, kMaxHeldPeaks + 2> out_{};  // ring of events ready to give out
   std::size_t out_head_ = 0, out_count_ = 0;
 
   std::size_t rejected_frames_ = 0;

@@ -238,6 +238,25 @@ TEST(StepDetectorTest, APhonePickedUpMidWalkKeepsCounting) {
   expect_matches(kept, kept_truth, 0.07);
 }
 
+TEST(StepDetectorTest, HandlingRightBeforeAWalkGivesNoStepsAndKeepsTheWalksFirstSteps) {
+  // The phone taken out of a bag and pocketed: bursts of unequal shape and size at intervals
+  // as short as steps (0.4-0.9 s, no pause longer than a step period), running straight into a
+  // walk at 4.8 s. Only the walk is steps, from its first step on.
+  const double burst_t[] = {0.6, 1.0, 1.9, 2.4, 2.9, 3.75, 4.25};
+  const double burst_amplitude[] = {4, 1.5, 3, 1.2, 3.5, 2, 1.4};
+  const double burst_width_s[] = {0.15, 0.05, 0.1, 0.2, 0.06, 0.12, 0.08};
+  const Walk walk = regular_walk(4.8, 20, 0.55, 3);
+  auto signal = [&](double t) {
+    double a = walk_signal(walk, t);
+    for (int i = 0; i < 7; ++i) a += burst_amplitude[i] * pulse(t, burst_t[i], burst_width_s[i]);
+    return a;
+  };
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    StepDetector detector;
+    expect_matches(run(detector, frames(21, signal, 0.2, seed)), walk.step_times_s, 0.05);
+  }
+}
+
 TEST(StepDetectorTest, StepsAreNeverCloserThanTheMinimumInterval) {
   // An 8 Hz vibration (a car, a machine) is not a 8 Hz walk.
   StepDetector detector;
@@ -297,10 +316,13 @@ TEST(StepDetectorDatasetTest, OxfordStepCountsMatchTheFootSwitches) {
   const auto result = pdr::cli::evaluate_oxford_steps(*datasets / "oxford-steps");
   const auto& summary = result["summary"];
   EXPECT_EQ(summary["traces"].get<int>(), 24);
-  // Measured: median 0.990, worst 0.962 (Purse: handling before and after the walk that is as
-  // regular as walking; see the report of issue 4).
-  EXPECT_GE(summary["median_accuracy"].get<double>(), 0.985);
-  EXPECT_GE(summary["worst_accuracy"].get<double>(), 0.95);
+  // Measured: median 0.993, worst 0.971, 22 of 24 within 2%. The two others are the foot
+  // switches' own errors: Dario_FrontPocket_1 (306 switched; about 15 missed steps and 6
+  // bounces in the switch record, so about 315 true: 315 detected) and Dario_ArmBand_2 (312;
+  // 6 missed, 12 bounces: about 306; 305 detected).
+  EXPECT_GE(summary["median_accuracy"].get<double>(), 0.99);
+  EXPECT_GE(summary["worst_accuracy"].get<double>(), 0.965);
+  EXPECT_GE(summary["within_2_percent"].get<int>(), 22);
   for (const auto& p : result["placements"]) {
     EXPECT_GE(p["accuracy"].get<double>(), 0.97) << p["placement"];
     // Every placement peaks once per step: the paper's one-peak-per-stride rule doubles.
@@ -313,19 +335,25 @@ TEST(StepDetectorDatasetTest, TyrexSwingingAndPocketWalksCountStridesAsTwoSteps)
   const auto datasets = pdr::io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS): tyrex-attitude not checked";
   const auto result = pdr::cli::evaluate_tyrex_steps(*datasets / "tyrex-attitude");
-  // Pooled over the Swinging and Pocket walks (one walk, Jakob_Dist_Swinging, measures 0.59:
-  // missed swings, a known weakness); the paper's one-peak-per-stride rule measures 1.2-1.9.
+  // Pooled over the Swinging and Pocket walks but one, Jakob_Dist_Swinging (0.59: swings too
+  // weak to peak, a known weakness, checked on its own so that it cannot hide over-counts
+  // elsewhere); the paper's one-peak-per-stride rule measures 1.1-1.9.
   int checked = 0;
   double reference = 0, detected = 0, paper = 0;
   for (const auto& r : result["recordings"]) {
     const std::string pose = r["pose"];
     if (pose != "Swinging" && pose != "Pocket") continue;
+    if (r["recording"] == "Jakob_Nexus5_Dist_Swinging") {
+      EXPECT_GT(r["ratio"].get<double>(), 0.5);
+      EXPECT_LT(r["ratio"].get<double>(), 1.1);
+      continue;
+    }
     ++checked;
     reference += r["reference_steps"].get<double>();
     detected += r["detected"].get<double>();
     paper += r["peak_is_stride_ratio"].get<double>() * r["reference_steps"].get<double>();
   }
-  EXPECT_GE(checked, 8);
+  EXPECT_GE(checked, 8);  // measured 0.931 over 11 walks
   EXPECT_NEAR(detected / reference, 1.0, 0.1);
   EXPECT_GT(paper / reference, 1.4);
 }
