@@ -30,11 +30,14 @@ struct LabelledWindow {
   bool augmented = false;    // a rotated copy (training only): evaluation skips these
 };
 
-/// Named feature sets the selection chooses among.
+/// Named feature sets the selection chooses among. Both stage-1 sets hold the spectrum of
+/// |acc|: the step rate (and its power in the running band, 2.5-4 Hz) is what tells running
+/// from a vigorous walk for any walker, while variances scale with how vigorously one walks
+/// (Jakob's swinging walk has the |acc| variance of Guillaume's run); a selection within one
+/// walker's data cannot see that, so it is not left to choose.
 enum class StateFeatureSet {
-  AllTime,         // mean, variance, energy of every axis and both magnitudes
-  OrientationFree, // the magnitudes' statistics and the axis variances: no gravity direction
-  OrientationFreeAndCadence,  // plus the spectrum of |acc|: step rate tells running apart
+  AllTimeAndCadence,          // mean, variance, energy of every axis and both magnitudes
+  OrientationFreeAndCadence,  // the magnitudes' statistics and the axis variances: no gravity direction
 };
 enum class PoseFeatureSet {
   SpectrumAndVariances,      // the paper's choice: frequency features and variances
@@ -48,10 +51,10 @@ enum class PoseFeatureSet {
 };
 
 struct ModeTrainingSettings {
-  // Defaults: what selection by leave-one-subject-out on tyrex-attitude alone picked (pdr eval
-  // modes). pdr train --shared, which also holds out each IPIN log, picked C = 1 and depth 8.
-  SvmSettings state_svm{.c = 10, .gamma = 0.01, .probability = true, .seed = 1};
-  DecisionTreeSettings pose_tree{.max_depth = 3, .min_samples_leaf = 20, .min_samples_split = 40};
+  // Defaults: what pdr train --shared's selection (leave-one-subject-out, tyrex users and
+  // IPIN logs, one-standard-error rule) chose for the shipped model.
+  SvmSettings state_svm{.c = 1, .gamma = 0.01, .probability = true, .seed = 1};
+  DecisionTreeSettings pose_tree{.max_depth = 4, .min_samples_leaf = 20, .min_samples_split = 40};
   StateFeatureSet state_features = StateFeatureSet::OrientationFreeAndCadence;
   PoseFeatureSet pose_features = PoseFeatureSet::GeometryAndCadence;
   // Bounds the model's size (the SVM keeps support vectors) and balances the datasets:
@@ -70,28 +73,52 @@ std::string_view to_string(PoseFeatureSet set);
 /// Throws std::invalid_argument when there are no windows.
 ModeModel train_mode_model(std::span<const LabelledWindow> windows, const ModeTrainingSettings& settings);
 
-/// Combined-mode accuracy of every candidate under grouped cross-validation: each distinct
+/// Cross-validated combined-mode score of one candidate: held-out windows classified right.
+struct ModeCvScore {
+  std::size_t correct = 0;
+  std::size_t windows = 0;  // real (not augmented) posed windows scored, over all folds
+  double accuracy() const;  // correct / windows, 0..1; 0 without windows
+  /// Binomial standard error of accuracy(), sqrt(p (1 - p) / windows). Overlapping windows are
+  /// not independent, so this is a lower bound of the real uncertainty.
+  double standard_error() const;
+};
+
+/// Combined-mode score of every candidate under grouped cross-validation: each distinct
 /// group (one per window, e.g. its subject) is held out once and the model trained on the
-/// rest; held-out augmented copies are not scored. The SVM's probability fit is skipped here
-/// (it does not move the decision much and costs five trainings). One accuracy (0..1) per
-/// candidate, in order.
-std::vector<double> cross_validate_mode_settings(std::span<const LabelledWindow> windows,
-                                                 const std::vector<std::string>& groups,
-                                                 std::span<const ModeTrainingSettings> candidates);
+/// rest; held-out augmented copies are not scored. Decisions are those of train_mode_model's
+/// model and classify_mode_window, except that the SVM's probability fit is skipped (it does
+/// not move the decision much and costs five trainings); candidates that share a stage's
+/// settings share its training. One score per candidate, in order. Throws
+/// std::invalid_argument for mismatched groups or non-finite features.
+std::vector<ModeCvScore> cross_validate_mode_settings(std::span<const LabelledWindow> windows,
+                                                      const std::vector<std::string>& groups,
+                                                      std::span<const ModeTrainingSettings> candidates);
 
 /// The grid the trainer searches: feature sets of both stages, SVM C and gamma, tree depth.
 std::vector<ModeTrainingSettings> mode_settings_grid();
 
+/// The one-standard-error rule: among the candidates whose accuracy is within one standard
+/// error of the best one's, the most regularised (smallest SVM C, then smallest gamma, then
+/// shallowest tree; equal ones by accuracy, then order). Differences smaller than the noise
+/// of the folds say nothing about a new walker, and the simpler model carries over better.
+/// Throws std::invalid_argument unless there is one score per candidate (and at least one).
+std::size_t one_standard_error_choice(std::span<const ModeTrainingSettings> candidates, std::span<const ModeCvScore> scores);
+
 struct ModeSelection {
-  ModeTrainingSettings best;       // first of the grid with the highest accuracy
-  double best_accuracy = 0;        // its cross-validated combined-mode accuracy
+  ModeTrainingSettings chosen;  // by one_standard_error_choice
+  ModeCvScore chosen_score;
+  ModeCvScore best_score;       // the most accurate candidate's (first of equals)
   std::size_t candidates = 0;
 };
 
-/// Cross-validates the whole grid (see cross_validate_mode_settings) and picks the best.
+/// Cross-validates the whole grid (see cross_validate_mode_settings) and chooses by the
+/// one-standard-error rule.
 ModeSelection select_mode_settings(std::span<const LabelledWindow> windows, const std::vector<std::string>& groups);
 
-/// Settings as JSON, for the model's training description and `pdr eval modes`.
+/// The selection as JSON (rule, candidates, chosen and best accuracy with its standard error),
+/// for the model's training description and `pdr eval modes`.
+nlohmann::json to_json(const ModeSelection& selection);
+
 nlohmann::json to_json(const ModeTrainingSettings& settings);
 
 }  // namespace pdr

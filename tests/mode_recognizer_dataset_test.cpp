@@ -70,7 +70,9 @@ TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
     }
   }
   const auto c = confusion(truth, predicted);
-  EXPECT_GT(c.state.accuracy(), 0.95);     // measured 0.967
-  EXPECT_GT(c.combined.accuracy(), 0.78);  // measured 0.822 (0.730 before the pose geometry features)
-  EXPECT_GT(c.pose.accuracy(), 0.80);      // measured 0.845 (0.744 before)
+  // Measured with the shipped settings (C = 1, depth 4, one-standard-error rule): state 0.979,
+  // combined 0.802, pose 0.813 (C = 10, depth 3 before: 0.967, 0.822, 0.845).
+  EXPECT_GT(c.state.accuracy(), 0.95);
+  EXPECT_GT(c.combined.accuracy(), 0.78);
+  EXPECT_GT(c.pose.accuracy(), 0.80);
 }

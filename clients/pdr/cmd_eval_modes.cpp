@@ -1,11 +1,15 @@
 // pdr eval modes: motion-mode recognition accuracy on tyrex-attitude, like the paper's Tables
 // 3-5 (combined, state and pose confusion matrices with per-class accuracy), for a 60/40
 // random split and leave-one-subject-out, for the proposed SVM + trees and each baseline.
+// SVM + trees chooses its features and hyper-parameters inside each fold's training part
+// (the trainer's grid and one-standard-error rule), so no score has seen its test windows.
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <random>
 #include <set>
 
+#include "clients/io/dataset_names.hpp"
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
@@ -56,15 +60,57 @@ double moving_accuracy(const std::vector<MotionMode>& truth, const std::vector<M
   return n ? double(correct) / n : 0.0;
 }
 
-// One split: `in_test[i]` says where window i goes; returns pooled truth and predictions.
-void run_fold(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<bool>& in_test,
-              const ModeMethodSettings& settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted) {
-  std::vector<LabelledWindow> train, test;
-  for (std::size_t i = 0; i < windows.size(); ++i) (in_test[i] ? test : train).push_back(windows[i]);
-  const auto p = train_and_predict(method, train, test, settings);
-  predicted.insert(predicted.end(), p.begin(), p.end());
-  for (const auto& w : test) {
-    if (w.pose && !w.augmented) truth.push_back({w.state, *w.pose});
+// One train/test division of the windows, with the settings SVM + trees uses on it.
+struct Fold {
+  std::vector<bool> in_test;  // per window
+  ModeTrainingSettings proposed;
+  nlohmann::json selection;   // how `proposed` was chosen
+};
+
+// Groups for choosing settings inside a training part, never looking at its test windows:
+// its subjects when it has two or more, otherwise (tyrex has two walkers, so each
+// leave-one-subject-out fold trains on one) the subject's recording sessions, Dist and
+// NoDist, which are different walks; a recording of no tyrex session is its own group.
+std::vector<std::string> inner_groups(const std::vector<LabelledWindow>& train) {
+  std::set<std::string> subjects;
+  for (const auto& w : train) subjects.insert(w.subject);
+  std::vector<std::string> groups;
+  for (const auto& w : train) {
+    if (subjects.size() >= 2) {
+      groups.push_back(w.subject);
+      continue;
+    }
+    const auto name = io::parse_tyrex_name(w.source.substr(w.source.find('/') + 1));
+    groups.push_back(name ? w.subject + (name->disturbed ? "/Dist" : "/NoDist") : w.source);
+  }
+  return groups;
+}
+
+void select_for(Fold& fold, const std::vector<LabelledWindow>& windows) {
+  std::vector<LabelledWindow> train;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    if (!fold.in_test[i]) train.push_back(windows[i]);
+  }
+  const auto groups = inner_groups(train);
+  const ModeSelection s = select_mode_settings(train, groups);
+  fold.proposed = s.chosen;
+  fold.selection.update(to_json(s));
+  fold.selection["groups"] = std::set<std::string>(groups.begin(), groups.end());
+  fold.selection["settings"] = to_json(s.chosen);
+}
+
+// Pooled truth and predictions of `method` over `folds`.
+void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<Fold>& folds,
+               ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted) {
+  for (const Fold& fold : folds) {
+    std::vector<LabelledWindow> train, test;
+    for (std::size_t i = 0; i < windows.size(); ++i) (fold.in_test[i] ? test : train).push_back(windows[i]);
+    settings.proposed = fold.proposed;
+    const auto p = train_and_predict(method, train, test, settings);
+    predicted.insert(predicted.end(), p.begin(), p.end());
+    for (const auto& w : test) {
+      if (w.pose && !w.augmented) truth.push_back({w.state, *w.pose});
+    }
   }
 }
 
@@ -77,44 +123,45 @@ int eval_modes(const Words& words) {
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
   const auto windows = shared_dataset_windows(*datasets, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
   if (windows.empty()) throw std::runtime_error("no tyrex-attitude windows under " + datasets->string());
-
-  std::vector<std::string> subjects_of;
   std::set<std::string> subjects;
-  for (const auto& w : windows) {
-    subjects_of.push_back(w.subject);
-    subjects.insert(w.subject);
-  }
-  ModeMethodSettings settings;
-  nlohmann::json selection = {{"method", "none (built-in defaults)"}};
-  if (!args.flag("no-select")) {
-    const auto s = select_mode_settings(windows, subjects_of);
-    settings.proposed = s.best;
-    selection = {{"method", "leave-one-subject-out over the grid"}, {"candidates", s.candidates}, {"best_accuracy", s.best_accuracy}};
-  }
-  selection["settings"] = to_json(settings.proposed);
+  for (const auto& w : windows) subjects.insert(w.subject);
 
   // 60/40: each real window with its rotated copies, drawn from a fixed generator.
-  std::vector<bool> random_test(windows.size());
+  std::map<std::string, std::vector<Fold>> splits;
+  Fold random;
+  random.in_test.resize(windows.size());
   std::mt19937 rng(1);
   bool test_side = false;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     if (!windows[i].augmented) test_side = double(rng()) / double(std::mt19937::max()) >= 0.6;
-    random_test[i] = test_side;
+    random.in_test[i] = test_side;
+  }
+  splits["random-60/40"].push_back(random);
+  for (const auto& subject : subjects) {
+    Fold fold;
+    for (const auto& w : windows) fold.in_test.push_back(w.subject == subject);
+    fold.selection = {{"held_out", subject}};
+    splits["leave-one-subject-out"].push_back(fold);
+  }
+  // Without --no-select, every fold chooses its own settings from its training part alone.
+  nlohmann::json selection = nlohmann::json::object();
+  for (auto& [split, folds] : splits) {
+    for (Fold& fold : folds) {
+      if (args.flag("no-select")) {
+        fold.selection["method"] = "none (built-in defaults)";
+        fold.selection["settings"] = to_json(fold.proposed);
+      } else {
+        select_for(fold, windows);
+      }
+      selection[split].push_back(fold.selection);
+    }
   }
 
   std::vector<Result> results;
   for (ModeMethod method : kAllModeMethods) {
     for (const std::string split : {"random-60/40", "leave-one-subject-out"}) {
       std::vector<MotionMode> truth, predicted;
-      if (split == "random-60/40") {
-        run_fold(method, windows, random_test, settings, truth, predicted);
-      } else {
-        for (const auto& subject : subjects) {
-          std::vector<bool> in_test(windows.size());
-          for (std::size_t i = 0; i < windows.size(); ++i) in_test[i] = windows[i].subject == subject;
-          run_fold(method, windows, in_test, settings, truth, predicted);
-        }
-      }
+      run_folds(method, windows, splits[split], {}, truth, predicted);
       results.push_back({split, method, confusion(truth, predicted), moving_accuracy(truth, predicted)});
     }
   }
@@ -133,7 +180,10 @@ int eval_modes(const Words& words) {
               << "\n";
     return 0;
   }
-  std::printf("tyrex-attitude, %zu subjects; proposed settings %s\n", subjects.size(), selection.dump().c_str());
+  std::printf("tyrex-attitude, %zu subjects; SVM + trees settings chosen per fold:\n", subjects.size());
+  for (const auto& [split, folds] : selection.items()) {
+    for (const auto& fold : folds) std::printf("  %s: %s\n", split.c_str(), fold.dump().c_str());
+  }
   for (const auto& r : results) {
     std::printf("\n== %s, %s: combined %.1f%% (walking/running combinations %.1f%%), state %.1f%%, pose %.1f%%\n", r.split.c_str(),
                 to_string(r.method).data(), 100 * r.confusion.combined.accuracy(), 100 * r.moving_accuracy,

@@ -28,7 +28,8 @@ constexpr const char* kUsage =
     "                Swinging|Pocket or '-'/missing (trains the state only). Only windows\n"
     "                wholly inside one span are used. The subject is the recording's name.\n"
     "  --no-select   skip the leave-one-subject-out selection of features and hyper-parameters\n"
-    "                (uses the built-in defaults, which are what it selected on the shared data)";
+    "                (one-standard-error rule) and use the built-in defaults, which are what it\n"
+    "                chose on the shared data";
 
 struct Selected {
   ModeTrainingSettings settings;
@@ -49,11 +50,10 @@ Selected select(const std::vector<LabelledWindow>& windows, bool enabled) {
   }
   if (subjects.size() < 2) return {ModeTrainingSettings{}, {{"method", "none: fewer than two subjects with gyro and pose"}}};
   const auto selection = select_mode_settings(candidates, groups);
-  return {selection.best,
-          {{"method", "leave-one-subject-out, combined-mode accuracy"},
-           {"subjects", subjects},
-           {"candidates", selection.candidates},
-           {"best_accuracy", selection.best_accuracy}}};
+  nlohmann::json description = to_json(selection);
+  description["method"] = "leave-one-subject-out, combined-mode accuracy";
+  description["subjects"] = subjects;
+  return {selection.chosen, description};
 }
 
 }  // namespace

@@ -1,0 +1,86 @@
+// Unit tests for core/mode_trainer.cpp: grouped cross-validation and the one-standard-error rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/mode_trainer.hpp"
+#include "mode_test_data.hpp"
+
+namespace pdr {
+namespace {
+
+ModeTrainingSettings candidate(double c, double gamma, int depth) {
+  ModeTrainingSettings s;
+  s.state_svm.c = c;
+  s.state_svm.gamma = gamma;
+  s.pose_tree.max_depth = depth;
+  return s;
+}
+
+TEST(ModeTrainerTest, StandardErrorIsBinomial) {
+  const ModeCvScore score{.correct = 900, .windows = 1000};
+  EXPECT_DOUBLE_EQ(score.accuracy(), 0.9);
+  EXPECT_NEAR(score.standard_error(), std::sqrt(0.9 * 0.1 / 1000), 1e-15);
+  EXPECT_EQ(ModeCvScore{}.accuracy(), 0.0);
+  EXPECT_EQ(ModeCvScore{}.standard_error(), 0.0);
+}
+
+TEST(ModeTrainerTest, OneStandardErrorRulePrefersTheMostRegularisedCandidateWithinTheNoise) {
+  // Best: C = 10 at 90.0 % of 1000 windows, standard error 0.95 points.
+  const std::vector<ModeTrainingSettings> grid = {candidate(10, 0.01, 3), candidate(1, 0.04, 3), candidate(1, 0.01, 8),
+                                                  candidate(1, 0.01, 3)};
+  const std::vector<ModeCvScore> within = {{900, 1000}, {895, 1000}, {893, 1000}, {892, 1000}};
+  EXPECT_EQ(one_standard_error_choice(grid, within), 3u);  // C = 1, gamma 0.01, depth 3: 89.2 >= 89.05
+  const std::vector<ModeCvScore> outside = {{900, 1000}, {895, 1000}, {893, 1000}, {880, 1000}};
+  EXPECT_EQ(one_standard_error_choice(grid, outside), 2u);  // the shallow tree is 2 points worse: next simplest
+  const std::vector<ModeCvScore> clear = {{950, 1000}, {900, 1000}, {900, 1000}, {900, 1000}};
+  EXPECT_EQ(one_standard_error_choice(grid, clear), 0u);  // the best stands out of the noise
+}
+
+TEST(ModeTrainerTest, OneStandardErrorRuleRejectsMismatchedScores) {
+  const std::vector<ModeTrainingSettings> grid = {candidate(1, 0.01, 3)};
+  EXPECT_THROW(one_standard_error_choice(grid, std::vector<ModeCvScore>{}), std::invalid_argument);
+  EXPECT_THROW(one_standard_error_choice(std::vector<ModeTrainingSettings>{}, std::vector<ModeCvScore>{}), std::invalid_argument);
+}
+
+// The shared-stage cross-validation gives what training each candidate's whole model and
+// classifying the held-out windows gives.
+TEST(ModeTrainerTest, CrossValidationMatchesTrainingEachCandidateAlone) {
+  const auto windows = test::synthetic_windows(24, 7);
+  std::vector<std::string> groups;
+  for (const auto& w : windows) groups.push_back(w.subject);
+  std::vector<ModeTrainingSettings> grid;
+  for (double c : {0.1, 10.0}) {
+    for (int depth : {0, 2}) {
+      ModeTrainingSettings s = test::quick_settings();
+      s.state_svm.c = c;
+      s.state_svm.probability = false;
+      s.pose_tree.max_depth = depth;
+      grid.push_back(s);
+    }
+  }
+  const auto scores = cross_validate_mode_settings(windows, groups, grid);
+  ASSERT_EQ(scores.size(), grid.size());
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    ModeCvScore expected;
+    for (const std::string held_out : {"a", "b"}) {
+      std::vector<LabelledWindow> train;
+      for (const auto& w : windows) {
+        if (w.subject != held_out) train.push_back(w);
+      }
+      const ModeModel model = train_mode_model(train, grid[c]);
+      for (const auto& w : windows) {
+        if (w.subject != held_out) continue;
+        expected.correct += classify_mode_window(model, w.features, w.has_gyro).mode == MotionMode{w.state, *w.pose};
+        ++expected.windows;
+      }
+    }
+    EXPECT_EQ(scores[c].correct, expected.correct) << "candidate " << c;
+    EXPECT_EQ(scores[c].windows, expected.windows) << "candidate " << c;
+  }
+  // Depth 0 cannot tell Holding from Pocket while walking: the deeper trees must score higher.
+  EXPECT_GT(scores[1].accuracy(), scores[0].accuracy());
+}
+
+}  // namespace
+}  // namespace pdr
