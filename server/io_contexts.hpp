@@ -28,7 +28,6 @@ class IoContexts {
   boost::asio::io_context& next();
   /// The one `executor` runs on; control() for an executor of none of them.
   boost::asio::io_context& of(const boost::asio::any_io_executor& executor);
-  std::size_t size() const { return contexts_.size(); }
 
   /// Runs every context, one thread each (the calling thread runs control()), until stop().
   /// A handler that throws is logged and its thread goes on.
