@@ -21,6 +21,7 @@ struct Builder {
     int feature = -1;
     double threshold = 0;
     double impurity = 0;  // weighted Gini of the children
+    double margin = 0;    // gap between the samples either side, in the feature's node standard deviations
   };
 
   static double gini(const std::vector<int>& counts, int total) {
@@ -37,6 +38,12 @@ struct Builder {
     std::vector<int> left(static_cast<std::size_t>(k), 0), right(left);
     for (int f = 0; f < int(x.cols()); ++f) {
       std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return x(a, f) < x(b, f); });
+      double sum = 0, sum_sq = 0;
+      for (int i : order) {
+        sum += x(i, f);
+        sum_sq += x(i, f) * x(i, f);
+      }
+      const double spread = std::sqrt(std::max(0.0, sum_sq / n - (sum / n) * (sum / n)));
       std::fill(left.begin(), left.end(), 0);
       std::fill(right.begin(), right.end(), 0);
       for (int i : order) ++right[std::size_t(y[std::size_t(i)])];
@@ -48,7 +55,13 @@ struct Builder {
         const double a = x(order[std::size_t(pos)], f), b = x(order[std::size_t(pos) + 1], f);
         if (a == b || n_left < settings.min_samples_leaf || n_right < settings.min_samples_leaf) continue;
         const double impurity = (n_left * gini(left, n_left) + n_right * gini(right, n_right)) / n;
-        if (impurity < best.impurity - 1e-12) best = {f, a + (b - a) / 2, impurity};
+        // Equally pure splits (often several features separate the classes perfectly): the
+        // widest gap, as a maximum-margin classifier would, is the one most likely to hold
+        // for samples the tree has not seen (another walker), not the lowest feature index.
+        const double margin = spread > 0 ? (b - a) / spread : 0;
+        const bool purer = impurity < best.impurity - 1e-12;
+        const bool as_pure_wider = best.feature >= 0 && impurity <= best.impurity + 1e-12 && margin > best.margin;
+        if (purer || as_pure_wider) best = {f, a + (b - a) / 2, impurity, margin};
       }
     }
     return best;

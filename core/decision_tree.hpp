@@ -21,8 +21,9 @@ class DecisionTree {
   DecisionTree() = default;
 
   /// Throws std::invalid_argument for empty or mismatched input or non-finite samples.
-  /// Deterministic: ties between equally good splits go to the lower feature index and the
-  /// lower threshold.
+  /// Deterministic: among equally pure splits the one with the widest gap between the
+  /// samples either side (in standard deviations of the feature at that node) wins, then the
+  /// lower feature index and the lower threshold.
   static DecisionTree train(const SampleMatrix& samples, const LabelVector& labels, const DecisionTreeSettings& settings);
 
   /// The leaf's majority class and its share of the leaf's training samples. A NaN feature

@@ -66,8 +66,15 @@ struct HeadingEstimatorSettings {
                                                  // make a stride a reference for the offset
   MagneticReference magnetic_reference{};  // field_ut = 0 turns disturbance detection off
   MagneticDisturbanceSettings disturbance = kDefaultMagneticDisturbanceSettings;
-  double gyro_noise_rad_per_sqrt_s = 0.02;  // heading random walk of the gyro integration
-  double gyro_scale_error = 0.03;           // fraction of each stride's heading change
+  // Heading random walk of the gyro integration, radians per sqrt(second), and its error as a
+  // fraction of each stride's heading change. Not the bare gyroscope's noise: the integral of
+  // gyro . up takes its up from the attitude filter, which tilts by several degrees while the
+  // phone swings or sits in a pocket, and the walks turn through thousands of degrees in a small
+  // room. On tyrex-attitude walking the gyro-integrated heading drifts from the captured one by
+  // 0.5-4 degrees per second (0.02 and 0.03 here let it run 30-60 degrees off the clean
+  // magnetic heading in Texting and FrontPocket).
+  double gyro_noise_rad_per_sqrt_s = 0.1;
+  double gyro_scale_error = 0.05;
   // One standard deviation of one stride's magnetic heading, radians, indexed by Pose
   // (Holding, Calling, Swinging, Pocket).
   std::array<double, 4> magnetic_noise_rad{0.15, 0.2, 0.3, 0.3};

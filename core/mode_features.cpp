@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -40,7 +42,65 @@ static_assert(kModeFeatureCount == kChannels * 3 + kGravityFeatures + 1 + kSpect
 constexpr double kShareFloor = 1e-9;    // (unit)^2
 constexpr double kMaxStrideRatio = 10;  // gyro peak at 10 Hz over |acc| peak at 1 Hz: noise
 
+// Swing-radius fit (see swing_fit): the arc's radius is clamped to what a limb can carry a
+// phone on; the ridge keeps it near 0 when the phone barely rotates (held, at the ear),
+// where any radius explains the little rotational acceleration there is.
+constexpr double kMaxSwingRadiusM = 2.0;
+constexpr double kSwingRidge = 1.0;  // (rad/s^2)^2 per frame: |A p| of 1 m/s^2 per m of radius
+
 bool is_gyro(Channel c) { return c >= GyroX; }
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+struct SwingFit {
+  double radius_m = 0;
+  double explained_share = 0;  // of the acceleration's variance about its mean, 0..1
+};
+
+// A phone carried rigidly by a limb turning about a pivot (shoulder, hip) at -p (device
+// axes, metres) measures f(t) = R(t)^T u + dw/dt x p + w x (w x p) + (the pivot's own
+// acceleration): u is gravity's reaction in the window's first device frame, R(t) the
+// rotation since then integrated from the gyro. Both u and p enter linearly, so one least
+// squares over the window gives them; |p| is the radius of the arc the phone moves on
+// (about 0.6 m in a swinging hand, 0.3-0.5 m on a thigh, near 0 at the ear or held in front)
+// whatever the grip, and the share of the acceleration's variance the fit explains says how
+// much of the motion is that of a limb rather than of the body's bounce.
+SwingFit swing_fit(std::span<const ImuFrame> window) {
+  const double dt = 1 / kModeSampleRateHz;
+  Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // device at frame n -> first frame
+  Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero();
+  for (const ImuFrame& f : window) acc_mean += f.acc / double(kN);
+  double acc_var = 0, acc_sq = 0;
+  for (std::size_t n = 0; n < kN; ++n) {
+    const Eigen::Vector3d& w = window[n].gyro;
+    const std::size_t before = n == 0 ? 0 : n - 1, after = std::min(n + 1, kN - 1);
+    const Eigen::Vector3d dw = (window[after].gyro - window[before].gyro) / (dt * double(after - before));
+    const Eigen::Matrix3d wx = cross_matrix(w);
+    Eigen::Matrix<double, 3, 6> row;
+    row << rotation.transpose(), cross_matrix(dw) + wx * wx;
+    normal += row.transpose() * row;
+    rhs += row.transpose() * window[n].acc;
+    acc_var += (window[n].acc - acc_mean).squaredNorm();
+    acc_sq += window[n].acc.squaredNorm();
+    const double angle = w.norm() * dt;
+    if (angle > 0) rotation = rotation * Eigen::AngleAxisd(angle, w / w.norm()).toRotationMatrix();
+  }
+  Eigen::Matrix<double, 6, 6> regularised = normal;
+  regularised.bottomRightCorner<3, 3>() += Eigen::Matrix3d::Identity() * (kSwingRidge * double(kN));
+  const Eigen::Matrix<double, 6, 1> x = regularised.partialPivLu().solve(rhs);
+  // sum |f - A x|^2 from the normal equations, without keeping the rows.
+  const double residual = std::max(0.0, acc_sq - 2 * x.dot(rhs) + x.dot(normal * x));
+  SwingFit out;
+  out.radius_m = std::min(x.tail<3>().norm(), kMaxSwingRadiusM);
+  out.explained_share = std::clamp(1 - residual / (acc_var + kShareFloor), 0.0, 1.0);
+  return out;
+}
 using PowerSpectrum = std::array<double, kModeWindowFrames / 2 + 1>;
 
 struct FeatureTable {
@@ -82,7 +142,8 @@ struct FeatureTable {
     const ModeFeatureInfo geometry[] = {
         {"gravity_y_abs_cos", true, false},  {"gravity_z_abs_cos", true, false}, {"gravity_log_spread", true, false},
         {"acc_vertical_share", true, false}, {"gyro_vertical_share", true, true}, {"gyro_x_share", true, true},
-        {"gyro_y_share", true, true},        {"gyro_z_share", true, true},        {"gyro_stride_ratio", false, true}};
+        {"gyro_y_share", true, true},        {"gyro_z_share", true, true},        {"gyro_stride_ratio", false, true},
+        {"swing_radius_m", true, true},      {"swing_explained_share", true, true}};
     static_assert(std::size(geometry) == kModeGeometryFeatureCount);
     for (const ModeFeatureInfo& g : geometry) {
       names[i] = g.name;
@@ -268,6 +329,9 @@ ModeFeatureVector compute_mode_features(std::span<const ImuFrame> window) {
   const double gyro_var = variances[GyroX] + variances[GyroY] + variances[GyroZ];
   for (Channel c : {GyroX, GyroY, GyroZ}) out[i++] = variances[c] / (gyro_var + kShareFloor);
   out[i++] = std::clamp(gyro_total_dominant_hz / acc_norm_dominant_hz, 0.0, kMaxStrideRatio);
+  const SwingFit swing = swing_fit(window);
+  out[i++] = swing.radius_m;
+  out[i++] = swing.explained_share;
   return out;
 }
 

@@ -32,8 +32,9 @@ struct ModeFeatureInfo {
 };
 
 /// Pose geometry: |gravity y|, |gravity z| cosines, gravity spread, vertical shares of the
-/// dynamic acceleration and of the rotation, the three gyro axis shares, gyro/step frequency.
-inline constexpr std::size_t kModeGeometryFeatureCount = 2 + 1 + 2 + 3 + 1;
+/// dynamic acceleration and of the rotation, the three gyro axis shares, gyro/step frequency,
+/// swing radius and the share of the acceleration it explains.
+inline constexpr std::size_t kModeGeometryFeatureCount = 2 + 1 + 2 + 3 + 1 + 2;
 
 /// 8 channels x {mean, var, energy} + 3 gravity cosines + total gyro variance
 /// + 8 spectra x {dominant frequency, 4 band powers} + the pose geometry.
@@ -61,7 +62,12 @@ std::optional<std::size_t> mode_feature_index(std::string_view name);
 /// - gyro_x_share, gyro_y_share, gyro_z_share: each gyro axis's variance over their sum
 ///   (0..1): which device axis the limb swings about (x in a pocket, z in a swinging hand);
 /// - gyro_stride_ratio: dominant frequency of the gyro total over that of |acc| (0..10):
-///   about 1/2 when the phone swings once per stride and the body bounces once per step.
+///   about 1/2 when the phone swings once per stride and the body bounces once per step;
+/// - swing_radius_m: radius of the arc the phone moves on (0..2 m), from a least-squares fit
+///   of the acceleration to gravity turning with the gyro plus the tangential and centripetal
+///   acceleration of a point at a fixed offset from the rotation's pivot: about 0.6 m in a
+///   swinging hand, 0.3-0.5 m on a thigh, near 0 held in front or at the ear;
+/// - swing_explained_share: the share of the acceleration's variance that fit explains (0..1).
 /// Without gyroscope (any frame has_gyro false)
 /// the gyro features are 0. Non-finite inputs give non-finite features: callers check
 /// (see mode_features_finite). Throws std::invalid_argument on a wrong window length.

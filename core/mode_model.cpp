@@ -6,7 +6,7 @@ namespace pdr {
 
 namespace {
 
-Eigen::VectorXd select(const ModeFeatureVector& features, const std::vector<std::size_t>& indices) {
+Eigen::VectorXd select(const ModeFeatureVector& features, std::span<const std::size_t> indices) {
   Eigen::VectorXd out(Eigen::Index(indices.size()));
   for (std::size_t i = 0; i < indices.size(); ++i) out[Eigen::Index(i)] = features[indices[i]];
   return out;
@@ -86,19 +86,27 @@ ModeClassifierSet set_from_json(const nlohmann::json& j, const std::string& wher
 
 }  // namespace
 
+ClassPrediction classify_state(const SvmClassifier& svm, std::span<const std::size_t> state_features,
+                               const ModeFeatureVector& features) {
+  return svm.predict(select(features, state_features));
+}
+
+PoseDecision classify_pose(const std::map<MovementState, DecisionTree>& pose_trees, MovementState state,
+                           std::span<const std::size_t> pose_features, const ModeFeatureVector& features) {
+  const auto tree = pose_trees.find(state);
+  if (tree == pose_trees.end()) return {};
+  const auto pose = tree->second.predict(select(features, pose_features));
+  return {Pose(pose.label), pose.probability};
+}
+
 ModeClassification classify_mode_window(const ModeModel& model, const ModeFeatureVector& features, bool has_gyro) {
   const ModeClassifierSet& set = (has_gyro && model.with_gyro) ? *model.with_gyro : model.acc_only;
   ModeClassification out;
-  const auto state = set.state_svm.predict(select(features, set.state_features));
+  const auto state = classify_state(set.state_svm, set.state_features, features);
   out.mode.state = MovementState(state.label);
   out.state_prob = state.probability;
-  const auto tree = set.pose_trees.find(out.mode.state);
-  if (tree == set.pose_trees.end()) {
-    out.mode.pose = Pose::Holding;
-    return out;
-  }
-  const auto pose = tree->second.predict(select(features, set.pose_features));
-  out.mode.pose = Pose(pose.label);
+  const PoseDecision pose = classify_pose(set.pose_trees, out.mode.state, set.pose_features, features);
+  out.mode.pose = pose.pose;
   out.pose_prob = pose.probability;
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -53,9 +54,24 @@ struct ModeClassification {
   double pose_prob = 0;   // leaf purity of the pose; 0 when the state has no pose tree
 };
 
-/// Classifies one window's features. Uses the gyro set when `has_gyro` and the model has
-/// one, else the accelerometer-only set. A state without a pose tree reports Holding with
-/// pose_prob 0.
+/// Stage 1: the movement state of one window by `svm` over the features `state_features`
+/// (indices into ModeFeatureVector), with the SVM's probability of it.
+ClassPrediction classify_state(const SvmClassifier& svm, std::span<const std::size_t> state_features,
+                               const ModeFeatureVector& features);
+
+struct PoseDecision {
+  Pose pose = Pose::Holding;
+  double probability = 0;  // leaf purity; 0 when the state has no pose tree
+};
+
+/// Stage 2: the pose of one window in `state` by that state's tree of `pose_trees` over the
+/// features `pose_features`. A state without a pose tree reports Holding with probability 0.
+/// The one decision rule of both the shipped model and cross-validation.
+PoseDecision classify_pose(const std::map<MovementState, DecisionTree>& pose_trees, MovementState state,
+                           std::span<const std::size_t> pose_features, const ModeFeatureVector& features);
+
+/// Classifies one window's features: classify_state, then classify_pose of that state. Uses
+/// the gyro set when `has_gyro` and the model has one, else the accelerometer-only set.
 ModeClassification classify_mode_window(const ModeModel& model, const ModeFeatureVector& features, bool has_gyro);
 
 /// The model as JSON text. Deterministic: the same model gives the same bytes.

@@ -96,8 +96,9 @@ std::string pose_stage_key(const ModeTrainingSettings& s) {
 }
 
 // Number of correct combined modes of every candidate on the held-out windows `test`, trained
-// on `train`: classify_mode_window's decisions (gyro set for windows with a gyroscope when the
-// training has any), with each distinct stage trained once and shared by the candidates.
+// on `train`: classify_mode_window's decision rule, classify_state then classify_pose (gyro
+// set for windows with a gyroscope when the training has any), with each distinct stage
+// trained once and shared by the candidates.
 std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& train, const std::vector<const LabelledWindow*>& test,
                                       std::span<const ModeTrainingSettings> candidates) {
   std::vector<const LabelledWindow*> gyro_train;
@@ -124,27 +125,16 @@ std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& 
         const auto features = state_feature_indices(s.state_features, uses_gyro);
         const SvmClassifier svm = train_state_svm(windows, features, s.state_svm);
         std::vector<MovementState> predicted;
-        Eigen::VectorXd x(Eigen::Index(features.size()));
-        for (const auto* w : test) {
-          for (std::size_t f = 0; f < features.size(); ++f) x[Eigen::Index(f)] = w->features[features[f]];
-          predicted.push_back(MovementState(svm.predict(x).label));
-        }
+        for (const auto* w : test) predicted.push_back(MovementState(classify_state(svm, features, w->features).label));
         states = states_by_key.emplace(state_stage_key(s), std::move(predicted)).first;
       }
       const auto features = pose_feature_indices(s.pose_features, uses_gyro);
       auto trees = trees_by_key.find(pose_stage_key(s));
       if (trees == trees_by_key.end()) trees = trees_by_key.emplace(pose_stage_key(s), train_pose_trees(windows, features, s.pose_tree)).first;
-      Eigen::VectorXd x(Eigen::Index(features.size()));
       for (std::size_t i = 0; i < test.size(); ++i) {
         if (test_uses_gyro[i] != uses_gyro) continue;
         const MovementState state = states->second[i];
-        const auto tree = trees->second.find(state);
-        // As classify_mode_window: a state without a pose tree reports Holding.
-        Pose pose = Pose::Holding;
-        if (tree != trees->second.end()) {
-          for (std::size_t f = 0; f < features.size(); ++f) x[Eigen::Index(f)] = test[i]->features[features[f]];
-          pose = Pose(tree->second.predict(x).label);
-        }
+        const Pose pose = classify_pose(trees->second, state, features, test[i]->features).pose;
         correct[c] += MotionMode{state, pose} == MotionMode{test[i]->state, *test[i]->pose};
       }
     }
@@ -263,8 +253,9 @@ std::vector<ModeCvScore> cross_validate_mode_settings(std::span<const LabelledWi
 std::vector<ModeTrainingSettings> mode_settings_grid() {
   std::vector<ModeTrainingSettings> grid;
   for (auto state_features : {StateFeatureSet::AllTimeAndCadence, StateFeatureSet::OrientationFreeAndCadence}) {
-    for (auto pose_features : {PoseFeatureSet::SpectrumVariancesAndMeans, PoseFeatureSet::OrientationFree,
-                               PoseFeatureSet::GeometryAndCadence}) {
+    // Not spectrum+variances+means: its signed axis means are one walker's grip, and a
+    // selection inside one walker's sessions cannot see that they do not carry over.
+    for (auto pose_features : {PoseFeatureSet::OrientationFree, PoseFeatureSet::GeometryAndCadence}) {
       for (double c : {1.0, 10.0}) {
         for (double gamma : {0.01, 0.04}) {  // on standardised features: 1/100 and 1/25
           for (int depth : {3, 4, 8}) {  // shallow trees carry over to another walker better

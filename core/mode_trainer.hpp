@@ -51,8 +51,9 @@ enum class PoseFeatureSet {
 };
 
 struct ModeTrainingSettings {
-  // Defaults: what pdr train --shared's selection (leave-one-subject-out, tyrex users and
-  // IPIN logs, one-standard-error rule) chose for the shipped model.
+  // Defaults (pdr train --no-select): what pdr train --shared's selection (leave-one-subject-
+  // out, tyrex users and IPIN logs, one-standard-error rule) chose before the swing radius;
+  // the shipped model now has stage 1 all-time-domain+cadence and trees of depth 8.
   SvmSettings state_svm{.c = 1, .gamma = 0.01, .probability = true, .seed = 1};
   DecisionTreeSettings pose_tree{.max_depth = 4, .min_samples_leaf = 20, .min_samples_split = 40};
   StateFeatureSet state_features = StateFeatureSet::OrientationFreeAndCadence;

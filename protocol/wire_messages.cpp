@@ -545,9 +545,10 @@ std::string serialize_event(std::string_view user, const PipelineEvent& event) {
   return doc.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-Parsed<PushEvent> parse_event(std::string_view text) {
-  const json doc = parse_object(text);
-  if (doc.is_discarded() || !doc.is_object()) return failure<PushEvent>(WireError::malformed_json, "event: not a JSON object");
+namespace {
+
+Parsed<PushEvent> event_from(const json& doc) {
+  if (!doc.is_object()) return failure<PushEvent>(WireError::wrong_type, "event: not a JSON object");
   PushEvent out;
   if (auto e = read_id(doc, "user", true, out.user)) return {std::nullopt, std::move(*e)};
   const json* type = find(doc, "type");
@@ -592,6 +593,43 @@ Parsed<PushEvent> parse_event(std::string_view text) {
     return failure<PushEvent>(WireError::wrong_type, "type: must be position, mode or notice");
   }
   return {std::move(out), {}};
+}
+
+}  // namespace
+
+Parsed<PushEvent> parse_event(std::string_view text) {
+  const json doc = parse_object(text);
+  if (doc.is_discarded() || !doc.is_object()) return failure<PushEvent>(WireError::malformed_json, "event: not a JSON object");
+  return event_from(doc);
+}
+
+Parsed<std::vector<PushEvent>> parse_events(std::string_view text) {
+  using Events = std::vector<PushEvent>;
+  const json doc = parse_object(text);
+  if (doc.is_discarded() || !(doc.is_object() || doc.is_array())) {
+    return failure<Events>(WireError::malformed_json, "events: not a JSON object or array");
+  }
+  Events out;
+  for (const json& item : doc.is_array() ? doc : json::array({doc})) {
+    auto event = event_from(item);
+    if (!event) return {std::nullopt, std::move(event.error)};
+    out.push_back(std::move(*event.value));
+  }
+  return {std::move(out), {}};
+}
+
+std::string serialize_event_array(std::span<const std::string_view> events) {
+  std::size_t size = 2;
+  for (const auto& e : events) size += e.size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += '[';
+  for (const auto& e : events) {
+    if (out.size() > 1) out += ',';
+    out += e;
+  }
+  out += ']';
+  return out;
 }
 
 std::vector<std::span<const RawSample>> split_by_time(std::span<const RawSample> samples, double period_s) {

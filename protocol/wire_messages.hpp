@@ -108,6 +108,11 @@ struct PushEvent {
 };
 std::string serialize_event(std::string_view user, const PipelineEvent& event);
 Parsed<PushEvent> parse_event(std::string_view json);
+/// What a dashboard that subscribed with `array=1` is sent: serialized events, in order, as one
+/// JSON array; one message carries every event that was waiting for the connection.
+std::string serialize_event_array(std::span<const std::string_view> events);
+/// One event (an object) or several (an array of them, as serialize_event_array writes).
+Parsed<std::vector<PushEvent>> parse_events(std::string_view json);
 
 /// Cuts a time-ordered sample stream into consecutive batches covering `period_s` of sensor
 /// time each (the last may be shorter), at most kMaxSamplesPerBatch samples each.

@@ -81,7 +81,8 @@ std::string Metrics::render() const {
   line(out, "pdrd_batches_in_total", "{transport=\"udp\"}", static_cast<double>(batches_udp.load(relaxed)));
   line(out, "pdrd_batches_in_total", "{transport=\"app\"}", static_cast<double>(batches_app.load(relaxed)));
   single(out, "pdrd_events_out_total", "counter", "Events (positions, mode changes, notices) produced.", events_out);
-  single(out, "pdrd_messages_pushed_total", "counter", "Messages written to dashboard subscribers.", messages_pushed);
+  single(out, "pdrd_events_pushed_total", "counter", "Events written to dashboard subscribers.", events_pushed);
+  single(out, "pdrd_messages_pushed_total", "counter", "WebSocket messages carrying them.", messages_pushed);
   single(out, "pdrd_sessions_live", "gauge", "Users with a pipeline in memory.", sessions_live);
   single(out, "pdrd_users_known", "gauge", "Users seen since start (live or idle).", users_known);
   single(out, "pdrd_connections", "gauge", "Open HTTP and WebSocket connections.", connections);

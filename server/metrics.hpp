@@ -58,7 +58,8 @@ struct Metrics {
   std::atomic<std::uint64_t> batches_udp{0};
   std::atomic<std::uint64_t> batches_app{0};  // made by the phone-app adapters (Sensor Logger, ...)
   std::atomic<std::uint64_t> events_out{0};       // produced by pipelines
-  std::atomic<std::uint64_t> messages_pushed{0};  // written to subscribers
+  std::atomic<std::uint64_t> events_pushed{0};    // written to subscribers
+  std::atomic<std::uint64_t> messages_pushed{0};  // carrying them (array=1: several events each)
   std::atomic<std::int64_t> sessions_live{0};     // users with a pipeline in memory
   std::atomic<std::int64_t> users_known{0};       // users with a session object
   std::atomic<std::int64_t> connections{0};       // open HTTP/WebSocket connections

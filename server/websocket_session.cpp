@@ -36,6 +36,7 @@ void WebSocketSession::run(http::request<http::string_body> req) {
       if (e > b) users_.insert(list.substr(b, e - b));
       b = e + 1;
     }
+    event_arrays_ = query_parameter(std::string(req.target()), "array") == "1";
   }
   websocket::stream_base::timeout timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
   timeout.handshake_timeout = seconds(state_.config().read_timeout_s);
@@ -148,8 +149,8 @@ void WebSocketSession::deliver(const std::string& user, bool is_position, std::s
 }
 
 void WebSocketSession::shrink_queue() {
-  // Drop the oldest mode/notice events past the limit; never the one being written (front).
-  for (auto it = queue_.size() > 1 ? queue_.begin() + 1 : queue_.end();
+  // Drop the oldest mode/notice events past the limit; never those being written (the front).
+  for (auto it = queue_.begin() + static_cast<std::ptrdiff_t>(writing_);
        queued_events_ > state_.config().subscriber_queue_limit && it != queue_.end();) {
     if ((*it)->user.empty()) {
       it = queue_.erase(it);
@@ -165,21 +166,35 @@ void WebSocketSession::shrink_queue() {
 void WebSocketSession::send(std::shared_ptr<Slot> slot) {
   queue_.push_back(std::move(slot));
   if (role_ == Role::dashboard) state_.metrics().subscriber_queue_depth.fetch_add(1, std::memory_order_relaxed);
-  if (queue_.size() > 1) return;  // a write is in flight; on_write continues
+  if (writing_ > 0) return;  // on_write continues
   do_write();
 }
 
 void WebSocketSession::do_write() {
-  auto& front = queue_.front();
-  // Once it is being written, a position slot can no longer be replaced.
-  if (!front->user.empty()) {
-    if (auto it = queued_positions_.find(front->user); it != queued_positions_.end() && it->second == front) {
-      queued_positions_.erase(it);
+  // One message at a time, or, for a dashboard that asked for arrays, everything queued in
+  // one message: a busy thread completes one write per pass over its other connections, so
+  // a message per event caps a dashboard at a few hundred events per second.
+  writing_ = event_arrays_ ? queue_.size() : 1;
+  std::vector<std::string_view> parts;
+  parts.reserve(writing_);
+  for (std::size_t i = 0; i < writing_; ++i) {
+    const auto& slot = queue_[i];
+    // Once it is being written, a position slot can no longer be replaced.
+    if (!slot->user.empty()) {
+      if (auto it = queued_positions_.find(slot->user); it != queued_positions_.end() && it->second == slot) {
+        queued_positions_.erase(it);
+      }
+    } else if (role_ == Role::dashboard) {
+      --queued_events_;
     }
-  } else if (role_ == Role::dashboard) {
-    --queued_events_;
+    parts.emplace_back(*slot->message);
   }
-  ws_.async_write(net::buffer(*front->message), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
+  if (event_arrays_) {
+    array_message_ = protocol::serialize_event_array(parts);
+    ws_.async_write(net::buffer(array_message_), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
+  } else {
+    ws_.async_write(net::buffer(parts.front()), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
+  }
 }
 
 void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
@@ -189,9 +204,12 @@ void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
     subscribed_ = false;
     return fail(ec, "websocket write");
   }
-  queue_.pop_front();
+  const auto written = static_cast<std::ptrdiff_t>(writing_);
+  queue_.erase(queue_.begin(), queue_.begin() + written);
+  writing_ = 0;
   if (role_ == Role::dashboard) {
-    state_.metrics().subscriber_queue_depth.fetch_sub(1, std::memory_order_relaxed);
+    state_.metrics().subscriber_queue_depth.fetch_sub(written, std::memory_order_relaxed);
+    state_.metrics().events_pushed.fetch_add(static_cast<std::uint64_t>(written), std::memory_order_relaxed);
     state_.metrics().messages_pushed.fetch_add(1, std::memory_order_relaxed);
   }
   if (!queue_.empty()) {

@@ -1,9 +1,10 @@
 #pragma once
 // One WebSocket connection, on its connection's strand. A phone (/v1/ingest) sends batches
 // and gets one ack per batch once it is committed; a dashboard (/v1/subscribe?users=a,b)
-// gets events. Writes: one in flight, the rest queued, the queue bounded: a phone that does
-// not read its acks stops being read; a dashboard that reads slowly gets only the latest
-// position of each user (and loses its oldest mode/notice events past the limit).
+// gets events, one per message or (array=1) all those queued as one array. Writes: one in
+// flight, the rest queued, the queue bounded: a phone that does not read its acks stops
+// being read; a dashboard that reads slowly gets only the latest position of each user (and
+// loses its oldest mode/notice events past the limit).
 
 #include <deque>
 #include <memory>
@@ -68,7 +69,12 @@ class WebSocketSession : public Subscriber,
   // Dashboard: which users (empty: all); fixed before subscribing, so wants() needs no lock.
   std::set<std::string> users_;
 
-  std::deque<std::shared_ptr<Slot>> queue_;  // queue_.front() is being written
+  // Dashboard: one JSON array per message (`array=1`) instead of one event per message.
+  bool event_arrays_ = false;
+  std::string array_message_;  // the array being written
+
+  std::deque<std::shared_ptr<Slot>> queue_;  // its first writing_ slots are being written
+  std::size_t writing_ = 0;
   std::unordered_map<std::string, std::shared_ptr<Slot>> queued_positions_;
   std::size_t queued_events_ = 0;  // non-position slots in queue_
 };

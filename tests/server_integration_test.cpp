@@ -23,11 +23,13 @@ namespace {
 // A calibration the pipeline accepts (PUT is validated with Pipeline::apply_calibration).
 const char* const kCalibration = R"({"declination_deg":2.5})";
 
-// A dashboard collecting every pushed event on its own thread.
+// A dashboard collecting every pushed event on its own thread; `event_arrays` subscribes with
+// array=1 (several events per message).
 class Dashboard {
  public:
-  explicit Dashboard(const Daemon& d, const std::string& users)
-      : ws_(kHost, d.http_port, "/v1/subscribe?users=" + users + "&token=" + kDashboardToken),
+  Dashboard(const Daemon& d, const std::string& users, bool event_arrays)
+      : ws_(kHost, d.http_port,
+            "/v1/subscribe?users=" + users + "&token=" + kDashboardToken + (event_arrays ? "&array=1" : "")),
         thread_([this] { run(); }) {}
   ~Dashboard() {
     stop_ = true;
@@ -38,6 +40,8 @@ class Dashboard {
     return positions_[user];
   }
   std::size_t malformed() const { return malformed_; }
+  std::size_t messages() const { return messages_; }
+  std::size_t array_messages() const { return array_messages_; }
 
  private:
   void run() {
@@ -49,21 +53,25 @@ class Dashboard {
         return;
       }
       if (!text) continue;
-      auto e = pdr::protocol::parse_event(*text);
-      if (!e) {
+      ++messages_;
+      if (text->starts_with('[')) ++array_messages_;
+      auto events = pdr::protocol::parse_events(*text);
+      if (!events) {
         ++malformed_;
         continue;
       }
-      if (const auto* p = std::get_if<pdr::PositionEvent>(&e.value->event)) {
-        std::lock_guard lock(mutex_);
-        positions_[e.value->user].push_back(*p);
+      for (const auto& e : *events.value) {
+        if (const auto* p = std::get_if<pdr::PositionEvent>(&e.event)) {
+          std::lock_guard lock(mutex_);
+          positions_[e.user].push_back(*p);
+        }
       }
     }
   }
 
   pdr::client::WebSocketClient ws_;
   std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> malformed_{0};
+  std::atomic<std::size_t> malformed_{0}, messages_{0}, array_messages_{0};
   std::mutex mutex_;
   std::map<std::string, std::vector<pdr::PositionEvent>> positions_;
   std::thread thread_;
@@ -136,7 +144,8 @@ TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcur
 
   const auto dir = fresh_dir("pdrd-it");
   Daemon daemon(dir);
-  Dashboard dashboard(daemon, "alice,bob");
+  Dashboard dashboard(daemon, "alice,bob", false);
+  Dashboard arrays(daemon, "alice,bob", true);
   std::this_thread::sleep_for(100ms);  // the subscription is registered after the handshake
 
   std::thread bob([&] {
@@ -203,6 +212,12 @@ TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcur
   expect_same_positions(dashboard.positions("alice"), alice_want, "alice pushed");
   expect_same_positions(dashboard.positions("bob"), bob_want, "bob pushed");
   EXPECT_EQ(dashboard.malformed(), 0u);
+  EXPECT_EQ(dashboard.array_messages(), 0u);
+  expect_same_positions(arrays.positions("alice"), alice_want, "alice pushed in arrays");
+  expect_same_positions(arrays.positions("bob"), bob_want, "bob pushed in arrays");
+  EXPECT_EQ(arrays.malformed(), 0u);
+  EXPECT_GT(arrays.messages(), 0u);
+  EXPECT_EQ(arrays.array_messages(), arrays.messages());
   EXPECT_EQ(metric(daemon, "pdrd_drops_total{reason=\"subscriber_replaced\"}"), 0u);
   EXPECT_EQ(stored_track(daemon, "alice").size(), alice_want.size());
   EXPECT_EQ(metric(daemon, "pdrd_samples_in_total"), alice_samples.size() + bob_samples.size());

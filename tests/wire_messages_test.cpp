@@ -181,6 +181,31 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   EXPECT_FALSE(parse_event(R"({"type":"position","user":"dave","t_s":1})"));
 }
 
+TEST(WireMessagesTest, EventArraysKeepOrderAndRefuseABadElement) {
+  const std::string position =
+      serialize_event("dave", PositionEvent{1.5, 1, 2, 90, 0.7, 1, {MovementState::Walking, Pose::Holding}, 0.5, 4});
+  const std::string notice = serialize_event("erin", NoticeEvent{2, "gap", "no samples for 2 s"});
+  const std::string_view both[] = {position, notice};
+  const std::string array = serialize_event_array(both);
+  EXPECT_EQ(array, "[" + position + "," + notice + "]");
+
+  const auto events = parse_events(array);
+  ASSERT_TRUE(events) << events.error.detail;
+  ASSERT_EQ(events.value->size(), 2u);
+  EXPECT_EQ((*events.value)[0].user, "dave");
+  EXPECT_EQ(std::get<PositionEvent>((*events.value)[0].event).t_s, 1.5);
+  EXPECT_EQ(std::get<NoticeEvent>((*events.value)[1].event).code, "gap");
+
+  const auto single = parse_events(position);  // what a subscriber without array=1 gets
+  ASSERT_TRUE(single);
+  EXPECT_EQ(single.value->size(), 1u);
+  ASSERT_TRUE(parse_events("[]"));
+  EXPECT_TRUE(parse_events("[]").value->empty());
+  EXPECT_EQ(parse_events("[" + position + ",1]").error.code, WireError::wrong_type);
+  EXPECT_EQ(parse_events("[" + position).error.code, WireError::malformed_json);
+  EXPECT_EQ(parse_events("\"text\"").error.code, WireError::malformed_json);
+}
+
 TEST(WireMessagesTest, SplitByTimeThenParseGivesInterleaveOrder) {
   // Three streams at different rates with equal timestamps: batches cut by time and merged
   // again on arrival must reproduce interleave_samples exactly.

@@ -132,14 +132,18 @@ async function loadTrack(u, gen) {
   if (gen === generation) changed();
 }
 
+// A push message is an array of events (the subscription asks for array=1).
 function onPush(gen, text) {
-  let e;
-  try { e = JSON.parse(text); } catch { return; }
-  if (!e || typeof e.user !== "string" || typeof e.t_s !== "number") return;
-  const u = userFor(e.user, gen);
-  u.lastSeenMs = Date.now();
-  if (u.loading) u.queued.push(e);
-  else applyEvent(u, e);
+  let events;
+  try { events = JSON.parse(text); } catch { return; }
+  if (!Array.isArray(events)) return;
+  for (const e of events) {
+    if (!e || typeof e.user !== "string" || typeof e.t_s !== "number") continue;
+    const u = userFor(e.user, gen);
+    u.lastSeenMs = Date.now();
+    if (u.loading) u.queued.push(e);
+    else applyEvent(u, e);
+  }
   changed();
 }
 
@@ -177,7 +181,7 @@ async function connect() {
 }
 
 function subscribe(gen, only) {
-  const q = new URLSearchParams();
+  const q = new URLSearchParams({ array: "1" });
   if (only) q.set("users", only);
   if (token) q.set("token", token);
   const scheme = location.protocol === "https:" ? "wss:" : "ws:";

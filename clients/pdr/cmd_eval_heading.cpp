@@ -42,6 +42,9 @@ constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robu
 
 constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
 constexpr double kMinStrideDisplacement_m = 0.3;  // shorter: standing, no direction
+// Strides whose true heading turns faster than this are "turning" in the turn-rate split: a
+// heading that lags the walk by a fraction of a stride shows up there first.
+constexpr double kTurningRate_rad_s = 0.5;  // about 30 degrees per second
 
 struct StrideResult {
   // Estimate minus truth, NaN where the method had none: against the recording's hindsight
@@ -52,6 +55,7 @@ struct StrideResult {
   bool ambiguity_ok = false;  // PCA-GA's forward (up x right) within 90 degrees of the truth
   double uncertainty_rad = 0;
   double tilt_error_rad = 0;  // stride-mean gravity against the captured phone's
+  double turn_rate_rad_s = 0;  // |change of the true heading| since the previous stride per second
 };
 
 // Magnetometer calibration per recording: the walking recordings turn the phone about the
@@ -243,6 +247,7 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
 
   const double delay_s = conditioning_delay_s(kDefaultConditioningSettings, 200);
   HeadingEstimator estimator(settings);
+  double previous_truth = std::numeric_limits<double>::quiet_NaN(), previous_t_s = 0;
   for (const StepEvent& e : events) {
     const auto stride = frames_between(frames, e.t_s - r.stride_period_s, e.t_s);
     if (stride.empty()) continue;
@@ -256,6 +261,11 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     const double truth = wrap_angle(std::atan2(d.x(), d.y()) - r.room_north_rad);
 
     StrideResult s;
+    if (std::isfinite(previous_truth) && e.t_s > previous_t_s) {
+      s.turn_rate_rad_s = std::abs(wrap_angle(truth - previous_truth)) / (e.t_s - previous_t_s);
+    }
+    previous_truth = truth;
+    previous_t_s = e.t_s;
     const double estimates[kMethods] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
     for (int m = 0; m < kMethods; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
     s.disturbed_flag = h.magnetically_disturbed;
@@ -389,6 +399,10 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     if (is_walking_target(r.tyrex)) {
       auto& pooled = groups[condition + " walking"];
       pooled.insert(pooled.end(), mine.begin(), mine.end());
+      for (const auto* s : mine) {
+        groups[condition + (s->turn_rate_rad_s < kTurningRate_rad_s ? " walking, straight" : " walking, turning")]
+            .push_back(s);
+      }
     }
   }
   for (const auto& [name, strides] : groups) {
@@ -397,6 +411,8 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     if (name.ends_with(" walking")) {
       for (int m = 0; m < kMethods; ++m) j["sorted_abs_errors_deg"][kMethodNames[m]] = sorted_abs_errors_deg(strides, m);
       out["pooled"].push_back(j);
+    } else if (name.find(" walking, ") != std::string::npos) {
+      out["by_turn_rate"].push_back(j);
     } else {
       out["by_motion"].push_back(j);
     }
@@ -476,6 +492,7 @@ int eval_heading(const Words& words) {
   print_table(result.at("recordings"), "per recording");
   print_table(result.at("by_motion"), "per motion");
   print_table(result.at("pooled"), "pooled walking (Texting, Phoning, Swinging, FrontPocket, BackPocket)");
+  print_table(result.at("by_turn_rate"), "pooled walking by true turn rate (turning: over 30 deg/s)");
   print_table(result.at("by_motion"), "per motion, field-derived north (one rotation for all methods)",
               "methods_field_north");
   print_table(result.at("pooled"), "pooled walking, field-derived north", "methods_field_north");

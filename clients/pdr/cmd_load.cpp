@@ -17,7 +17,7 @@ namespace {
 const std::string kUsage = std::string(
                                "pdr load --phones N --duration S RECORDING... [--host H] [--port P] [--udp-port P] "
                                "[--transport ws|udp] [--token T] [--dashboard-token T] [--pid PDRD_PID] "
-                               "[--batch-s S] [--threads K] [--variants V] [--grace-s S] ") +
+                               "[--batch-s S] [--threads K] [--variants V] [--grace-s S] [--event-per-message] ") +
                            kPipelineOptionsUsage + " [--json]";
 
 double bounded(const Args& args, const std::string& name, double fallback, double min, double max) {
@@ -66,6 +66,7 @@ int cmd_load(const Words& words) {
   o.threads = static_cast<unsigned>(whole(args, "threads", o.threads, 1, 64));
   o.variants = whole(args, "variants", static_cast<double>(o.variants), 1, 1000);
   o.grace_s = bounded(args, "grace-s", o.grace_s, 0, 600);
+  o.event_arrays = !args.flag("event-per-message");
   o.settings = pipeline_settings(args);
 
   std::vector<Recording> recordings;

@@ -109,7 +109,8 @@ class Generator {
   void write_next(Phone& p);
   void subscribe(const tcp::resolver::results_type& endpoints);
   void read_events();
-  void on_event(std::string_view text);
+  void on_message(std::string_view text);
+  void on_event(const protocol::PushEvent& event, std::int64_t received_ns);
   std::string metrics() const;
 
   const LoadOptions& o_;
@@ -221,8 +222,8 @@ void Generator::on_reply(Phone& p, Worker& w, std::string_view text) {
 
 void Generator::schedule(Phone& p, Worker& w) {
   if (p.next_batch >= p.variant.messages.size()) return;
-  // Phones are spread evenly over one batch period so that the daemon sees a steady stream.
-  const double phase_s = o_.batch_s * static_cast<double>(p.index) / static_cast<double>(o_.phones);
+  // Phones start spread evenly over start_spread_s, as phones that connect at unrelated moments do.
+  const double phase_s = o_.start_spread_s * static_cast<double>(p.index) / static_cast<double>(o_.phones);
   const double at_s = phase_s + p.variant.ready_s[p.next_batch];
   if (at_s > o_.duration_s) return;
   const auto due = start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(at_s));
@@ -283,8 +284,8 @@ void Generator::subscribe(const tcp::resolver::results_type& endpoints) {
       return;
     }
     send_small_messages_at_once(beast::get_lowest_layer(*dashboard_).socket(), ec);
-    const std::string target =
-        o_.dashboard_token.empty() ? "/v1/subscribe" : "/v1/subscribe?token=" + o_.dashboard_token;
+    std::string target = o_.event_arrays ? "/v1/subscribe?array=1" : "/v1/subscribe?array=0";
+    if (!o_.dashboard_token.empty()) target += "&token=" + o_.dashboard_token;
     dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this](beast::error_code ec) {
       if (ec) {
         dashboard_failed_ = true;
@@ -303,21 +304,25 @@ void Generator::read_events() {
       if (!stopping_) subscriber_error_ = ec.message();
       return;
     }
-    on_event(std::string_view(static_cast<const char*>(dashboard_in_.cdata().data()), dashboard_in_.size()));
+    on_message(std::string_view(static_cast<const char*>(dashboard_in_.cdata().data()), dashboard_in_.size()));
     dashboard_in_.consume(dashboard_in_.size());
     read_events();
   });
 }
 
-void Generator::on_event(std::string_view text) {
+void Generator::on_message(std::string_view text) {
   const std::int64_t received_ns = now_ns();
-  const auto event = protocol::parse_event(text);
-  if (!event) {
+  const auto events = protocol::parse_events(text);
+  if (!events) {
     ++unreadable_events_;
     return;
   }
-  const auto* position = std::get_if<PositionEvent>(&event.value->event);
-  const std::string& who = event.value->user;
+  for (const auto& event : *events.value) on_event(event, received_ns);
+}
+
+void Generator::on_event(const protocol::PushEvent& event, std::int64_t received_ns) {
+  const auto* position = std::get_if<PositionEvent>(&event.event);
+  const std::string& who = event.user;
   if (!position || who.size() != prefix_.size() + 1 + kUserDigits || who.compare(0, prefix_.size(), prefix_) != 0) {
     return;  // a mode change or notice, or someone else's user
   }
@@ -453,7 +458,7 @@ LoadReport Generator::run() {
     report.daemon_samples_in = delta("pdrd_samples_in_total");
     report.daemon_batches_in = delta(std::string("pdrd_batches_in_total{transport=\"") +
                                      (o_.udp ? "udp" : "websocket") + "\"}");
-    report.daemon_pushed = delta("pdrd_messages_pushed_total");
+    report.daemon_pushed = delta("pdrd_events_pushed_total");
     for (const auto& [series, value] : metrics_after) {
       const std::string head = "pdrd_drops_total{reason=\"";
       if (series.rfind(head, 0) != 0) continue;

@@ -34,11 +34,16 @@ struct LoadOptions {
   std::size_t phones = 10;      // at most 99999
   double duration_s = 10;       // of sending, after every phone is connected
   double batch_s = 0.1;         // one batch per phone this often
+  // Phone i starts sending i / phones of this after the first. Real phones connect at unrelated
+  // moments; started together, every phone's mode window (one per 1.28 s of samples) would
+  // fall due in the same instant, a burst no real deployment sees.
+  double start_spread_s = 1.28;
   double rate_hz = 100;         // acc, gyr and mag, each
   std::size_t variants = 16;    // distinct time shifts of the recordings (offline pipeline runs)
   unsigned threads = 1;
   std::string token;            // phone token
   std::string dashboard_token;  // subscriber and /metrics
+  bool event_arrays = true;     // the subscriber asks for all queued events in one message (array=1)
   int pid = 0;                  // pdrd's process id, for its CPU and RSS; 0: not measured
   double grace_s = 3;           // after sending stops, how long to wait for acks and positions
   PipelineSettings settings;    // must be the daemon's (same --mode-model) for exact latencies
@@ -50,7 +55,7 @@ struct LoadReport {
   std::size_t batches_sent = 0, samples_sent = 0;
   std::size_t acked = 0, samples_acked = 0, duplicates = 0, ack_errors = 0, missing_acks = 0;  // WebSocket
   std::size_t positions_expected = 0, positions_received = 0, positions_unexpected = 0;
-  std::size_t unreadable_events = 0;  // pushed messages that parse_event refused
+  std::size_t unreadable_events = 0;  // pushed messages that parse_events refused
   std::string subscriber_error;       // the subscriber's connection broke (empty: it did not)
   std::optional<double> latency_ms_p50, latency_ms_p99, latency_ms_p999;  // position latency (see above)
   std::optional<double> ack_ms_p50, ack_ms_p99;                           // batch sent -> its ack
