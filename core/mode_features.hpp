@@ -65,8 +65,9 @@ std::optional<std::size_t> mode_feature_index(std::string_view name);
 ///   about 1/2 when the phone swings once per stride and the body bounces once per step;
 /// - swing_radius_m: radius of the arc the phone moves on (0..2 m), from a least-squares fit
 ///   of the acceleration to gravity turning with the gyro plus the tangential and centripetal
-///   acceleration of a point at a fixed offset from the rotation's pivot: about 0.6 m in a
-///   swinging hand, 0.3-0.5 m on a thigh, near 0 held in front or at the ear;
+///   acceleration of a point at a fixed offset from the rotation's pivot. The fit's ridge
+///   shrinks it below the arm's length; measured on tyrex: 0.23-0.38 m in a swinging hand,
+///   0.04-0.11 m in a pocket, at the ear or held in front, alike for both walkers;
 /// - swing_explained_share: the share of the acceleration's variance that fit explains (0..1).
 /// Without gyroscope (any frame has_gyro false)
 /// the gyro features are 0. Non-finite inputs give non-finite features: callers check
