@@ -13,6 +13,9 @@
 # Each phone is a 100 Hz accelerometer + gyroscope + magnetometer stream (a tyrex recording
 # resampled, time-shifted per phone) sending a batch every 0.1 s over WebSocket; one dashboard
 # subscriber receives every position. Latency: see clients/pdr/load_generator.hpp.
+# idle_wake_ms (p99/p99.9): how late a thread of the generator that does nothing but sleep
+# 5 ms at a time woke up during the row. That is the machine's scheduling delay, a floor under
+# every latency in the row (on a virtual machine, the host's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -53,7 +56,7 @@ field() { awk -v key="\"$1\":" '$1 == key { v = $2; sub(/,$/, "", v); print v; e
 
 echo "pdrd $(git rev-parse --short HEAD 2> /dev/null || echo '?') ($build_type), $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg)," \
   "model: $MODEL, transport: $TRANSPORT, ${DURATION} s per row"
-printf '%7s %10s %11s %8s %8s %8s %8s %8s %8s %9s\n' phones samples/s positions/s p50_ms p99_ms p99.9_ms dropped pdrd_cpu rss_mb load_cpu
+printf '%7s %10s %11s %8s %8s %8s %8s %8s %8s %9s %11s\n' phones samples/s positions/s p50_ms p99_ms p99.9_ms dropped pdrd_cpu rss_mb load_cpu idle_wake_ms
 best=0
 for n in $PHONES; do
   rm -rf "$work/db" "$work/ports"
@@ -70,9 +73,10 @@ for n in $PHONES; do
   wait "$pdrd_pid" || true
   pdrd_pid=
   r="$work/result.json"
-  printf '%7s %10s %11s %8s %8s %8s %8s %8s %8s %9s\n' "$n" "$(field samples_per_s "$r")" "$(field positions_per_s "$r")" \
+  printf '%7s %10s %11s %8s %8s %8s %8s %8s %8s %9s %11s\n' "$n" "$(field samples_per_s "$r")" "$(field positions_per_s "$r")" \
     "$(field latency_ms_p50 "$r")" "$(field latency_ms_p99 "$r")" "$(field latency_ms_p999 "$r")" \
-    "$(field dropped "$r")" "$(field pdrd_cpu_pct "$r")" "$(field pdrd_rss_mb "$r")" "$(field own_cpu_pct "$r")"
+    "$(field dropped "$r")" "$(field pdrd_cpu_pct "$r")" "$(field pdrd_rss_mb "$r")" "$(field own_cpu_pct "$r")" \
+    "$(field idle_wake_ms_p99 "$r")/$(field idle_wake_ms_p999 "$r")"
   if [ "$(field dropped "$r")" = 0 ] && awk -v p="$(field latency_ms_p99 "$r")" 'BEGIN { exit !(p != "null" && p < 50) }'; then
     best=$n
   fi

@@ -175,8 +175,7 @@ void WebSocketSession::do_write() {
   // one message: a busy thread completes one write per pass over its other connections, so
   // a message per event caps a dashboard at a few hundred events per second.
   writing_ = event_arrays_ ? queue_.size() : 1;
-  std::vector<std::string_view> parts;
-  parts.reserve(writing_);
+  array_parts_.clear();
   for (std::size_t i = 0; i < writing_; ++i) {
     const auto& slot = queue_[i];
     // Once it is being written, a position slot can no longer be replaced.
@@ -187,14 +186,12 @@ void WebSocketSession::do_write() {
     } else if (role_ == Role::dashboard) {
       --queued_events_;
     }
-    parts.emplace_back(*slot->message);
+    if (event_arrays_) array_parts_.emplace_back(*slot->message);
   }
-  if (event_arrays_) {
-    array_message_ = protocol::serialize_event_array(parts);
-    ws_.async_write(net::buffer(array_message_), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
-  } else {
-    ws_.async_write(net::buffer(parts.front()), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
-  }
+  if (event_arrays_) array_message_ = protocol::serialize_event_array(array_parts_);
+  const std::string_view message = event_arrays_ ? std::string_view(array_message_) : *queue_.front()->message;
+  ws_.async_write(net::buffer(message.data(), message.size()),
+                  beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
 }
 
 void WebSocketSession::on_write(beast::error_code ec, std::size_t) {

@@ -10,7 +10,9 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 #include <unordered_map>
+#include <vector>
 
 #include "server/net.hpp"
 #include "server/shared_state.hpp"
@@ -71,7 +73,8 @@ class WebSocketSession : public Subscriber,
 
   // Dashboard: one JSON array per message (`array=1`) instead of one event per message.
   bool event_arrays_ = false;
-  std::string array_message_;  // the array being written
+  std::vector<std::string_view> array_parts_;  // the events of the array being built (kept for its capacity)
+  std::string array_message_;                  // the array being written
 
   std::deque<std::shared_ptr<Slot>> queue_;  // its first writing_ slots are being written
   std::size_t writing_ = 0;

@@ -172,6 +172,9 @@ TEST(LoadDaemonTest, TinyLoadAccountsForEveryBatchAndPosition) {
   EXPECT_EQ(r.at("positions_unexpected"), 0);  // the offline pipeline predicted every one
   EXPECT_EQ(r.at("dropped"), 0);
   EXPECT_TRUE(r.at("latency_ms_p99").is_number());
+  // 4 s of 5 ms naps: hundreds of wake-ups, none of them early (sleep_for never returns early).
+  EXPECT_GE(r.at("idle_wake_ms_p99").get<double>(), 0);
+  EXPECT_GE(r.at("idle_wake_ms_p999").get<double>(), r.at("idle_wake_ms_p99").get<double>());
 }
 
 TEST(ReplayDatasetTest, TyrexRecordingOverWebSocketMatchesTheOfflinePipeline) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <mutex>
 
 #include "clients/io/datasets.hpp"
@@ -239,6 +240,52 @@ TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcur
   next.seq = alice_batches.size();
   EXPECT_FALSE(again.send(next).duplicate);
   EXPECT_EQ(daemon.get_json("/v1/users/alice").at("calibration_revision"), 1);
+  std::filesystem::remove_all(dir);
+}
+
+// A dashboard that falls behind, with arrays on. Queue limit 1: whatever waits behind the
+// message being written is behind. One batch of 40 s of walking gives a burst of positions:
+// the dashboard gets them in order, the last one included, and every one it does not get is
+// counted as replaced, so none is lost without a count.
+TEST(ServerDaemonTest, ADashboardBehindGetsTheLatestPositionsAndTheRestAreCounted) {
+  std::vector<pdr::RawSample> samples;
+  for (int k = 0; k < 4000; ++k) {  // a phone held flat, 2 steps/s, 100 Hz
+    const double t = k * 0.01;
+    const double bounce = 2.5 * std::sin(2 * std::numbers::pi * 2 * t);
+    samples.push_back({pdr::SensorType::Accelerometer, t, {0.3 * bounce, 0.2, 9.81 + bounce}});
+  }
+  pdr::Pipeline reference;  // pdrd without --mode-model, a whole batch pushed, then polled
+  for (const auto& s : samples) reference.push(s);
+  std::vector<pdr::PipelineEvent> events;
+  reference.poll(events);
+  const auto want = positions_of(events);
+  ASSERT_GT(want.size(), 20u);
+
+  const auto dir = fresh_dir("pdrd-behind");
+  Daemon daemon(dir, {"--subscriber-queue-limit=1"});
+  Dashboard dashboard(daemon, "walker", true);
+  std::this_thread::sleep_for(100ms);  // the subscription is registered after the handshake
+  Phone phone(daemon);
+  phone.send(IngestBatch{"walker", "test-phone", "walk-1", 0, "", samples});
+  wait_for_seq(daemon, "walker", 1);
+  std::this_thread::sleep_for(300ms);  // the last pushes in flight
+
+  const auto got = dashboard.positions("walker");
+  const auto replaced = metric(daemon, "pdrd_drops_total{reason=\"subscriber_replaced\"}");
+  EXPECT_GT(replaced, 0u);
+  EXPECT_EQ(got.size() + replaced, want.size());
+  std::vector<pdr::PositionEvent> kept;  // the pipeline's positions the dashboard got, in its order
+  std::size_t next = 0;
+  for (const auto& p : got) {
+    while (next < want.size() && want[next].t_s != p.t_s) ++next;
+    ASSERT_LT(next, want.size()) << "a position out of order, or not the pipeline's: t " << p.t_s;
+    kept.push_back(want[next++]);
+  }
+  expect_same_positions(got, kept, "walker pushed while behind");
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.back().t_s, want.back().t_s);
+  EXPECT_EQ(dashboard.malformed(), 0u);
+  EXPECT_EQ(dashboard.array_messages(), dashboard.messages());
   std::filesystem::remove_all(dir);
 }
 

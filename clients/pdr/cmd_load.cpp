@@ -97,6 +97,7 @@ int cmd_load(const Words& words) {
     row("pdrd CPU % / RSS MB", cell(r.pdrd_cpu_pct) + " / " + cell(r.pdrd_rss_mb));
     row("pdr load CPU %", cell(r.own_cpu_pct));
     row("send timer lag ms p99", cell(r.timer_lag_ms_p99));
+    row("idle wake-up late ms p99/p99.9", cell(r.idle_wake_ms_p99) + " / " + cell(r.idle_wake_ms_p999));
   }
   return r.dropped() == 0 ? 0 : 1;
 }

@@ -383,6 +383,20 @@ std::optional<double> percentile_or_none(const std::vector<double>& values, doub
   return percentile(values, p);
 }
 
+// Sleeps 5 ms at a time until `until`; returns how late each sleep ended, in ms. The calling
+// thread does nothing else, so the lateness is the machine's (a virtual CPU descheduled by its
+// host, a wake-up from idle), not the generator's work.
+std::vector<double> sleep_probe(Clock::time_point until) {
+  constexpr auto kNap = std::chrono::milliseconds(5);
+  std::vector<double> late_ms;
+  for (auto now = Clock::now(); now + kNap <= until; now = Clock::now()) {
+    std::this_thread::sleep_for(kNap);
+    late_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - now - kNap).count());
+  }
+  std::this_thread::sleep_until(until);
+  return late_ms;
+}
+
 LoadReport Generator::run() {
   net::io_context resolver_io;
   const auto endpoints = tcp::resolver(resolver_io).resolve(o_.host, std::to_string(o_.port));
@@ -403,6 +417,7 @@ LoadReport Generator::run() {
   };
 
   LoadReport report;
+  std::vector<double> idle_wake_ms;
   try {
     net::post(workers_[0]->io, [&] { subscribe(endpoints); });
     if (!o_.udp) {
@@ -429,8 +444,8 @@ LoadReport Generator::run() {
         if (p.alive || o_.udp) schedule(p, w);
       });
     }
-    std::this_thread::sleep_until(start_ + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(o_.duration_s)));
+    idle_wake_ms = sleep_probe(start_ + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(o_.duration_s)));
     const auto cpu_after = pdrd_cpu_ticks(o_.pid);
     const double own_after = own_cpu_s();
     report.pdrd_rss_mb = pdrd_rss_mb(o_.pid);
@@ -499,6 +514,8 @@ LoadReport Generator::run() {
   report.ack_ms_p50 = percentile_or_none(ack_ms, 50);
   report.ack_ms_p99 = percentile_or_none(ack_ms, 99);
   report.timer_lag_ms_p99 = percentile_or_none(lag_ms, 99).value_or(0);
+  report.idle_wake_ms_p99 = percentile_or_none(idle_wake_ms, 99);
+  report.idle_wake_ms_p999 = percentile_or_none(idle_wake_ms, 99.9);
   return report;
 }
 
@@ -595,6 +612,8 @@ json LoadReport::to_json() const {
               {"ack_ms_p50", opt(ack_ms_p50)},
               {"ack_ms_p99", opt(ack_ms_p99)},
               {"timer_lag_ms_p99", opt(timer_lag_ms_p99)},
+              {"idle_wake_ms_p99", opt(idle_wake_ms_p99)},
+              {"idle_wake_ms_p999", opt(idle_wake_ms_p999)},
               {"daemon_samples_in", daemon_samples_in},
               {"daemon_batches_in", daemon_batches_in},
               {"daemon_pushed", daemon_pushed},

@@ -60,6 +60,9 @@ struct LoadReport {
   std::optional<double> latency_ms_p50, latency_ms_p99, latency_ms_p999;  // position latency (see above)
   std::optional<double> ack_ms_p50, ack_ms_p99;                           // batch sent -> its ack
   double timer_lag_ms_p99 = 0;  // how late the generator's own send timers fired: its overload
+  // How late an otherwise idle thread of the generator woke from 5 ms sleeps during the run:
+  // the machine's own scheduling delay, which every hop of a position's path can meet.
+  std::optional<double> idle_wake_ms_p99, idle_wake_ms_p999;
   // /metrics differences over the run.
   double daemon_samples_in = 0, daemon_batches_in = 0, daemon_pushed = 0;
   std::map<std::string, double> daemon_drops;  // by reason, only those that moved
