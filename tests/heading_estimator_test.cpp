@@ -132,3 +132,30 @@ TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
   // asks for 8.
   EXPECT_LT(offset.at("p50_deg").get<double>(), 16);
 }
+
+TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  const auto result = cli::run_heading_eval(options);
+  // Every position the streaming Pipeline emits lands on one of the eval's step events (same
+  // conditioner, same detector, same forced mode), so each one can be scored.
+  for (const auto& r : result.at("recordings")) {
+    EXPECT_EQ(r.at("pipeline_positions"), r.at("step_events")) << r.at("name");
+    EXPECT_EQ(r.at("pipeline_positions_at_step_events"), r.at("step_events")) << r.at("name");
+  }
+  for (const auto& group : result.at("pooled")) {
+    if (group.at("name") != "NoDist walking") continue;
+    const auto& pipeline = group.at("methods").at("pipeline");
+    // Measured 2026-12-13 with the pipeline as merged: 1005 strides, the pipeline scored on 992
+    // (the rest: no capture over its own stride), p50 11.3 degrees (robust: 9.7). The band is
+    // +-3 degrees: a change of the pipeline's stride span or of the heading estimator should move
+    // it knowingly, and this is the number the daemon's heading is judged by.
+    EXPECT_GT(pipeline.at("n").get<int>(), 950);
+    EXPECT_GT(pipeline.at("p50_deg").get<double>(), 8.3);
+    EXPECT_LT(pipeline.at("p50_deg").get<double>(), 14.3);
+    return;
+  }
+  FAIL() << "no NoDist walking group";
+}

@@ -8,6 +8,12 @@
 // calibrated field's horizontal direction seen in the room frame through the captured phone
 // orientation (samples more than 30 degrees off the first mean left out). The metric
 // instead fits that rotation in hindsight per recording and method (see evaluate_recording).
+//
+// The "pipeline" method is not composed here: it is the heading of every position the real
+// streaming Pipeline (what pdrd and `pdr eval track` run) emits for the recording, with the same
+// forced mode and magnetometer calibration, scored at the same step events. Its truth is the
+// same definition over its own stride (see pipeline_truth_window): the pipeline heads each
+// position over the frames since the previous one, not over this eval's hindsight-length stride.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -24,10 +30,12 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/eval_heading.hpp"
+#include "clients/pdr/pipeline_positions.hpp"
 #include "core/angle.hpp"
 #include "core/conditioning.hpp"
 #include "core/error_stats.hpp"
 #include "core/magnetometer_calibration.hpp"
+#include "core/magnetometer_calibration_json.hpp"
 #include "core/step_detector.hpp"
 
 namespace pdr::cli {
@@ -37,10 +45,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-enum Method { kOffset, kPca, kPcaGa, kRobust, kMethods };
-constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust"};
+enum Method { kOffset, kPca, kPcaGa, kRobust, kPipeline, kMethods };
+constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust", "pipeline"};
 
 constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
+// A pipeline position belongs to a step event this close: both come from the same conditioner
+// and step detector, so their times are equal up to rounding.
+constexpr double kSameEvent_s = 1e-6;
 constexpr double kMinStrideDisplacement_m = 0.3;  // shorter: standing, no direction
 // Strides whose true heading turns faster than this are "turning" in the turn-rate split: a
 // heading that lags the walk by a fraction of a stride shows up there first.
@@ -206,11 +217,58 @@ double circular_median(const std::vector<double>& angles) {
   return best;
 }
 
+// The captured phone's horizontal displacement between two conditioned-frame times (shifted
+// back by the conditioning delay); nullopt in a capture gap or when it moved too little to have
+// a direction.
+std::optional<Eigen::Vector3d> true_displacement(const std::vector<MocapPose>& mocap, double t0_s, double t1_s,
+                                                 double delay_s) {
+  const auto start = mocap_at(mocap, t0_s - delay_s);
+  const auto end = mocap_at(mocap, t1_s - delay_s);
+  if (!start || !end) return std::nullopt;
+  const Eigen::Vector3d d = end->position_m - start->position_m;
+  if (std::hypot(d.x(), d.y()) < kMinStrideDisplacement_m) return std::nullopt;
+  return d;
+}
+
+// The index of the pipeline position emitted at t_s; nullopt when it emitted none there.
+std::optional<std::size_t> position_index_at(const std::vector<PositionEvent>& positions, double t_s) {
+  const auto p = std::lower_bound(positions.begin(), positions.end(), t_s - kSameEvent_s,
+                                  [](const PositionEvent& e, double t) { return e.t_s < t; });
+  if (p == positions.end() || p->t_s > t_s + kSameEvent_s) return std::nullopt;
+  return static_cast<std::size_t>(p - positions.begin());
+}
+
+// Median seconds per step between the pipeline's positions (a position is one step or a stride
+// of two); pauses of 2 s or more left out. 0.6 s when there is no interval.
+double median_step_interval_s(const std::vector<PositionEvent>& positions) {
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < positions.size(); ++i) {
+    if (const double d = positions[i].t_s - positions[i - 1].t_s; d < 2) intervals.push_back(d / positions[i].steps);
+  }
+  return intervals.empty() ? 0.6 : percentile(intervals, 50);
+}
+
+// The truth window of a pipeline position: the pipeline heads it over the frames since the
+// previous position (Pipeline::on_step; one step period back after a pause), so its walking
+// direction is the displacement over one stride (two steps: the phone sways within a stride)
+// centred on the middle of those frames.
+std::pair<double, double> pipeline_truth_window(const std::vector<PositionEvent>& positions, std::size_t i,
+                                                double step_interval_s) {
+  const PositionEvent& p = positions[i];
+  const double fallback_t0 = p.t_s - p.steps * step_interval_s;
+  const double t0 = i == 0 ? fallback_t0 : std::max(positions[i - 1].t_s, fallback_t0);
+  const double middle = (t0 + p.t_s) / 2;
+  return {middle - step_interval_s, middle + step_interval_s};
+}
+
 struct RecordingResult {
   std::string name;
   io::TyrexName tyrex;
   std::vector<StrideResult> strides;
   std::size_t step_events = 0;
+  std::size_t pipeline_positions = 0;
+  std::size_t pipeline_positions_at_events = 0;  // the others cannot be scored against a stride
+  double pipeline_step_interval_s = 0;
   double stride_period_s = 0;
   double room_north_rad = 0;
   double fitted_rotation_rad[kMethods] = {};  // per method: hindsight minus field-derived north
@@ -235,6 +293,14 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
   r.reference = settings.magnetic_reference = fit_reference(frames, settings.attitude);
   r.room_north_rad = fit_room_north(frames, recording.mocap);
 
+  PipelineSettings pipeline_settings;
+  pipeline_settings.forced_mode = MotionMode{MovementState::Walking, pose};
+  nlohmann::json pipeline_calibration;
+  pipeline_calibration["magnetometer"] = r.calibration;
+  const std::vector<PositionEvent> positions = pipeline_positions(recording, pipeline_settings, pipeline_calibration);
+  r.pipeline_positions = positions.size();
+  r.pipeline_step_interval_s = median_step_interval_s(positions);
+
   StepDetector detector;
   detector.set_mode(MotionMode{MovementState::Walking, pose});
   std::vector<StepEvent> events;
@@ -249,15 +315,15 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
   HeadingEstimator estimator(settings);
   double previous_truth = std::numeric_limits<double>::quiet_NaN(), previous_t_s = 0;
   for (const StepEvent& e : events) {
+    const auto position = position_index_at(positions, e.t_s);
+    r.pipeline_positions_at_events += position.has_value();
     const auto stride = frames_between(frames, e.t_s - r.stride_period_s, e.t_s);
     if (stride.empty()) continue;
     const HeadingEstimate h = estimator.update(stride, pose);
 
-    const auto start = mocap_at(recording.mocap, stride.front().t_s - delay_s);
-    const auto end = mocap_at(recording.mocap, stride.back().t_s - delay_s);
-    if (!start || !end) continue;
-    const Eigen::Vector3d d = end->position_m - start->position_m;
-    if (std::hypot(d.x(), d.y()) < kMinStrideDisplacement_m) continue;
+    const auto displacement = true_displacement(recording.mocap, stride.front().t_s, stride.back().t_s, delay_s);
+    if (!displacement) continue;
+    const Eigen::Vector3d d = *displacement;
     const double truth = wrap_angle(std::atan2(d.x(), d.y()) - r.room_north_rad);
 
     StrideResult s;
@@ -266,8 +332,18 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     }
     previous_truth = truth;
     previous_t_s = e.t_s;
-    const double estimates[kMethods] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
-    for (int m = 0; m < kMethods; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
+    // The composed methods against this stride's truth; the pipeline against its own stride's (below).
+    const double estimates[kPipeline] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
+    for (int m = 0; m < kPipeline; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
+    s.field_north_error_rad[kPipeline] = std::numeric_limits<double>::quiet_NaN();
+    if (position) {
+      const auto [t0_s, t1_s] = pipeline_truth_window(positions, *position, r.pipeline_step_interval_s);
+      const double heading_rad = deg_to_rad(positions[*position].heading_deg);
+      if (const auto pd = true_displacement(recording.mocap, t0_s, t1_s, delay_s)) {
+        const double pipeline_truth = wrap_angle(std::atan2(pd->x(), pd->y()) - r.room_north_rad);
+        s.field_north_error_rad[kPipeline] = wrap_angle(heading_rad - pipeline_truth);
+      }
+    }
     s.disturbed_flag = h.magnetically_disturbed;
     const auto middle = mocap_at(recording.mocap, (stride.front().t_s + stride.back().t_s) / 2 - delay_s);
     if (h.pca_ga && middle) {
@@ -370,6 +446,9 @@ json run_heading_eval(const EvalHeadingOptions& options) {
 
   json out;
   out["truth"] = "direction of the captured phone's horizontal displacement over each stride";
+  out["pipeline_truth"] =
+      "the same over one stride (two steps at the walk's median step interval) centred on the frames the "
+      "pipeline headed the position over (since its previous position)";
   out["north_fit"] =
       "methods: one rotation per recording and method fitted in hindsight (circular median of the signed "
       "error); methods_field_north: one rotation per recording from the calibrated field's direction in the "
@@ -385,6 +464,9 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     json j = stats_json(mine);
     j["name"] = r.name;
     j["step_events"] = r.step_events;
+    j["pipeline_positions"] = r.pipeline_positions;
+    j["pipeline_positions_at_step_events"] = r.pipeline_positions_at_events;
+    j["pipeline_step_interval_s"] = r.pipeline_step_interval_s;
     j["stride_period_s"] = r.stride_period_s;
     j["room_north_deg"] = rad_to_deg(r.room_north_rad);
     for (int m = 0; m < kMethods; ++m) j["fitted_rotation_deg"][kMethodNames[m]] = rad_to_deg(r.fitted_rotation_rad[m]);

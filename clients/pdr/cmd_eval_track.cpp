@@ -14,9 +14,9 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/pipeline_options.hpp"
+#include "clients/pdr/pipeline_positions.hpp"
 #include "core/error_stats.hpp"
 #include "core/magnetometer_calibration_json.hpp"
-#include "core/recording_replay.hpp"
 #include "core/track_alignment.hpp"
 
 namespace pdr::cli {
@@ -63,13 +63,11 @@ nlohmann::json tyrex_phone_calibration(const fs::path& tyrex_dir) {
 
 std::vector<TimedPoint> estimated_track(const Recording& recording, const PipelineSettings& settings,
                                         const nlohmann::json& calibration) {
-  Pipeline pipeline(settings);
-  if (!calibration.is_null()) pipeline.apply_calibration(calibration);
   std::vector<TimedPoint> track;
   const double t0 = recording.accelerometer.empty() ? 0.0 : recording.accelerometer.front().t_s;
   track.push_back({t0, {0, 0}});
-  for (const auto& event : run_recording(pipeline, recording)) {
-    if (const auto* p = std::get_if<PositionEvent>(&event)) track.push_back({p->t_s, {p->east_m, p->north_m}});
+  for (const PositionEvent& p : pipeline_positions(recording, settings, calibration)) {
+    track.push_back({p.t_s, {p.east_m, p.north_m}});
   }
   return track;
 }
