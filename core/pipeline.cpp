@@ -68,6 +68,7 @@ nlohmann::json to_json(const UserCalibration& c) {
 Pipeline::Pipeline(const PipelineSettings& settings)
     : settings_(settings),
       conditioner_(settings.conditioning),
+      hard_iron_(settings.hard_iron),
       step_detector_(settings.steps),
       recent_frames_(kRecentFrames) {
   stride_scratch_.reserve(kRecentFrames);
@@ -77,6 +78,7 @@ Pipeline::Pipeline(const PipelineSettings& settings)
 void Pipeline::restart_stages() {
   conditioner_.reset();
   online_mag_.reset();
+  hard_iron_.reset(calibration_.magnetometer ? calibration_.magnetometer->field_ut : 0);
   recognizer_.reset();
   if (settings_.mode_model && !settings_.forced_mode) recognizer_.emplace(settings_.mode_model);
   mode_ = settings_.forced_mode.value_or(settings_.initial_mode);
@@ -169,6 +171,10 @@ void Pipeline::on_frame(ImuFrame frame) {
   if (frame.has_mag) {
     if (calibration_.magnetometer) {
       frame.mag = apply(*calibration_.magnetometer, frame.mag);
+      if (settings_.refine_hard_iron) {
+        hard_iron_.update(frame.mag);
+        frame.mag = hard_iron_.apply(frame.mag);
+      }
     } else {
       const Eigen::Vector3d raw = frame.mag;
       if (online_mag_.update(raw)) {
@@ -258,6 +264,8 @@ void Pipeline::apply_calibration(const nlohmann::json& calibration) {
   UserCalibration parsed = parse_user_calibration(calibration);
   const bool declination_changed = parsed.declination_deg != calibration_.declination_deg;
   calibration_ = std::move(parsed);
+  // What it learnt was left over by the previous calibration.
+  hard_iron_.reset(calibration_.magnetometer ? calibration_.magnetometer->field_ut : 0);
   if (declination_changed) restart_heading();
 }
 
@@ -294,6 +302,7 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
   }
   d.mode = mode_;
   d.mag_model = calibration_.magnetometer ? calibration_.magnetometer->model : online_mag_.calibration().model;
+  if (calibration_.magnetometer) d.mag_refinement_ut = hard_iron_.offset_ut().norm();
   return d;
 }
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/conditioning.hpp"
+#include "core/hard_iron_refiner.hpp"
 #include "core/heading_estimator.hpp"
 #include "core/magnetometer_calibration.hpp"
 #include "core/mode_model.hpp"
@@ -100,6 +101,10 @@ struct PipelineSettings {
   std::optional<MotionMode> forced_mode;        // set: recognition is not used
   MotionMode initial_mode{MovementState::Walking, Pose::Holding};
   double missing_sensor_notice_s = 3.0;  // seconds without gyroscope/magnetometer before saying so
+  // After a user's magnetometer calibration, follow the hard iron it leaves over
+  // (core/hard_iron_refiner); off: the calibration is applied as it is.
+  bool refine_hard_iron = true;
+  HardIronRefinerSettings hard_iron = kDefaultHardIronRefinerSettings;
 };
 
 class Pipeline {
@@ -146,6 +151,7 @@ class Pipeline {
     bool has_gyro = false;
     bool has_mag = false;
     MagModel mag_model = MagModel::None;
+    double mag_refinement_ut = 0;  // |offset| the hard-iron refiner removes after the user's calibration
   };
   Diagnostics diagnostics() const;
 
@@ -164,6 +170,7 @@ class Pipeline {
 
   Conditioner conditioner_;
   OnlineMagCalibrator online_mag_;
+  HardIronRefiner hard_iron_;
   std::optional<ModeRecognizer> recognizer_;
   StepDetector step_detector_;
   HeadingEstimator heading_;

@@ -2,7 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <variant>
+
+#include "clients/io/datasets.hpp"
+#include "clients/io/load_recording.hpp"
+#include "core/magnetometer_calibration_json.hpp"
+#include "core/recording_replay.hpp"
 
 using namespace pdr;
 
@@ -160,4 +167,42 @@ TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
   EXPECT_TRUE(has_notice(events, "no_gyroscope"));
   EXPECT_FALSE(has_notice(events, "no_magnetometer"));
   EXPECT_FALSE(positions(events).empty()) << "steps still come from the accelerometer";
+}
+
+// Jakob circles the tyrex capture room (6 x 5 m) texting, with the calibration of session d4,
+// whose hard iron is 19 microtesla off the one of his recording day: a magnetic heading that
+// only swings back and forth, and without refinement the track runs off 38 m in a straight
+// line. With it the track stays near the room (8.6 m at the farthest, measured).
+TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  std::vector<Eigen::Vector3d> session;
+  for (const auto& m : io::load_recording(*datasets / "tyrex-attitude/calib_mag_Nexus5_d4").magnetometer) {
+    session.push_back(m.value);
+  }
+  const MagCalibration calibration = fit_mag_calibration(session);
+  ASSERT_NE(calibration.model, MagModel::None);
+  const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Jakob_Nexus5_NoDist_Texting");
+  const auto farthest_m = [&](bool refine) {
+    PipelineSettings settings;
+    settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
+    settings.refine_hard_iron = refine;
+    Pipeline p(settings);
+    p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
+    double farthest = 0;
+    std::size_t positions = 0;
+    for (const auto& e : run_recording(p, walk)) {
+      if (const auto* position = std::get_if<PositionEvent>(&e)) {
+        farthest = std::max(farthest, std::hypot(position->east_m, position->north_m));
+        ++positions;
+      }
+    }
+    EXPECT_GT(positions, 150u);
+    if (refine) {
+      EXPECT_GT(p.diagnostics().mag_refinement_ut, 12);
+    }
+    return farthest;
+  };
+  EXPECT_LT(farthest_m(true), 12);
+  EXPECT_GT(farthest_m(false), 25);
 }

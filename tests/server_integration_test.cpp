@@ -262,7 +262,11 @@ TEST(ServerDaemonTest, ADashboardBehindGetsTheLatestPositionsAndTheRestAreCounte
   ASSERT_GT(want.size(), 20u);
 
   const auto dir = fresh_dir("pdrd-behind");
-  Daemon daemon(dir, {"--subscriber-queue-limit=1"});
+  // One io thread: the batch's positions are all handed to the dashboard before its first write
+  // completes (a completion is queued behind them, never run inline), so the burst is behind
+  // by construction. With two threads the dashboard's writes may keep up, and then nothing is
+  // replaced.
+  Daemon daemon(dir, {"--subscriber-queue-limit=1", "--threads=1"});
   Dashboard dashboard(daemon, "walker", true);
   std::this_thread::sleep_for(100ms);  // the subscription is registered after the handshake
   Phone phone(daemon);

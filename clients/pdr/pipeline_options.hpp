@@ -10,10 +10,11 @@
 namespace pdr::cli {
 
 inline constexpr const char* kPipelineOptionsUsage =
-    "[--model FILE|none] [--mode STATE/POSE]";
+    "[--model FILE|none] [--mode STATE/POSE] [--no-hard-iron-refinement]";
 
 /// --model FILE (default: the shipped deploy/models/modes-default.json; "none": no
-/// recognition) and --mode STATE/POSE (e.g. Walking/Pocket: forced, no recognition).
+/// recognition) and --mode STATE/POSE (e.g. Walking/Pocket: forced, no recognition);
+/// --no-hard-iron-refinement applies a given magnetometer calibration as it is.
 PipelineSettings pipeline_settings(const Args& args);
 
 }  // namespace pdr::cli
