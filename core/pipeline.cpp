@@ -182,8 +182,13 @@ void Pipeline::on_frame(ImuFrame frame) {
         notice(frame.t_s, "mag_calibrated",
                std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
                    std::to_string(c.coverage));
+        hard_iron_.reset(c.field_ut);  // a new fit: what was left over by the old one is not
       }
       frame.mag = apply(online_mag_.calibration(), raw);
+      if (settings_.refine_hard_iron && online_mag_.calibration().model != MagModel::None) {
+        hard_iron_.update(frame.mag);
+        frame.mag = hard_iron_.apply(frame.mag);
+      }
     }
   }
 
@@ -302,7 +307,7 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
   }
   d.mode = mode_;
   d.mag_model = calibration_.magnetometer ? calibration_.magnetometer->model : online_mag_.calibration().model;
-  if (calibration_.magnetometer) d.mag_refinement_ut = hard_iron_.offset_ut().norm();
+  d.mag_refinement_ut = hard_iron_.offset_ut().norm();
   return d;
 }
 

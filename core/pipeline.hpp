@@ -3,7 +3,8 @@
 // own timestamps), events out. The offline tool and the daemon run exactly this.
 //
 //   raw samples -> Conditioner (100 Hz grid, 15 Hz low-pass, smoothing)
-//               -> magnetometer calibration (the user's, else learnt online)
+//               -> magnetometer calibration (the user's, else learnt online), then the hard
+//                  iron it leaves over, followed from the walk's turns (HardIronRefiner)
 //               -> ModeRecognizer (state x pose; or a forced mode)
 //               -> StepDetector (steps, or strides of two in Swinging/Pocket)
 //               -> stride length (L = a f + b var + c per pose) and HeadingEstimator
@@ -101,8 +102,8 @@ struct PipelineSettings {
   std::optional<MotionMode> forced_mode;        // set: recognition is not used
   MotionMode initial_mode{MovementState::Walking, Pose::Holding};
   double missing_sensor_notice_s = 3.0;  // seconds without gyroscope/magnetometer before saying so
-  // After a user's magnetometer calibration, follow the hard iron it leaves over
-  // (core/hard_iron_refiner); off: the calibration is applied as it is.
+  // After the magnetometer calibration (the user's, or the online fit once it has one), follow
+  // the hard iron it leaves over (core/hard_iron_refiner); off: the calibration is applied as it is.
   bool refine_hard_iron = true;
   HardIronRefinerSettings hard_iron = kDefaultHardIronRefinerSettings;
 };
@@ -151,7 +152,7 @@ class Pipeline {
     bool has_gyro = false;
     bool has_mag = false;
     MagModel mag_model = MagModel::None;
-    double mag_refinement_ut = 0;  // |offset| the hard-iron refiner removes after the user's calibration
+    double mag_refinement_ut = 0;  // |offset| the hard-iron refiner removes after the calibration
   };
   Diagnostics diagnostics() const;
 

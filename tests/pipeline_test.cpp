@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <variant>
 
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
+#include "core/track_alignment.hpp"
 
 using namespace pdr;
 
@@ -205,4 +207,45 @@ TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
   };
   EXPECT_LT(farthest_m(true), 12);
   EXPECT_GT(farthest_m(false), 25);
+}
+
+// An IPIN walk (museum, phone held in front), the magnetometer learnt online: the refiner
+// follows what the online fit leaves over. Mean landmark error with one fitted rotation, in
+// percent of the distance between landmarks.
+TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnItsLandmarks) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const Recording walk =
+      io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial05_repetition02.txt");
+  const auto& marks = walk.landmarks;
+  ASSERT_GT(marks.size(), 5u);
+  const auto mean_error_percent = [&](bool refine) {
+    PipelineSettings settings;
+    settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
+    settings.refine_hard_iron = refine;
+    Pipeline p(settings);
+    std::vector<TimedPoint> track{{walk.accelerometer.front().t_s, {0, 0}}};
+    for (const auto& e : run_recording(p, walk)) {
+      if (const auto* position = std::get_if<PositionEvent>(&e)) {
+        track.push_back({position->t_s, {position->east_m, position->north_m}});
+      }
+    }
+    const auto at = [&](const Landmark& l) { return position_at(track, l.t_s - walk.common_minus_sensor_s); };
+    std::vector<Eigen::Vector2d> estimated, truth;
+    double distance = 0;
+    for (std::size_t k = 1; k < marks.size(); ++k) {
+      estimated.push_back(at(marks[k]) - at(marks[0]));
+      truth.push_back({marks[k].east_m - marks[0].east_m, marks[k].north_m - marks[0].north_m});
+      distance += std::hypot(marks[k].east_m - marks[k - 1].east_m, marks[k].north_m - marks[k - 1].north_m);
+    }
+    const double angle = fit_rotation(estimated, truth);
+    double sum = 0;
+    for (std::size_t i = 0; i < estimated.size(); ++i) sum += (rotate(estimated[i], angle) - truth[i]).norm();
+    return 100 * sum / static_cast<double>(estimated.size()) / distance;
+  };
+  const double refined = mean_error_percent(true);
+  const double as_fitted = mean_error_percent(false);
+  std::printf("IPIN Trial05 rep 2, mean landmark error: %.1f %% refined, %.1f %% as fitted online\n", refined, as_fitted);
+  EXPECT_LT(refined, 6);  // measured 4.1 %, against 11.3 % without the refiner
+  EXPECT_LT(refined, as_fitted - 3);
 }
