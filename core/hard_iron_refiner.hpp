@@ -9,8 +9,8 @@
 //
 // Model: refined = calibrated - offset. The sphere |calibrated - offset| = field in its linear
 // form |c|^2 = 2 c . offset + k (k = field^2 - |offset|^2), least squares over the readings
-// with a fading memory, and a ridge on the offset: a direction the readings do not pin (the
-// vertical of a phone that stays flat) keeps the calibration's offset.
+// with a fading memory, and ridges on the offset and on k: a direction the readings do not pin
+// (the vertical of a phone that stays flat) keeps the calibration's offset and field.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -27,15 +27,16 @@ struct HardIronRefinerSettings {
   double min_sweep_ut = 10;          // microtesla: the readings in memory must spread at least
                                      // this far (standard deviation x sqrt 2) in two directions,
                                      // i.e. the phone turned: a walk facing one way pins nothing
-  double ridge = 0.001;                // the ridge's weight on the offset, relative to the
-                                       // readings' own (one per reading): small enough that any
-                                       // turned-through direction outweighs it
+  double ridge = 0.001;                // the ridges' weight (offset towards the calibration's,
+                                       // field towards its field), relative to the readings' own
+                                       // (one per reading): any turned-through direction outweighs it
   double max_offset_ut = 40;           // microtesla: a larger correction is a fit to something
                                        // else (a disturbance), not a moved hard iron
   double min_field_ut = 15;            // microtesla: the fitted field must be an Earth field
   double max_field_ut = 80;
-  double max_deviation = 0.25;         // a reading this far (relative) from the field is a
-                                       // disturbance (a magnet, a steel door): left out
+  double max_deviation = 0.25;         // once a fit is accepted, a reading this far (relative)
+                                       // from its field is a disturbance (a magnet, a steel
+                                       // door): left out
   double max_residual = 0.1;           // RMS of (|refined|^2 - field^2) / field^2 over the memory
 };
 

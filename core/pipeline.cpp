@@ -171,10 +171,6 @@ void Pipeline::on_frame(ImuFrame frame) {
   if (frame.has_mag) {
     if (calibration_.magnetometer) {
       frame.mag = apply(*calibration_.magnetometer, frame.mag);
-      if (settings_.refine_hard_iron) {
-        hard_iron_.update(frame.mag);
-        frame.mag = hard_iron_.apply(frame.mag);
-      }
     } else {
       const Eigen::Vector3d raw = frame.mag;
       if (online_mag_.update(raw)) {
@@ -182,13 +178,14 @@ void Pipeline::on_frame(ImuFrame frame) {
         notice(frame.t_s, "mag_calibrated",
                std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
                    std::to_string(c.coverage));
-        hard_iron_.reset(c.field_ut);  // a new fit: what was left over by the old one is not
+        hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
       }
       frame.mag = apply(online_mag_.calibration(), raw);
-      if (settings_.refine_hard_iron && online_mag_.calibration().model != MagModel::None) {
-        hard_iron_.update(frame.mag);
-        frame.mag = hard_iron_.apply(frame.mag);
-      }
+    }
+    const bool calibrated = calibration_.magnetometer || online_mag_.calibration().model != MagModel::None;
+    if (settings_.refine_hard_iron && calibrated) {
+      hard_iron_.update(frame.mag);
+      frame.mag = hard_iron_.apply(frame.mag);
     }
   }
 
