@@ -14,7 +14,6 @@ namespace {
 bool usable(const ModeFeatureInfo& f, bool uses_gyro) { return uses_gyro || !f.needs_gyro; }
 
 bool is_variance(std::string_view name) { return name.ends_with("_log_var"); }
-bool is_mean(std::string_view name) { return name.ends_with("_mean"); }
 // The pose geometry block, the last kModeGeometryFeatureCount features.
 bool is_pose_geometry(std::string_view name) {
   const auto table = mode_feature_table();
@@ -174,7 +173,6 @@ std::vector<std::size_t> pose_feature_indices(PoseFeatureSet set, bool uses_gyro
     bool wanted = false;
     switch (set) {
       case PoseFeatureSet::SpectrumAndVariances: wanted = !f.time_domain || is_variance(f.name); break;
-      case PoseFeatureSet::SpectrumVariancesAndMeans: wanted = !f.time_domain || is_variance(f.name) || is_mean(f.name); break;
       case PoseFeatureSet::OrientationFree: wanted = is_orientation_free(f.name); break;
       case PoseFeatureSet::GeometryAndCadence:
         wanted = is_pose_geometry(f.name) || f.name == "gravity_x_abs_cos" ||
@@ -197,7 +195,6 @@ std::string_view to_string(StateFeatureSet set) {
 std::string_view to_string(PoseFeatureSet set) {
   switch (set) {
     case PoseFeatureSet::SpectrumAndVariances: return "spectrum+variances";
-    case PoseFeatureSet::SpectrumVariancesAndMeans: return "spectrum+variances+means";
     case PoseFeatureSet::OrientationFree: return "orientation-free";
     case PoseFeatureSet::GeometryAndCadence: return "geometry+cadence";
   }
@@ -253,8 +250,8 @@ std::vector<ModeCvScore> cross_validate_mode_settings(std::span<const LabelledWi
 std::vector<ModeTrainingSettings> mode_settings_grid() {
   std::vector<ModeTrainingSettings> grid;
   for (auto state_features : {StateFeatureSet::AllTimeAndCadence, StateFeatureSet::OrientationFreeAndCadence}) {
-    // Not spectrum+variances+means: its signed axis means are one walker's grip, and a
-    // selection inside one walker's sessions cannot see that they do not carry over.
+    // No pose set with the signed axis means: they are one walker's grip, and a selection
+    // inside one walker's sessions cannot see that they do not carry over.
     for (auto pose_features : {PoseFeatureSet::OrientationFree, PoseFeatureSet::GeometryAndCadence}) {
       for (double c : {1.0, 10.0}) {
         for (double gamma : {0.01, 0.04}) {  // on standardised features: 1/100 and 1/25

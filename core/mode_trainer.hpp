@@ -41,7 +41,6 @@ enum class StateFeatureSet {
 };
 enum class PoseFeatureSet {
   SpectrumAndVariances,      // the paper's choice: frequency features and variances
-  SpectrumVariancesAndMeans, // plus the axis means (gravity direction: screen up vs at the ear)
   OrientationFree,           // magnitudes, gyro totals and gravity cosines, time and spectrum
   // How the phone sits and moves relative to gravity (the pose geometry of mode_features.hpp,
   // with |gravity x|) plus the variances and spectra of |acc| and of the gyro total: nothing

@@ -32,4 +32,19 @@ Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle_rad) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
+LandmarkComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
+                                        double landmark_minus_track_s) {
+  LandmarkComparison out;
+  if (landmarks.size() < 2) return out;
+  const auto at = [&](const Landmark& l) { return position_at(track, l.t_s - landmark_minus_track_s); };
+  const auto where = [](const Landmark& l) { return Eigen::Vector2d(l.east_m, l.north_m); };
+  const Eigen::Vector2d track0 = at(landmarks.front()), true0 = where(landmarks.front());
+  for (std::size_t k = 1; k < landmarks.size(); ++k) {
+    out.estimated.push_back(at(landmarks[k]) - track0);
+    out.truth.push_back(where(landmarks[k]) - true0);
+    out.distance_m += (where(landmarks[k]) - where(landmarks[k - 1])).norm();
+  }
+  return out;
+}
+
 }  // namespace pdr

@@ -3,7 +3,10 @@
 // rotation between the two frames (e.g. a motion-capture room's x axis and north).
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
+
+#include "core/recording.hpp"
 
 namespace pdr {
 
@@ -23,5 +26,16 @@ double fit_rotation(const std::vector<Eigen::Vector2d>& from, const std::vector<
 
 /// Rotates v counter-clockwise by angle_rad.
 Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle_rad);
+
+/// A track that starts on the first of `landmarks`, against the others: displacements from the
+/// first landmark, of the track (at each landmark's time minus `landmark_minus_track_s`) and of
+/// the truth, matched by index, and the distance between consecutive landmarks.
+struct LandmarkComparison {
+  std::vector<Eigen::Vector2d> estimated, truth;
+  double distance_m = 0;
+};
+/// Empty for fewer than two landmarks. The track must not be empty.
+LandmarkComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
+                                        double landmark_minus_track_s);
 
 }  // namespace pdr

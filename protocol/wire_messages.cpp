@@ -610,8 +610,9 @@ Parsed<std::vector<PushEvent>> parse_events(std::string_view text) {
     return failure<Events>(WireError::malformed_json, "events: not a JSON object or array");
   }
   Events out;
-  for (const json& item : doc.is_array() ? doc : json::array({doc})) {
-    auto event = event_from(item);
+  const std::size_t count = doc.is_array() ? doc.size() : 1;
+  for (std::size_t i = 0; i < count; ++i) {
+    auto event = event_from(doc.is_array() ? doc[i] : doc);  // an index, not a copy of the tree
     if (!event) return {std::nullopt, std::move(event.error)};
     out.push_back(std::move(*event.value));
   }

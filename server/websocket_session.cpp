@@ -30,13 +30,14 @@ WebSocketSession::~WebSocketSession() {
 
 void WebSocketSession::run(http::request<http::string_body> req) {
   if (role_ == Role::dashboard) {
-    const std::string list = query_parameter(std::string(req.target()), "users");
+    const std::string target(req.target());
+    const std::string list = query_parameter(target, "users");
     for (std::size_t b = 0; b < list.size();) {
       const auto e = std::min(list.find(',', b), list.size());
       if (e > b) users_.insert(list.substr(b, e - b));
       b = e + 1;
     }
-    event_arrays_ = query_parameter(std::string(req.target()), "array") == "1";
+    event_arrays_ = query_parameter(target, "array") == "1";
   }
   websocket::stream_base::timeout timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
   timeout.handshake_timeout = seconds(state_.config().read_timeout_s);

@@ -230,18 +230,11 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
         track.push_back({position->t_s, {position->east_m, position->north_m}});
       }
     }
-    const auto at = [&](const Landmark& l) { return position_at(track, l.t_s - walk.common_minus_sensor_s); };
-    std::vector<Eigen::Vector2d> estimated, truth;
-    double distance = 0;
-    for (std::size_t k = 1; k < marks.size(); ++k) {
-      estimated.push_back(at(marks[k]) - at(marks[0]));
-      truth.push_back({marks[k].east_m - marks[0].east_m, marks[k].north_m - marks[0].north_m});
-      distance += std::hypot(marks[k].east_m - marks[k - 1].east_m, marks[k].north_m - marks[k - 1].north_m);
-    }
-    const double angle = fit_rotation(estimated, truth);
+    const LandmarkComparison c = compare_at_landmarks(track, marks, walk.common_minus_sensor_s);
+    const double angle = fit_rotation(c.estimated, c.truth);
     double sum = 0;
-    for (std::size_t i = 0; i < estimated.size(); ++i) sum += (rotate(estimated[i], angle) - truth[i]).norm();
-    return 100 * sum / static_cast<double>(estimated.size()) / distance;
+    for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
+    return 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
   };
   const double refined = mean_error_percent(true);
   const double as_fitted = mean_error_percent(false);

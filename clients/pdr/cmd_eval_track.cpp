@@ -108,16 +108,12 @@ std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::ve
   auto sensor_time = [&](const Landmark& l) { return l.t_s - recording.common_minus_sensor_s; };
   const Eigen::Vector2d est0 = position_at(est, sensor_time(marks[0]));
   const Eigen::Vector2d true0(marks[0].east_m, marks[0].north_m);
-  std::vector<Eigen::Vector2d> d_est, d_true;
-  double distance = 0;
-  for (std::size_t k = 1; k < marks.size(); ++k) {
-    d_est.push_back(position_at(est, sensor_time(marks[k])) - est0);
-    d_true.push_back(Eigen::Vector2d(marks[k].east_m, marks[k].north_m) - true0);
-    distance += (Eigen::Vector2d(marks[k].east_m - marks[k - 1].east_m, marks[k].north_m - marks[k - 1].north_m)).norm();
-  }
+  const LandmarkComparison c = compare_at_landmarks(est, marks, recording.common_minus_sensor_s);
+  const auto& d_est = c.estimated;
+  const auto& d_true = c.truth;
   for (bool fitted : {false, true}) {
     TrackResult r{recording.name, "ipin", fitted ? "fitted rotation" : "absolute heading", "Walking/Holding",
-                  distance, {}, {}, {}};
+                  c.distance_m, {}, {}, {}};
     const double angle = fitted ? fit_rotation(d_est, d_true) : 0.0;
     for (std::size_t i = 0; i < d_est.size(); ++i) {
       r.errors_m.push_back((rotate(d_est[i], angle) - d_true[i]).norm());
