@@ -21,6 +21,7 @@ HeadingEstimator::HeadingEstimator(const HeadingEstimatorSettings& settings)
       offset_(settings.offset),
       vote_(settings.ambiguity_vote),
       disturbance_(settings.magnetic_reference, settings.disturbance),
+      reference_tracker_(settings.reference_tracker),
       buffer_(kBufferFrames) {
   horizontal_.reserve(kBufferFrames);
 }
@@ -29,6 +30,7 @@ void HeadingEstimator::reset() {
   attitude_.reset();
   offset_.reset();
   vote_.reset();
+  reference_tracker_.reset();
   buffer_.clear();
   last_vertical_rotation_rad_ = 0;
   last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
@@ -146,9 +148,19 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     last_vertical_rotation_rad_ = mean;
   }
   e.field = stride_field(stride);
-  if (settings_.magnetic_reference.field_ut > 0 && e.field) {
-    e.disturbance = disturbance_.assess(*e.field);
-    e.magnetically_disturbed = e.disturbance.disturbed;
+  if (e.field) {
+    bool have_reference = settings_.magnetic_reference.field_ut > 0;
+    if (!have_reference) {
+      reference_tracker_.add(*e.field);
+      if (const auto learnt = reference_tracker_.reference()) {
+        disturbance_.set_reference(*learnt);
+        have_reference = true;
+      }
+    }
+    if (have_reference) {
+      e.disturbance = disturbance_.assess(*e.field);
+      e.magnetically_disturbed = e.disturbance.disturbed;
+    }
   }
 
   // Per-method headings, magnetic north.
@@ -201,8 +213,11 @@ void HeadingEstimator::fuse(const HeadingEstimate& e, double magnetic_rad, Pose 
     variance_rad2_ = e.magnetically_disturbed ? square(std::numbers::pi / 2) : noise2;
     return;
   }
-  if (e.magnetically_disturbed) return;
-  const double gain = variance_rad2_ / (variance_rad2_ + noise2);
+  // Disturbed: severity > 1, a departure from the reference beyond what a clean field shows;
+  // a NaN one says nothing about the field, and the stride corrects nothing.
+  if (e.magnetically_disturbed && !std::isfinite(e.disturbance.severity)) return;
+  const double corrected_noise2 = e.magnetically_disturbed ? noise2 * square(e.disturbance.severity) : noise2;
+  const double gain = variance_rad2_ / (variance_rad2_ + corrected_noise2);
   heading_rad_ = wrap_angle(heading_rad_ + gain * wrap_angle(magnetic_rad - heading_rad_));
   variance_rad2_ *= 1 - gain;
 }

@@ -7,8 +7,11 @@
 // Robust heading: a one-state Kalman filter on the heading. Each stride it is predicted
 // with the gyro-integrated rotation about the vertical since the previous stride, and
 // corrected with the magnetic heading of the offset method once it has learnt (in every pose:
-// see update()), PCA-GA before, unless the stride's field is disturbed; once the field is
-// clean again the correction pulls the heading back to magnetic.
+// see update()), PCA-GA before. A disturbed stride's correction counts for less the further its
+// field departs from the undisturbed one (its variance grows with the square of the departure:
+// a stray field of d microtesla turns a horizontal field H by up to d / H radians), so the
+// gyroscope carries the heading past magnets, and once the field is clean again the
+// correction pulls the heading back to magnetic.
 
 #include <Eigen/Core>
 #include <array>
@@ -22,6 +25,7 @@
 #include "core/heading_offset.hpp"
 #include "core/imu_frame.hpp"
 #include "core/magnetic_disturbance.hpp"
+#include "core/magnetic_reference_tracker.hpp"
 #include "core/motion_mode.hpp"
 #include "core/pca_heading.hpp"
 #include "core/right_vector_vote.hpp"
@@ -64,15 +68,18 @@ struct HeadingEstimatorSettings {
   RightVectorVoteSettings ambiguity_vote = kDefaultRightVectorVoteSettings;
   double offset_reference_agreement_rad = 0.35;  // PCA and PCA-GA within this (20 degrees)
                                                  // make a stride a reference for the offset
-  MagneticReference magnetic_reference{};  // field_ut = 0 turns disturbance detection off
+  // The undisturbed field. field_ut = 0: learnt from the walk's own strides (the pipeline's
+  // case: it knows nothing about the place).
+  MagneticReference magnetic_reference{};
+  MagneticReferenceTrackerSettings reference_tracker = kDefaultMagneticReferenceTrackerSettings;
   MagneticDisturbanceSettings disturbance = kDefaultMagneticDisturbanceSettings;
   // Heading random walk of the gyro integration, radians per sqrt(second), and its error as a
   // fraction of each stride's heading change. Not the bare gyroscope's noise: the integral of
   // gyro . up takes its up from the attitude filter, which tilts by several degrees while the
   // phone swings or sits in a pocket, and the walks turn through thousands of degrees in a small
   // room. On tyrex-attitude walking the gyro-integrated heading drifts from the captured one by
-  // 0.5-4 degrees per second (0.02 and 0.03 here let it run 30-60 degrees off the clean
-  // magnetic heading in Texting and FrontPocket).
+  // mostly under 0.4 degrees per second held in the hand or at the ear, by 1-3 in Jakob's
+  // pockets (the gyroscope alone after the first stride).
   double gyro_noise_rad_per_sqrt_s = 0.1;
   double gyro_scale_error = 0.05;
   // One standard deviation of one stride's magnetic heading, radians, indexed by Pose
@@ -96,6 +103,13 @@ class HeadingEstimator {
   /// stride's; each frame reaches the attitude filter once. An estimate with a NaN heading
   /// means nothing usable yet (no magnetometer, too few frames, non-finite data).
   HeadingEstimate update(std::span<const ImuFrame> stride, Pose pose);
+  /// Every frame as it arrives (in time order), so that the attitude filter integrates the
+  /// gyroscope without gaps: frames between two strides' spans (a missed step, a pause) would
+  /// otherwise restart it and lose the turn they hold. Frames update() sees again are skipped.
+  void feed(const ImuFrame& frame);
+  /// Learns the undisturbed field anew (when no reference is given): after a change of the
+  /// magnetometer's calibration, the strides' field strength and dip are not comparable.
+  void forget_magnetic_reference() { reference_tracker_.reset(); }
 
  private:
   struct Buffered {  // one frame as the attitude filter saw it, world-level axes (z up)
@@ -108,7 +122,6 @@ class HeadingEstimator {
     bool has_mag = false;
   };
 
-  void feed(const ImuFrame& frame);
   template <typename F>
   void for_each_buffered(double t0_s, double t1_s, F&& f) const;
   std::optional<EarthAxes> stride_axes(std::span<const ImuFrame> stride) const;
@@ -123,6 +136,7 @@ class HeadingEstimator {
   HeadingOffset offset_;
   RightVectorVote vote_;
   MagneticDisturbance disturbance_;
+  MagneticReferenceTracker reference_tracker_;  // used when no reference is given
   RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames
   std::vector<Eigen::Vector2d> horizontal_;  // scratch for PCA, capacity kBufferFrames
   // The filter's vertical rotation averaged over the previous stride: the magnetic headings

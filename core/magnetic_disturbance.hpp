@@ -45,6 +45,7 @@ class MagneticDisturbance {
       : reference_(reference), settings_(settings) {}
 
   const MagneticReference& reference() const { return reference_; }
+  void set_reference(const MagneticReference& reference) { reference_ = reference; }
   /// A stride's mean field strength and dip against the reference.
   Assessment assess(const FieldGeometry& stride) const;
 

@@ -179,6 +179,7 @@ void Pipeline::on_frame(ImuFrame frame) {
                std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
                    std::to_string(c.coverage));
         hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
+        heading_.forget_magnetic_reference();  // the field's strength and dip change with the fit
       }
       frame.mag = apply(online_mag_.calibration(), raw);
     }
@@ -193,6 +194,7 @@ void Pipeline::on_frame(ImuFrame frame) {
     if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, decision->smoothed);
   }
   recent_frames_.push_back(frame);
+  heading_.feed(frame);
   if (auto step = step_detector_.update(frame)) on_step(*step);
 }
 
@@ -268,6 +270,7 @@ void Pipeline::apply_calibration(const nlohmann::json& calibration) {
   calibration_ = std::move(parsed);
   // What it learnt was left over by the previous calibration.
   hard_iron_.reset(calibration_.magnetometer ? calibration_.magnetometer->field_ut : 0);
+  heading_.forget_magnetic_reference();
   if (declination_changed) restart_heading();
 }
 

@@ -66,14 +66,37 @@ TEST(HeadingEstimatorTest, GyroCarriesTheHeadingThroughADisturbance) {
     const HeadingEstimate e = estimator.update(magnet.stride(t), Pose::Holding);
     EXPECT_TRUE(e.magnetically_disturbed);
     EXPECT_GT(error_deg(e.magnetic_rad, walk.heading_rad), 40);  // the compass is fooled
-    EXPECT_LT(error_deg(e.heading_rad, walk.heading_rad), 1);    // the robust heading is not
-    EXPECT_GT(e.uncertainty_rad, uncertainty);                   // but grows less certain
+    // The robust heading hardly: the variance it gives a stride grows with the square of the
+    // stride field's departure from the reference.
+    EXPECT_LT(error_deg(e.heading_rad, walk.heading_rad), 3 * (i + 1));
+    EXPECT_GT(e.uncertainty_rad, uncertainty);  // and it grows less certain
     uncertainty = e.uncertainty_rad;
   }
-  const HeadingEstimate clean = estimator.update(walk.stride(t), Pose::Holding);
+  HeadingEstimate clean = estimator.update(walk.stride(t), Pose::Holding);
   EXPECT_FALSE(clean.magnetically_disturbed);
   EXPECT_LT(clean.uncertainty_rad, uncertainty);
-  EXPECT_LT(error_deg(clean.heading_rad, walk.heading_rad), 1);
+  for (int i = 0; i < 3; ++i) clean = estimator.update(walk.stride(t += walk.stride_s), Pose::Holding);
+  EXPECT_LT(error_deg(clean.heading_rad, walk.heading_rad), 1);  // pulled back to magnetic
+}
+
+// The pipeline gives no reference: the estimator learns it from the walk's own strides.
+TEST(HeadingEstimatorTest, LearnsTheUndisturbedFieldFromTheWalk) {
+  synthetic::SyntheticWalk walk;
+  synthetic::SyntheticWalk magnet = walk;
+  magnet.field_enu_ut = 1.6 * walk.field_enu_ut;
+  HeadingEstimator estimator;
+  double t = 0;
+  const std::size_t learning = kDefaultMagneticReferenceTrackerSettings.min_strides;
+  for (std::size_t i = 0; i < learning; ++i, t += walk.stride_s) {
+    // Until it has seen enough strides nothing is flagged, not even a magnet.
+    EXPECT_FALSE(estimator.update((i == 3 ? magnet : walk).stride(t), Pose::Holding).magnetically_disturbed);
+  }
+  EXPECT_FALSE(estimator.update(walk.stride(t), Pose::Holding).magnetically_disturbed);
+  const HeadingEstimate e = estimator.update(magnet.stride(t += walk.stride_s), Pose::Holding);
+  EXPECT_TRUE(e.magnetically_disturbed);
+  EXPECT_NEAR(e.disturbance.field_deviation_ut, 0.6 * walk.field_enu_ut.norm(), 1.0);
+  estimator.forget_magnetic_reference();
+  EXPECT_FALSE(estimator.update(magnet.stride(t += walk.stride_s), Pose::Holding).magnetically_disturbed);
 }
 
 TEST(HeadingEstimatorTest, DeclinationTurnsMagneticIntoTrueNorth) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <variant>
 
 #include "clients/io/datasets.hpp"
@@ -64,6 +66,15 @@ PipelineSettings holding() {
   PipelineSettings s;
   s.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
   return s;
+}
+
+// The tyrex phone's calibration from its session d4 (the phone turned in all directions).
+MagCalibration tyrex_session_d4(const std::filesystem::path& datasets) {
+  std::vector<Eigen::Vector3d> session;
+  for (const auto& m : io::load_recording(datasets / "tyrex-attitude/calib_mag_Nexus5_d4").magnetometer) {
+    session.push_back(m.value);
+  }
+  return fit_mag_calibration(session);
 }
 
 }  // namespace
@@ -178,11 +189,7 @@ TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
 TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
   const auto datasets = io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
-  std::vector<Eigen::Vector3d> session;
-  for (const auto& m : io::load_recording(*datasets / "tyrex-attitude/calib_mag_Nexus5_d4").magnetometer) {
-    session.push_back(m.value);
-  }
-  const MagCalibration calibration = fit_mag_calibration(session);
+  const MagCalibration calibration = tyrex_session_d4(*datasets);
   ASSERT_NE(calibration.model, MagModel::None);
   const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Jakob_Nexus5_NoDist_Texting");
   const auto farthest_m = [&](bool refine) {
@@ -241,4 +248,51 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
   std::printf("IPIN Trial05 rep 2, mean landmark error: %.1f %% refined, %.1f %% as fitted online\n", refined, as_fitted);
   EXPECT_LT(refined, 6);  // measured 4.1 %, against 11.3 % without the refiner
   EXPECT_LT(refined, as_fitted - 3);
+}
+
+// A tyrex walk past magnets, phone held in front: the pipeline learns the undisturbed field from
+// the walk, flags the strides near the magnets and lets the gyroscope carry the heading past
+// them. Mean error against the motion capture (start on the truth, one fitted rotation), in
+// percent of the distance walked.
+TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const MagCalibration calibration = tyrex_session_d4(*datasets);
+  ASSERT_NE(calibration.model, MagModel::None);
+  const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Jakob_Nexus5_Dist_Texting");
+  ASSERT_GT(walk.mocap.size(), 100u);
+  Pipeline p(holding());
+  p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
+  std::vector<TimedPoint> truth;
+  for (const auto& m : walk.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
+  std::vector<Eigen::Vector2d> estimated, true_displacement;
+  std::optional<Eigen::Vector2d> est0, true0, previous;
+  double distance_m = 0;
+  std::size_t disturbed_notices = 0;
+  for (const auto& e : run_recording(p, walk)) {
+    if (const auto* n = std::get_if<NoticeEvent>(&e)) disturbed_notices += n->code == "mag_disturbed";
+    const auto* position = std::get_if<PositionEvent>(&e);
+    if (!position || position->t_s <= truth.front().t_s || position->t_s > truth.back().t_s) continue;
+    const Eigen::Vector2d est(position->east_m, position->north_m), t = position_at(truth, position->t_s);
+    if (!est0) {
+      est0 = est;
+      true0 = previous = t;
+      continue;
+    }
+    estimated.push_back(est - *est0);
+    true_displacement.push_back(t - *true0);
+    distance_m += (t - *previous).norm();
+    previous = t;
+  }
+  ASSERT_GT(estimated.size(), 50u);
+  const double angle = fit_rotation(estimated, true_displacement);
+  double sum = 0;
+  for (std::size_t i = 0; i < estimated.size(); ++i) sum += (rotate(estimated[i], angle) - true_displacement[i]).norm();
+  const double percent = 100 * sum / static_cast<double>(estimated.size()) / distance_m;
+  std::printf("Jakob Dist Texting: mean error %.1f %% of %.0f m, %zu disturbed stretches\n", percent, distance_m,
+              disturbed_notices);
+  EXPECT_GT(disturbed_notices, 0u);
+  // Measured 12.1 % (pdr eval track: 11.6 %, against 20.1 % before the pipeline learnt the field,
+  // when it flagged nothing, and before its attitude filter saw the frames between strides).
+  EXPECT_LT(percent, 14);
 }
