@@ -153,25 +153,6 @@ double fit_room_north(const std::vector<ImuFrame>& frames, const std::vector<Moc
   return circular_mean(first, deg_to_rad(30));
 }
 
-// Offline reference for disturbance detection: the recording's median calibrated field
-// strength and median dip seen with the attitude filter's gravity. The median, not the
-// calibration's field: a session calibration leaves a few microtesla of hard iron on another
-// day, enough to flag most clean strides.
-MagneticReference fit_reference(const std::vector<ImuFrame>& frames, const AttitudeFilterSettings& settings) {
-  AttitudeFilter filter(settings);
-  std::vector<double> fields, dips;
-  for (const auto& f : frames) {
-    filter.update(f);
-    if (!filter.initialised() || !f.has_mag) continue;
-    if (const auto g = field_geometry(f.mag, filter.up_in_device())) {
-      fields.push_back(g->field_ut);
-      dips.push_back(g->dip_rad);
-    }
-  }
-  if (fields.empty()) return {};
-  return {percentile(fields, 50), percentile(dips, 50)};
-}
-
 // TEMPORARY stride segmentation: the step detector's events mark the strides' ends; one
 // stride lasts the lag, between 1.5 and 2.5 median event intervals, that maximises the
 // autocorrelation of the 3-axis angular rate (arm and thigh swing and trunk sway repeat once
@@ -272,7 +253,6 @@ struct RecordingResult {
   double stride_period_s = 0;
   double room_north_rad = 0;
   double fitted_rotation_rad[kMethods] = {};  // per method: hindsight minus field-derived north
-  MagneticReference reference;
   MagCalibration calibration;
 };
 
@@ -290,7 +270,6 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
   for (auto& f : frames) f.mag = apply(r.calibration, f.mag);
 
   HeadingEstimatorSettings settings = base_settings;
-  r.reference = settings.magnetic_reference = fit_reference(frames, settings.attitude);
   r.room_north_rad = fit_room_north(frames, recording.mocap);
 
   PipelineSettings pipeline_settings;
@@ -470,10 +449,8 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     j["stride_period_s"] = r.stride_period_s;
     j["room_north_deg"] = rad_to_deg(r.room_north_rad);
     for (int m = 0; m < kMethods; ++m) j["fitted_rotation_deg"][kMethodNames[m]] = rad_to_deg(r.fitted_rotation_rad[m]);
-    j["reference_field_ut"] = r.reference.field_ut;
     j["calibration_offset_ut"] = {r.calibration.offset_ut.x(), r.calibration.offset_ut.y(), r.calibration.offset_ut.z()};
     j["calibration_model"] = std::string(to_string(r.calibration.model));
-    j["reference_dip_deg"] = rad_to_deg(r.reference.dip_rad);
     out["recordings"].push_back(j);
     const std::string condition = r.tyrex.disturbed ? "Dist" : "NoDist";
     auto& by_motion = groups[condition + " " + r.tyrex.motion];

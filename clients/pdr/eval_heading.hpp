@@ -13,7 +13,7 @@ namespace pdr::cli {
 struct EvalHeadingOptions {
   std::filesystem::path dataset_dir;  // the tyrex-attitude folder
   std::string only;                   // evaluate only recordings whose name contains this
-  HeadingEstimatorSettings settings;  // magnetic_reference is fitted per recording
+  HeadingEstimatorSettings settings;  // magnetic_reference unset: learnt from each walk, as the pipeline does
 };
 
 /// Every walking recording of the folder (Texting, AR, Phoning, Swinging, FrontPocket,
