@@ -175,7 +175,15 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     // The offset learns only from strides where PCA and PCA-GA agree: on a held phone each
     // alone is often tens of degrees off (tyrex-attitude Texting, Phoning).
     const bool agree = std::abs(wrap_angle(pca - pca_ga)) < settings_.offset_reference_agreement_rad;
-    if (const auto h = offset_.update(pose, *axes, agree ? std::optional<double>(pca_ga) : std::nullopt)) offset = *h;
+    std::optional<double> reference = agree ? std::optional<double>(pca_ga) : std::nullopt;
+    if (reference && (pose == Pose::Swinging || pose == Pose::Pocket) && std::isfinite(variance_rad2_) &&
+        variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
+      const double predicted = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
+      if (std::abs(wrap_angle(*reference - predicted)) > std::numbers::pi / 2) {
+        reference = wrap_angle(*reference + std::numbers::pi);
+      }
+    }
+    if (const auto h = offset_.update(pose, *axes, reference)) offset = *h;
   }
   // The offset method in every pose once it has learnt: on tyrex-attitude a device direction
   // with a constant offset follows the walk within 5-14 degrees (median, every pose but

@@ -79,6 +79,35 @@ TEST(HeadingEstimatorTest, GyroCarriesTheHeadingThroughADisturbance) {
   EXPECT_LT(error_deg(clean.heading_rad, walk.heading_rad), 1);  // pulled back to magnetic
 }
 
+// A pocket walk whose ambiguity cue turns against it (the phone sits otherwise in the pocket,
+// or the gait changes): PCA-GA's vote follows the cue and points back the way the walker came,
+// but the gyroscope says the walker never turned, and the offset keeps the true heading.
+TEST(HeadingEstimatorTest, TheGyroscopeOverrulesAnAmbiguityFlipThatNeverTurned) {
+  const auto final_errors_deg = [](double flip_max_sigma_rad) {
+    synthetic::SyntheticWalk walk;
+    walk.heading_rad = deg_to_rad(30);
+    walk.thigh_peak_rad_s = 1.2;
+    walk.thigh_trough_rad_s = -0.8;
+    HeadingEstimatorSettings settings = with_reference(walk);
+    settings.reference_flip_max_sigma_rad = flip_max_sigma_rad;
+    HeadingEstimator estimator(settings);
+    double t = 0;
+    for (int i = 0; i < 20; ++i, t += walk.stride_s) estimator.update(walk.stride(t), Pose::Pocket);
+    synthetic::SyntheticWalk flipped = walk;  // the cue's trough now beats its peak
+    flipped.thigh_peak_rad_s = 0.8;
+    flipped.thigh_trough_rad_s = -1.2;
+    HeadingEstimate e;
+    for (int i = 0; i < 200; ++i, t += walk.stride_s) e = estimator.update(flipped.stride(t), Pose::Pocket);
+    return std::pair{error_deg(e.pca_ga_rad, walk.heading_rad), error_deg(e.heading_rad, walk.heading_rad)};
+  };
+  const auto [pca_ga_deg, heading_deg] = final_errors_deg(kDefaultHeadingEstimatorSettings.reference_flip_max_sigma_rad);
+  EXPECT_GT(pca_ga_deg, 170);  // the vote has turned
+  EXPECT_LT(heading_deg, 5);
+  const auto [unchecked_pca_ga_deg, unchecked_heading_deg] = final_errors_deg(0);  // no check: it turns too
+  EXPECT_GT(unchecked_pca_ga_deg, 170);
+  EXPECT_GT(unchecked_heading_deg, 90);
+}
+
 // The pipeline gives no reference: the estimator learns it from the walk's own strides.
 TEST(HeadingEstimatorTest, LearnsTheUndisturbedFieldFromTheWalk) {
   synthetic::SyntheticWalk walk;
@@ -171,13 +200,14 @@ TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
   for (const auto& group : result.at("pooled")) {
     if (group.at("name") != "NoDist walking") continue;
     const auto& pipeline = group.at("methods").at("pipeline");
-    // Measured 2026-12-13 with the pipeline as merged: 1005 strides, the pipeline scored on 992
-    // (the rest: no capture over its own stride), p50 11.3 degrees (robust: 9.7). The band is
-    // +-3 degrees: a change of the pipeline's stride span or of the heading estimator should move
-    // it knowingly, and this is the number the daemon's heading is judged by.
+    // Measured 2026-12-13: 1005 strides, the pipeline scored on 992 (the rest: no capture over
+    // its own stride), p50 7.8 degrees (robust: 9.3; 11.3 before the pipeline learnt the field,
+    // fed its attitude filter every frame and checked pocket references against the gyroscope).
+    // The band is +-3 degrees: a change of the pipeline's stride span or of the heading estimator
+    // should move it knowingly, and this is the number the daemon's heading is judged by.
     EXPECT_GT(pipeline.at("n").get<int>(), 950);
-    EXPECT_GT(pipeline.at("p50_deg").get<double>(), 8.3);
-    EXPECT_LT(pipeline.at("p50_deg").get<double>(), 14.3);
+    EXPECT_GT(pipeline.at("p50_deg").get<double>(), 4.8);
+    EXPECT_LT(pipeline.at("p50_deg").get<double>(), 10.8);
     return;
   }
   FAIL() << "no NoDist walking group";
