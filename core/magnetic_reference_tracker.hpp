@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <optional>
-#include <vector>
 
 #include "core/magnetic_disturbance.hpp"
 #include "core/ring_buffer.hpp"
@@ -34,7 +33,6 @@ class MagneticReferenceTracker {
  private:
   MagneticReferenceTrackerSettings settings_;
   RingBuffer<FieldGeometry> strides_;
-  mutable std::vector<double> scratch_;  // capacity window_strides: reference() never allocates
 };
 
 }  // namespace pdr
