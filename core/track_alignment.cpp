@@ -32,17 +32,35 @@ Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle_rad) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
-LandmarkComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
-                                        double landmark_minus_track_s) {
-  LandmarkComparison out;
+TrackComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
+                                     double landmark_minus_track_s) {
+  TrackComparison out;
   if (landmarks.size() < 2) return out;
   const auto at = [&](const Landmark& l) { return position_at(track, l.t_s - landmark_minus_track_s); };
   const auto where = [](const Landmark& l) { return Eigen::Vector2d(l.east_m, l.north_m); };
-  const Eigen::Vector2d track0 = at(landmarks.front()), true0 = where(landmarks.front());
+  out.estimated_start = at(landmarks.front());
+  out.truth_start = where(landmarks.front());
   for (std::size_t k = 1; k < landmarks.size(); ++k) {
-    out.estimated.push_back(at(landmarks[k]) - track0);
-    out.truth.push_back(where(landmarks[k]) - true0);
+    out.estimated.push_back(at(landmarks[k]) - out.estimated_start);
+    out.truth.push_back(where(landmarks[k]) - out.truth_start);
     out.distance_m += (where(landmarks[k]) - where(landmarks[k - 1])).norm();
+  }
+  return out;
+}
+
+TrackComparison compare_with_capture(const std::vector<TimedPoint>& track, const std::vector<TimedPoint>& capture) {
+  TrackComparison out;
+  const double t_start = std::max(track.front().t_s, capture.front().t_s);
+  out.estimated_start = position_at(track, t_start);
+  out.truth_start = position_at(capture, t_start);
+  Eigen::Vector2d previous = out.truth_start;
+  for (const auto& p : track) {
+    if (p.t_s <= t_start || p.t_s > capture.back().t_s) continue;
+    const Eigen::Vector2d t = position_at(capture, p.t_s);
+    out.estimated.push_back(p.xy - out.estimated_start);
+    out.truth.push_back(t - out.truth_start);
+    out.distance_m += (t - previous).norm();
+    previous = t;
   }
   return out;
 }

@@ -27,15 +27,24 @@ double fit_rotation(const std::vector<Eigen::Vector2d>& from, const std::vector<
 /// Rotates v counter-clockwise by angle_rad.
 Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle_rad);
 
-/// A track that starts on the first of `landmarks`, against the others: displacements from the
-/// first landmark, of the track (at each landmark's time minus `landmark_minus_track_s`) and of
-/// the truth, matched by index, and the distance between consecutive landmarks.
-struct LandmarkComparison {
+/// An estimated track against the truth from a common start: displacements from the start, of
+/// the estimate and of the truth at the same times, matched by index, the start points, and the
+/// distance the truth covers between the compared times.
+struct TrackComparison {
   std::vector<Eigen::Vector2d> estimated, truth;
+  Eigen::Vector2d estimated_start{0, 0}, truth_start{0, 0};
   double distance_m = 0;
 };
-/// Empty for fewer than two landmarks. The track must not be empty.
-LandmarkComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
-                                        double landmark_minus_track_s);
+
+/// A track that starts on the first of `landmarks`, against the others (the track at each
+/// landmark's time minus `landmark_minus_track_s`). Empty for fewer than two landmarks. The track
+/// must not be empty.
+TrackComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::span<const Landmark> landmarks,
+                                     double landmark_minus_track_s);
+
+/// A track against a continuous truth on the same clock (motion capture): both from the later of
+/// their first times, compared at each later point of the track within the truth's time span.
+/// Neither may be empty.
+TrackComparison compare_with_capture(const std::vector<TimedPoint>& track, const std::vector<TimedPoint>& capture);
 
 }  // namespace pdr

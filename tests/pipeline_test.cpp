@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <variant>
 
 #include "clients/io/datasets.hpp"
@@ -237,7 +236,7 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
         track.push_back({position->t_s, {position->east_m, position->north_m}});
       }
     }
-    const LandmarkComparison c = compare_at_landmarks(track, marks, walk.common_minus_sensor_s);
+    const TrackComparison c = compare_at_landmarks(track, marks, walk.common_minus_sensor_s);
     const double angle = fit_rotation(c.estimated, c.truth);
     double sum = 0;
     for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
@@ -246,7 +245,7 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
   const double refined = mean_error_percent(true);
   const double as_fitted = mean_error_percent(false);
   std::printf("IPIN Trial05 rep 2, mean landmark error: %.1f %% refined, %.1f %% as fitted online\n", refined, as_fitted);
-  EXPECT_LT(refined, 6);  // measured 4.1 %, against 11.3 % without the refiner
+  EXPECT_LT(refined, 6);  // measured 3.6 %, against 10.3 % without the refiner
   EXPECT_LT(refined, as_fitted - 3);
 }
 
@@ -263,36 +262,25 @@ TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
   ASSERT_GT(walk.mocap.size(), 100u);
   Pipeline p(holding());
   p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
-  std::vector<TimedPoint> truth;
+  std::vector<TimedPoint> truth, track{{walk.accelerometer.front().t_s, {0, 0}}};
   for (const auto& m : walk.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
-  std::vector<Eigen::Vector2d> estimated, true_displacement;
-  std::optional<Eigen::Vector2d> est0, true0, previous;
-  double distance_m = 0;
   std::size_t disturbed_notices = 0;
   for (const auto& e : run_recording(p, walk)) {
     if (const auto* n = std::get_if<NoticeEvent>(&e)) disturbed_notices += n->code == "mag_disturbed";
-    const auto* position = std::get_if<PositionEvent>(&e);
-    if (!position || position->t_s <= truth.front().t_s || position->t_s > truth.back().t_s) continue;
-    const Eigen::Vector2d est(position->east_m, position->north_m), t = position_at(truth, position->t_s);
-    if (!est0) {
-      est0 = est;
-      true0 = previous = t;
-      continue;
+    if (const auto* position = std::get_if<PositionEvent>(&e)) {
+      track.push_back({position->t_s, {position->east_m, position->north_m}});
     }
-    estimated.push_back(est - *est0);
-    true_displacement.push_back(t - *true0);
-    distance_m += (t - *previous).norm();
-    previous = t;
   }
-  ASSERT_GT(estimated.size(), 50u);
-  const double angle = fit_rotation(estimated, true_displacement);
+  const TrackComparison c = compare_with_capture(track, truth);
+  ASSERT_GT(c.estimated.size(), 50u);
+  const double angle = fit_rotation(c.estimated, c.truth);
   double sum = 0;
-  for (std::size_t i = 0; i < estimated.size(); ++i) sum += (rotate(estimated[i], angle) - true_displacement[i]).norm();
-  const double percent = 100 * sum / static_cast<double>(estimated.size()) / distance_m;
-  std::printf("Jakob Dist Texting: mean error %.1f %% of %.0f m, %zu disturbed stretches\n", percent, distance_m,
+  for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
+  const double percent = 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
+  std::printf("Jakob Dist Texting: mean error %.1f %% of %.0f m, %zu disturbed stretches\n", percent, c.distance_m,
               disturbed_notices);
   EXPECT_GT(disturbed_notices, 0u);
-  // Measured 12.1 % (pdr eval track: 11.6 %, against 20.1 % before the pipeline learnt the field,
-  // when it flagged nothing, and before its attitude filter saw the frames between strides).
+  // Measured 11.6 %, as pdr eval track (20.1 % before the pipeline learnt the field, when it
+  // flagged nothing, and before its attitude filter saw the frames between strides).
   EXPECT_LT(percent, 14);
 }

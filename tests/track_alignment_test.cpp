@@ -31,3 +31,17 @@ TEST(TrackAlignmentTest, RecoversAKnownRotationDespiteNoise) {
 TEST(TrackAlignmentTest, RotatesCounterClockwise) {
   EXPECT_TRUE(rotate({1, 0}, M_PI / 2).isApprox(Eigen::Vector2d(0, 1), 1e-12));
 }
+
+TEST(TrackAlignmentTest, ComparesWithACaptureFromTheLaterStartWithinItsSpan) {
+  // The capture starts at 1 s at (10, 0) and walks east 1 m/s until 4 s; the track starts at 0 s.
+  const std::vector<TimedPoint> capture{{1, {10, 0}}, {4, {13, 0}}};
+  const std::vector<TimedPoint> track{{0, {0, 0}}, {1, {0, 1}}, {2, {0, 2}}, {3, {0, 3}}, {5, {0, 5}}};
+  const TrackComparison c = compare_with_capture(track, capture);
+  EXPECT_TRUE(c.estimated_start.isApprox(Eigen::Vector2d(0, 1)));
+  EXPECT_TRUE(c.truth_start.isApprox(Eigen::Vector2d(10, 0)));
+  ASSERT_EQ(c.estimated.size(), 2u);  // the points at 2 and 3 s: 1 s is the start, 5 s is past the capture
+  EXPECT_TRUE(c.estimated[1].isApprox(Eigen::Vector2d(0, 2)));
+  EXPECT_TRUE(c.truth[1].isApprox(Eigen::Vector2d(2, 0)));
+  EXPECT_NEAR(c.distance_m, 2, 1e-12);
+  EXPECT_NEAR(fit_rotation(c.estimated, c.truth), -M_PI / 2, 1e-12);  // north onto east
+}

@@ -78,23 +78,13 @@ TrackResult evaluate_tyrex(const Recording& recording, const std::vector<TimedPo
   std::vector<TimedPoint> truth;
   for (const auto& m : recording.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
   if (truth.size() < 2) return r;
-  const double t_start = std::max(est.front().t_s, truth.front().t_s);
-  const Eigen::Vector2d est0 = position_at(est, t_start), true0 = position_at(truth, t_start);
-  std::vector<Eigen::Vector2d> d_est, d_true;
-  Eigen::Vector2d previous = true0;
-  for (const auto& p : est) {
-    if (p.t_s <= t_start || p.t_s > truth.back().t_s) continue;
-    d_est.push_back(p.xy - est0);
-    const Eigen::Vector2d t = position_at(truth, p.t_s);
-    d_true.push_back(t - true0);
-    r.distance_m += (t - previous).norm();
-    previous = t;
-  }
-  const double angle = fit_rotation(d_est, d_true);
-  for (std::size_t i = 0; i < d_est.size(); ++i) {
-    const Eigen::Vector2d aligned = rotate(d_est[i], angle);
-    r.errors_m.push_back((aligned - d_true[i]).norm());
-    r.estimated.push_back(aligned + true0);
+  const TrackComparison c = compare_with_capture(est, truth);
+  r.distance_m = c.distance_m;
+  const double angle = fit_rotation(c.estimated, c.truth);
+  for (std::size_t i = 0; i < c.estimated.size(); ++i) {
+    const Eigen::Vector2d aligned = rotate(c.estimated[i], angle);
+    r.errors_m.push_back((aligned - c.truth[i]).norm());
+    r.estimated.push_back(aligned + c.truth_start);
   }
   for (const auto& t : truth) r.truth.push_back(t.xy);
   return r;
@@ -105,12 +95,10 @@ std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::ve
   std::vector<TrackResult> results;
   const auto& marks = recording.landmarks;
   if (marks.size() < 2) return results;
-  auto sensor_time = [&](const Landmark& l) { return l.t_s - recording.common_minus_sensor_s; };
-  const Eigen::Vector2d est0 = position_at(est, sensor_time(marks[0]));
-  const Eigen::Vector2d true0(marks[0].east_m, marks[0].north_m);
-  const LandmarkComparison c = compare_at_landmarks(est, marks, recording.common_minus_sensor_s);
+  const TrackComparison c = compare_at_landmarks(est, marks, recording.common_minus_sensor_s);
   const auto& d_est = c.estimated;
   const auto& d_true = c.truth;
+  const Eigen::Vector2d est0 = c.estimated_start, true0 = c.truth_start;
   for (bool fitted : {false, true}) {
     TrackResult r{recording.name, "ipin", fitted ? "fitted rotation" : "absolute heading", "Walking/Holding",
                   c.distance_m, {}, {}, {}};
