@@ -98,7 +98,9 @@ inline const HeadingEstimatorSettings kDefaultHeadingEstimatorSettings{};
 class HeadingEstimator {
  public:
   using Settings = HeadingEstimatorSettings;
-  static constexpr std::size_t kBufferFrames = 512;  // > max_stride_s at 200 Hz
+  // > max_stride_s at 200 Hz, and holds a stride the step detector gives out late (a walk's
+  // first steps, up to StepDetector::kHistory frames after their peaks at 100 Hz).
+  static constexpr std::size_t kBufferFrames = 1024;
 
   explicit HeadingEstimator(const HeadingEstimatorSettings& settings = kDefaultHeadingEstimatorSettings);
 

@@ -11,7 +11,10 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kDegToRad = M_PI / 180.0;
-constexpr std::size_t kRecentFrames = 400;  // 4 s at 100 Hz: longer than any stride we accept
+// The frames of a step the detector gives out late: a walk's first steps come out when the
+// recognizer has seen the walk, up to the detector's history after their peaks (6.3 s at
+// most on the shared recordings).
+constexpr std::size_t kRecentFrames = StepDetector::kHistory;
 constexpr double kLengthSigmaFraction = 0.05;  // 1-sigma stride length error, fraction of L
 // A sample this far behind the newest one is not a late packet but a clock that jumped back
 // (a phone reboot, a new sensor clock): the signal stages restart, the walk goes on.

@@ -51,9 +51,7 @@ void StepDetector::set_settings(const StepDetectorSettings& settings) {
 
 void StepDetector::set_mode(MotionMode mode) {
   if (mode.state == MovementState::Still) {
-    pending_.reset();
     walking_ = false;
-    provisional_count_ = 0;
     flush_half_stride();
   }
   mode_ = mode;
@@ -139,6 +137,9 @@ void StepDetector::confirm(const Peak& peak) {
     --provisional_count_;
   }
   provisional_[provisional_count_++] = piece;
+  // While Still the peaks are only held: a recogniser's window ends seconds after the walk
+  // began, and the row that then opens the gate gives out the first steps from among them.
+  if (mode_.state == MovementState::Still) return;
   if (provisional_count_ < settings_.min_walk_peaks || !held_row_is_walk()) return;
   // The walk started where the held peaks first kept the row's cadence: earlier ones (the
   // phone handled just before the walk) are dropped, the walk's first steps are not.
@@ -301,7 +302,7 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
 
   // Is the previous smoothed sample a local maximum?
   ++smoothed_count_;
-  if (smoothed_count_ >= 3 && mode_.state != MovementState::Still && previous_ > before_previous_ &&
+  if (smoothed_count_ >= 3 && previous_ > before_previous_ &&
       previous_ >= smoothed) {
     const Peak candidate{previous_t_s_, previous_, centre - 1, peak_is_stride(mode_.pose)};
     if (pending_ && candidate.t_s - pending_->t_s < interval_for(*pending_)) {

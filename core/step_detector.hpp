@@ -100,7 +100,9 @@ class StepDetector {
   /// for settings that are not positive and finite, or whose windows exceed the history.
   void set_settings(const StepDetectorSettings& settings);
 
-  /// The mode from the recognizer or forced. No steps while Still; in Swinging and Pocket
+  /// The mode from the recognizer or forced. No steps while Still: its peaks are held, and
+  /// once the mode moves they are given out if the walk gate finds them the walk's first
+  /// steps (a recognizer sees a walk a window late). In Swinging and Pocket
   /// events are strides of two steps. The running statistics carry on through a pose change:
   /// restarting them in the middle of the handling transient (where a recognizer switches)
   /// measured worse than letting them follow within a time constant.
@@ -121,10 +123,12 @@ class StepDetector {
 
   InternalState internal_state() const;
 
- private:
   // Ring buffers of |acc| and its smoothed value (m/s^2) and frame times; enough for a
-  // stride's variance, and for a regular row of min_walk_peaks slow steps, at 100 Hz.
+  // stride's variance, and for a regular row of min_walk_peaks slow steps, at 100 Hz. No event
+  // is given out later than this many frames after its peak.
   static constexpr std::size_t kHistory = 1024;
+
+ private:
   static constexpr int kMaxHeldPeaks = 12;  // peaks held by the walk gate; bounds min_walk_peaks
 
   struct Peak {

@@ -201,7 +201,7 @@ TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
     if (group.at("name") != "NoDist walking") continue;
     const auto& pipeline = group.at("methods").at("pipeline");
     // Measured 2026-12-13: 1005 strides, the pipeline scored on 992 (the rest: no capture over
-    // its own stride), p50 7.8 degrees (robust: 9.3; 11.3 before the pipeline learnt the field,
+    // its own stride), p50 7.9 degrees (robust: 9.3; 11.3 before the pipeline learnt the field,
     // fed its attitude filter every frame and checked pocket references against the gyroscope).
     // The band is +-3 degrees: a change of the pipeline's stride span or of the heading estimator
     // should move it knowingly, and this is the number the daemon's heading is judged by.

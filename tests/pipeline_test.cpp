@@ -10,6 +10,7 @@
 
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
+#include "clients/pdr/mode_dataset.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
 #include "core/track_alignment.hpp"
@@ -283,4 +284,32 @@ TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
   // Measured 11.6 %, as pdr eval track (20.1 % before the pipeline learnt the field, when it
   // flagged nothing, and before its attitude filter saw the frames between strides).
   EXPECT_LT(percent, 14);
+}
+
+// IPIN Trial01 rep 1 starts from standing at its first landmark: the recognizer's window says
+// Walking about three seconds into the walk. The steps before that are not lost: the pipeline,
+// with the shipped model, covers the 4.9 m to the second landmark (measured 4.2 m; 2.7 m when
+// the detector dropped what it saw while the mode was Still).
+TEST(PipelineDatasetTest, AWalkFromStandingKeepsTheStepsTheRecognizerSawLate) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const Recording walk =
+      io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial01_repetition01.txt");
+  ASSERT_GT(walk.landmarks.size(), 2u);
+  PipelineSettings settings;
+  settings.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));
+  Pipeline p(settings);
+  std::vector<TimedPoint> track{{walk.accelerometer.front().t_s, {0, 0}}};
+  for (const auto& e : run_recording(p, walk)) {
+    if (const auto* position = std::get_if<PositionEvent>(&e)) {
+      track.push_back({position->t_s, {position->east_m, position->north_m}});
+    }
+  }
+  const TrackComparison c =
+      compare_at_landmarks(track, std::span(walk.landmarks).first(2), walk.common_minus_sensor_s);
+  ASSERT_EQ(c.estimated.size(), 1u);
+  const double covered_m = c.estimated.front().norm(), true_m = c.truth.front().norm();
+  std::printf("IPIN Trial01 rep 1, landmark 1 to 2: %.1f m of %.1f m\n", covered_m, true_m);
+  EXPECT_GT(covered_m, 0.75 * true_m);
+  EXPECT_LT(covered_m, 1.25 * true_m);
 }

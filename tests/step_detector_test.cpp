@@ -155,6 +155,26 @@ TEST(StepDetectorTest, NoStepsWhileStill) {
   EXPECT_TRUE(run(detector, frames(10, [&](double t) { return walk_signal(walk, t); })).empty());
 }
 
+TEST(StepDetectorTest, TheFirstStepsOfAWalkARecognizerSeesLateAreNotLost) {
+  // A recognizer's window ends seconds into the walk: it says Walking only at 4 s.
+  const Walk walk = regular_walk(1, 11, 0.5, 3);
+  StepDetector detector;
+  detector.set_mode({MovementState::Still, Pose::Holding});
+  std::vector<StepEvent> events;
+  for (const auto& f : frames(12, [&](double t) { return walk_signal(walk, t); }, 0.1)) {
+    if (f.t_s - 1000 >= 4 && detector.mode().state == MovementState::Still) {
+      detector.set_mode({MovementState::Walking, Pose::Holding});
+    }
+    if (auto e = detector.update(f)) events.push_back(*e);
+    if (!events.empty()) {
+      EXPECT_GE(f.t_s - 1000, 4) << "a step given out while Still";
+    }
+  }
+  for (const auto& e : detector.finish()) events.push_back(e);
+  for (auto& e : events) e.t_s -= 1000;
+  expect_matches(events, walk.step_times_s, 0.05);
+}
+
 // A phone in a trouser pocket, as oxford-steps shows it: a peak every step, the phone's own
 // leg stronger, and left and right intervals unequal (0.45 s and 0.65 s).
 Walk pocket_walk(double start_s, double end_s) {
