@@ -55,6 +55,22 @@ std::vector<PositionEvent> positions(const std::vector<PipelineEvent>& events) {
   return out;
 }
 
+// A recording's positions as a track from the origin at its first sample, where the track
+// comparisons start it on the truth.
+std::vector<TimedPoint> track_of(const Recording& walk, const std::vector<PipelineEvent>& events) {
+  std::vector<TimedPoint> track{{walk.accelerometer.front().t_s, {0, 0}}};
+  for (const auto& p : positions(events)) track.push_back({p.t_s, {p.east_m, p.north_m}});
+  return track;
+}
+
+// Mean error after one fitted rotation, in percent of the distance the truth covers.
+double fitted_mean_error_percent(const TrackComparison& c) {
+  const double angle = fit_rotation(c.estimated, c.truth);
+  double sum = 0;
+  for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
+  return 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
+}
+
 bool has_notice(const std::vector<PipelineEvent>& events, const std::string& code) {
   for (const auto& e : events) {
     if (const auto* n = std::get_if<NoticeEvent>(&e); n && n->code == code) return true;
@@ -231,17 +247,8 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
     settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
     settings.refine_hard_iron = refine;
     Pipeline p(settings);
-    std::vector<TimedPoint> track{{walk.accelerometer.front().t_s, {0, 0}}};
-    for (const auto& e : run_recording(p, walk)) {
-      if (const auto* position = std::get_if<PositionEvent>(&e)) {
-        track.push_back({position->t_s, {position->east_m, position->north_m}});
-      }
-    }
-    const TrackComparison c = compare_at_landmarks(track, marks, walk.common_minus_sensor_s);
-    const double angle = fit_rotation(c.estimated, c.truth);
-    double sum = 0;
-    for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
-    return 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
+    const auto track = track_of(walk, run_recording(p, walk));
+    return fitted_mean_error_percent(compare_at_landmarks(track, marks, walk.common_minus_sensor_s));
   };
   const double refined = mean_error_percent(true);
   const double as_fitted = mean_error_percent(false);
@@ -263,21 +270,17 @@ TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
   ASSERT_GT(walk.mocap.size(), 100u);
   Pipeline p(holding());
   p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
-  std::vector<TimedPoint> truth, track{{walk.accelerometer.front().t_s, {0, 0}}};
+  std::vector<TimedPoint> truth;
   for (const auto& m : walk.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
-  std::size_t disturbed_notices = 0;
-  for (const auto& e : run_recording(p, walk)) {
-    if (const auto* n = std::get_if<NoticeEvent>(&e)) disturbed_notices += n->code == "mag_disturbed";
-    if (const auto* position = std::get_if<PositionEvent>(&e)) {
-      track.push_back({position->t_s, {position->east_m, position->north_m}});
-    }
-  }
-  const TrackComparison c = compare_with_capture(track, truth);
+  const auto events = run_recording(p, walk);
+  const auto disturbed_notices =
+      static_cast<std::size_t>(std::count_if(events.begin(), events.end(), [](const PipelineEvent& e) {
+        const auto* n = std::get_if<NoticeEvent>(&e);
+        return n && n->code == "mag_disturbed";
+      }));
+  const TrackComparison c = compare_with_capture(track_of(walk, events), truth);
   ASSERT_GT(c.estimated.size(), 50u);
-  const double angle = fit_rotation(c.estimated, c.truth);
-  double sum = 0;
-  for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
-  const double percent = 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
+  const double percent = fitted_mean_error_percent(c);
   std::printf("Jakob Dist Texting: mean error %.1f %% of %.0f m, %zu disturbed stretches\n", percent, c.distance_m,
               disturbed_notices);
   EXPECT_GT(disturbed_notices, 0u);
@@ -299,14 +302,8 @@ TEST(PipelineDatasetTest, AWalkFromStandingKeepsTheStepsTheRecognizerSawLate) {
   PipelineSettings settings;
   settings.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));
   Pipeline p(settings);
-  std::vector<TimedPoint> track{{walk.accelerometer.front().t_s, {0, 0}}};
-  for (const auto& e : run_recording(p, walk)) {
-    if (const auto* position = std::get_if<PositionEvent>(&e)) {
-      track.push_back({position->t_s, {position->east_m, position->north_m}});
-    }
-  }
-  const TrackComparison c =
-      compare_at_landmarks(track, std::span(walk.landmarks).first(2), walk.common_minus_sensor_s);
+  const TrackComparison c = compare_at_landmarks(track_of(walk, run_recording(p, walk)),
+                                                 std::span(walk.landmarks).first(2), walk.common_minus_sensor_s);
   ASSERT_EQ(c.estimated.size(), 1u);
   const double covered_m = c.estimated.front().norm(), true_m = c.truth.front().norm();
   std::printf("IPIN Trial01 rep 1, landmark 1 to 2: %.1f m of %.1f m\n", covered_m, true_m);
