@@ -147,7 +147,10 @@ void StepDetector::confirm(const Peak& peak) {
   const double span_s = 2 * (provisional_[provisional_count_ - 1].event.t_s - provisional_[row_start].event.t_s) /
                         std::max(1, settings_.min_walk_peaks - 1);
   int walk_start = row_start;
+  // Only as far back as the history reaches: a consumer keeping kHistory frames finds the frames
+  // of every event.
   while (walk_start > 0 && walk_start + 1 < provisional_count_ &&
+         provisional_[walk_start - 1].index >= oldest_sample() &&
          keeps_cadence(provisional_[walk_start + 1].event.t_s - provisional_[walk_start - 1].event.t_s, span_s)) {
     --walk_start;
   }

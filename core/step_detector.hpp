@@ -125,7 +125,8 @@ class StepDetector {
 
   // Ring buffers of |acc| and its smoothed value (m/s^2) and frame times; enough for a
   // stride's variance, and for a regular row of min_walk_peaks slow steps, at 100 Hz. No event
-  // is given out later than this many frames after its peak.
+  // is given out later than this many frames after its peak (the walk gate's row must lie in
+  // the history, and the held peaks before it are given out only as far back as it reaches).
   static constexpr std::size_t kHistory = 1024;
 
  private:
