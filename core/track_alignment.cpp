@@ -65,4 +65,13 @@ TrackComparison compare_with_capture(const std::vector<TimedPoint>& track, const
   return out;
 }
 
+std::vector<double> aligned_errors_m(const TrackComparison& c, double angle_rad) {
+  std::vector<double> errors;
+  errors.reserve(c.estimated.size());
+  for (std::size_t i = 0; i < c.estimated.size(); ++i) {
+    errors.push_back((rotate(c.estimated[i], angle_rad) - c.truth[i]).norm());
+  }
+  return errors;
+}
+
 }  // namespace pdr

@@ -47,4 +47,9 @@ TrackComparison compare_at_landmarks(const std::vector<TimedPoint>& track, std::
 /// Neither may be empty.
 TrackComparison compare_with_capture(const std::vector<TimedPoint>& track, const std::vector<TimedPoint>& capture);
 
+/// The distance, point by point (metres), between each estimated displacement rotated
+/// counter-clockwise by `angle_rad` and the true one: the track errors after that alignment
+/// (0 for the absolute heading, fit_rotation(c.estimated, c.truth) for one fitted rotation).
+std::vector<double> aligned_errors_m(const TrackComparison& c, double angle_rad);
+
 }  // namespace pdr

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <variant>
 
 #include "clients/io/datasets.hpp"
@@ -65,10 +66,8 @@ std::vector<TimedPoint> track_of(const Recording& walk, const std::vector<Pipeli
 
 // Mean error after one fitted rotation, in percent of the distance the truth covers.
 double fitted_mean_error_percent(const TrackComparison& c) {
-  const double angle = fit_rotation(c.estimated, c.truth);
-  double sum = 0;
-  for (std::size_t i = 0; i < c.estimated.size(); ++i) sum += (rotate(c.estimated[i], angle) - c.truth[i]).norm();
-  return 100 * sum / static_cast<double>(c.estimated.size()) / c.distance_m;
+  const auto errors = aligned_errors_m(c, fit_rotation(c.estimated, c.truth));
+  return 100 * std::accumulate(errors.begin(), errors.end(), 0.0) / static_cast<double>(errors.size()) / c.distance_m;
 }
 
 bool has_notice(const std::vector<PipelineEvent>& events, const std::string& code) {

@@ -45,3 +45,16 @@ TEST(TrackAlignmentTest, ComparesWithACaptureFromTheLaterStartWithinItsSpan) {
   EXPECT_NEAR(c.distance_m, 2, 1e-12);
   EXPECT_NEAR(fit_rotation(c.estimated, c.truth), -M_PI / 2, 1e-12);  // north onto east
 }
+
+TEST(TrackAlignmentTest, AlignedErrorsAreTheDistancesAfterTheRotation) {
+  TrackComparison c;
+  c.estimated = {{0, 2}, {0, 4}};  // walked north
+  c.truth = {{-2, 0}, {-4, 1}};    // the truth went west, the second point 1 m off
+  const auto unrotated = aligned_errors_m(c, 0);
+  ASSERT_EQ(unrotated.size(), 2u);
+  EXPECT_NEAR(unrotated[0], std::hypot(2, 2), 1e-12);
+  const auto rotated = aligned_errors_m(c, M_PI / 2);  // north turned counter-clockwise is west
+  EXPECT_NEAR(rotated[0], 0, 1e-12);
+  EXPECT_NEAR(rotated[1], 1, 1e-12);
+  EXPECT_TRUE(aligned_errors_m(TrackComparison{}, 1).empty());
+}

@@ -81,11 +81,8 @@ TrackResult evaluate_tyrex(const Recording& recording, const std::vector<TimedPo
   const TrackComparison c = compare_with_capture(est, truth);
   r.distance_m = c.distance_m;
   const double angle = fit_rotation(c.estimated, c.truth);
-  for (std::size_t i = 0; i < c.estimated.size(); ++i) {
-    const Eigen::Vector2d aligned = rotate(c.estimated[i], angle);
-    r.errors_m.push_back((aligned - c.truth[i]).norm());
-    r.estimated.push_back(aligned + c.truth_start);
-  }
+  r.errors_m = aligned_errors_m(c, angle);
+  for (const auto& d : c.estimated) r.estimated.push_back(rotate(d, angle) + c.truth_start);
   for (const auto& t : truth) r.truth.push_back(t.xy);
   return r;
 }
@@ -103,9 +100,7 @@ std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::ve
     TrackResult r{recording.name, "ipin", fitted ? "fitted rotation" : "absolute heading", "Walking/Holding",
                   c.distance_m, {}, {}, {}};
     const double angle = fitted ? fit_rotation(d_est, d_true) : 0.0;
-    for (std::size_t i = 0; i < d_est.size(); ++i) {
-      r.errors_m.push_back((rotate(d_est[i], angle) - d_true[i]).norm());
-    }
+    r.errors_m = aligned_errors_m(c, angle);
     for (const auto& p : est) r.estimated.push_back(rotate(p.xy - est0, angle) + true0);
     r.truth.push_back(true0);
     for (std::size_t i = 0; i < d_true.size(); ++i) r.truth.push_back(d_true[i] + true0);
