@@ -43,6 +43,10 @@ void StepDetector::set_settings(const StepDetectorSettings& settings) {
   if (row_s + settings.smoothing_window_s + 4 * settings.min_step_interval_s > history_s) {
     throw std::invalid_argument("step detector windows exceed its history at this sample rate");
   }
+  GyroStridePeriodSettings stride;
+  stride.sample_rate_hz = settings.sample_rate_hz;
+  stride.max_period_s = 2 * settings.max_step_period_s;
+  gyro_stride_ = GyroStridePeriod(stride);
   settings_ = settings;
   const auto samples = static_cast<std::size_t>(std::lround(settings.smoothing_window_s * settings.sample_rate_hz));
   window_samples_ = std::max<std::size_t>(1, samples | 1);  // odd, so the centre is a sample
@@ -75,6 +79,7 @@ void StepDetector::restart_signal() {
   smoothed_count_ = 0;
   previous_ = before_previous_ = previous_t_s_ = 0;
   armed_ = true;
+  gyro_stride_.reset();
   pending_.reset();
   // Sample indices restart with the history, so the last peak's index is no longer valid.
   last_peak_index_.reset();
@@ -92,6 +97,12 @@ int StepDetector::steps_of(const Peak& peak) const {
   return peak.stride_pose && settings_.stride_rule == StrideRule::PeakIsStride ? 2 : 1;
 }
 
+bool StepDetector::gap_is_one_stride(const Peak& peak, double gap_s) const {
+  if (steps_of(peak) != 1 || !peak.stride_pose || gap_s > 2 * settings_.max_step_period_s) return false;
+  const auto stride_s = gyro_stride_.period_s();
+  return stride_s && keeps_cadence(gap_s, *stride_s);
+}
+
 double StepDetector::interval_for(const Peak& peak) const { return settings_.min_step_interval_s * steps_of(peak); }
 
 void StepDetector::confirm(const Peak& peak) {
@@ -101,7 +112,11 @@ void StepDetector::confirm(const Peak& peak) {
   StepEvent& event = piece.event;
   event.t_s = peak.t_s;
   event.steps = steps_of(peak);
-  const bool after_pause = !last_peak_t_s_ || peak.t_s - *last_peak_t_s_ > settings_.max_step_period_s * event.steps;
+  bool after_pause = !last_peak_t_s_ || peak.t_s - *last_peak_t_s_ > settings_.max_step_period_s * event.steps;
+  if (after_pause && last_peak_t_s_ && gap_is_one_stride(peak, peak.t_s - *last_peak_t_s_)) {
+    event.steps = 2;
+    after_pause = false;
+  }
   if (after_pause) {
     event.period_s = last_step_period_s_.value_or(settings_.nominal_step_period_s) * event.steps;
   } else {
@@ -206,7 +221,7 @@ std::size_t StepDetector::oldest_sample() const {
 }
 
 void StepDetector::give_out(const Piece& piece) {
-  const bool pairs = piece.stride_pose && settings_.stride_rule == StrideRule::PairStepPeaks;
+  const bool pairs = piece.stride_pose && settings_.stride_rule == StrideRule::PairStepPeaks && piece.event.steps == 1;
   if (!pairs) {
     flush_half_stride();
     queue(piece.event);
@@ -218,8 +233,12 @@ void StepDetector::give_out(const Piece& piece) {
     const double n = a.samples + piece.samples;
     const double mean = (a.samples * a.acc_mean + piece.samples * piece.acc_mean) / n;
     StepEvent stride = piece.event;
-    stride.steps = 2;
     stride.period_s = a.event.period_s + piece.event.period_s;
+    // Where the gyroscope measures the stride, two peaks closer than three quarters of it are
+    // a step and a swing's second |acc| peak (tyrex-attitude, Guillaume NoDist Swinging:
+    // 0.3-0.5 s apart in 1.4 s strides): one step.
+    const auto gyro_stride_s = gyro_stride_.period_s();
+    stride.steps = gyro_stride_s && stride.period_s < 0.75 * *gyro_stride_s ? 1 : 2;
     stride.acc_variance = (a.samples * (a.event.acc_variance + std::pow(a.acc_mean - mean, 2)) +
                            piece.samples * (piece.event.acc_variance + std::pow(piece.acc_mean - mean, 2))) / n;
     half_stride_.reset();
@@ -272,6 +291,11 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
     restart_signal();
   }
   last_frame_t_s_ = frame.t_s;
+  if (frame.has_gyro && frame.gyro.allFinite()) {
+    gyro_stride_.update(frame.gyro);
+  } else {
+    gyro_stride_.reset();
+  }
   magnitude_[count_ % kHistory] = frame.acc.norm();
   time_s_[count_ % kHistory] = frame.t_s;
   ++count_;

@@ -17,13 +17,17 @@
 // body, and a swinging hand passes the bottom of its arc twice per stride. Taking one peak as
 // a stride (the paper's rule for Swinging and Pocket) double counts there (`pdr eval steps`
 // measures both rules). So by default peaks are steps and, in Swinging and Pocket, two of them
-// make one stride event of two steps; StrideRule::PeakIsStride keeps the paper's rule.
+// make one stride event of two steps; StrideRule::PeakIsStride keeps the paper's rule. Where
+// the gyroscope measures the stride (core/gyro_stride_period) it corrects both ways: a gap
+// that matches it is one stride whose |acc| peaked once (a slow swinging walk), not a pause;
+// two peaks closer than three quarters of it are one step (a swing's second peak).
 
 #include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "core/gyro_stride_period.hpp"
 #include "core/imu_frame.hpp"
 #include "core/motion_mode.hpp"
 
@@ -150,6 +154,10 @@ class StepDetector {
   double threshold() const;
   double interval_for(const Peak& peak) const;
   int steps_of(const Peak& peak) const;
+  // In Swinging and Pocket, a gap of up to two maximal step periods after the previous peak
+  // that the gyroscope's stride period matches: the peak is a whole stride (one |acc| hump per
+  // stride), not the first step after a pause.
+  bool gap_is_one_stride(const Peak& peak, double gap_s) const;
   // The adjacent-peak window of `peak` has passed: it becomes an event, through the walk gate.
   void confirm(const Peak& peak);
   // Walk gate: the last min_walk_peaks held peaks are a regular row of steps.
@@ -173,6 +181,7 @@ class StepDetector {
   std::array<double, kHistory> magnitude_{};
   std::array<double, kHistory> smoothed_{};  // at the index of the smoothing window's centre
   std::array<double, kHistory> time_s_{};
+  GyroStridePeriod gyro_stride_;  // restarts with the signal history, and without a gyroscope
   // Sample indices run on through restarts of the signal history, so that a held peak's
   // index never points at samples of a later signal.
   std::size_t count_ = 0;          // samples pushed

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -226,6 +227,56 @@ TEST(StepDetectorTest, ThePapersRuleTakesOnePeakAsAStride) {
   EXPECT_NEAR(events[5].period_s, 1.1, 0.02);
 }
 
+// A slow walk swinging the phone, as tyrex-attitude's Jakob Dist Swinging shows it: |acc| has
+// one broad hump per 1.5 s stride, and the hand turns forth and back about the device's z axis
+// once per stride.
+std::vector<ImuFrame> with_swinging_gyro(std::vector<ImuFrame> input, double stride_s) {
+  for (auto& f : input) {
+    f.gyro = {0, 0, 2 * std::sin(2 * 3.14159265358979323846 * (f.t_s - 1000) / stride_s)};
+    f.has_gyro = true;
+  }
+  return input;
+}
+
+TEST(StepDetectorTest, InSwingingTheGyroscopesStrideMakesOneAccelerationPeakTwoSteps) {
+  const Walk walk = regular_walk(1, 30, 1.5, 3);  // one peak per stride
+  const auto input = frames(31, [&](double t) { return walk_signal(walk, t); }, 0.2);
+  StepDetector detector;
+  detector.set_mode({MovementState::Walking, Pose::Swinging});
+  const auto events = run(detector, with_swinging_gyro(input, 1.5));
+  // The gyroscope measures a stride once it has 4.4 s (its window and longest lag): before, the
+  // peaks at 1 and 2.5 s follow what is still a pause.
+  expect_matches(events, {walk.step_times_s.begin() + 2, walk.step_times_s.end()}, 0.05);
+  // The walk's first peak follows no stride: one step.
+  EXPECT_EQ(events.front().steps, 1);
+  for (std::size_t i = 1; i < events.size(); ++i) EXPECT_EQ(events[i].steps, 2) << "stride " << i;
+  EXPECT_NEAR(events[5].period_s, 1.5, 0.02);
+  // Without a gyroscope, 1.5 s between peaks is a pause after each: no walk is found.
+  StepDetector without_gyro;
+  without_gyro.set_mode({MovementState::Walking, Pose::Swinging});
+  EXPECT_TRUE(run(without_gyro, input).empty());
+}
+
+TEST(StepDetectorTest, TwoPeaksCloserThanThreeQuartersOfTheGyroscopesStrideAreOneStep) {
+  // One peak per 1.5 s stride, but in one stride a step's peak and the swing's second peak
+  // (0.35 s and 0.75 s after the stride's peak): four steps from 10 s to 13 s, not five.
+  Walk walk = regular_walk(1, 30, 1.5, 3);
+  walk.step_times_s.push_back(10.35);
+  walk.step_times_s.push_back(10.75);
+  std::sort(walk.step_times_s.begin(), walk.step_times_s.end());
+  const auto input = frames(31, [&](double t) { return walk_signal(walk, t); }, 0.2);
+  StepDetector detector;
+  detector.set_mode({MovementState::Walking, Pose::Swinging});
+  const auto events = run(detector, with_swinging_gyro(input, 1.5));
+  // 18 stride peaks from 4 s on (as above): 1 + 17 * 2 steps, the extra peaks included.
+  EXPECT_EQ(total_steps(events), 35);
+  int steps_10_to_13 = 0;
+  for (const auto& e : events) {
+    if (e.t_s > 10.1 && e.t_s < 13.1) steps_10_to_13 += e.steps;
+  }
+  EXPECT_EQ(steps_10_to_13, 4);
+}
+
 TEST(StepDetectorTest, APhonePickedUpMidWalkKeepsCounting) {
   // In a pocket until 15 s, a 1.5 s pick-up (a slow large swing of the arm), then held in
   // front with steps a little weaker. The mode follows the pose half-way through the pick-up.
@@ -355,25 +406,23 @@ TEST(StepDetectorDatasetTest, TyrexSwingingAndPocketWalksCountStridesAsTwoSteps)
   const auto datasets = pdr::io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS): tyrex-attitude not checked";
   const auto result = pdr::cli::evaluate_tyrex_steps(*datasets / "tyrex-attitude");
-  // Pooled over the Swinging and Pocket walks but one, Jakob_Dist_Swinging (0.59: swings too
-  // weak to peak, a known weakness, checked on its own so that it cannot hide over-counts
-  // elsewhere); the paper's one-peak-per-stride rule measures 1.1-1.9.
+  // Pooled over the Swinging and Pocket walks, each also on its own: the paper's
+  // one-peak-per-stride rule measures 1.1-1.9.
   int checked = 0;
   double reference = 0, detected = 0, paper = 0;
   for (const auto& r : result["recordings"]) {
     const std::string pose = r["pose"];
     if (pose != "Swinging" && pose != "Pocket") continue;
-    if (r["recording"] == "Jakob_Nexus5_Dist_Swinging") {
-      EXPECT_GT(r["ratio"].get<double>(), 0.5);
-      EXPECT_LT(r["ratio"].get<double>(), 1.1);
-      continue;
-    }
+    // Jakob_Dist_Swinging, one |acc| hump per stride, measured 0.59 before the gyroscope's
+    // stride counted them as two steps; now 0.83-0.99 each.
+    EXPECT_GT(r["ratio"].get<double>(), 0.8) << r["recording"];
+    EXPECT_LT(r["ratio"].get<double>(), 1.1) << r["recording"];
     ++checked;
     reference += r["reference_steps"].get<double>();
     detected += r["detected"].get<double>();
     paper += r["peak_is_stride_ratio"].get<double>() * r["reference_steps"].get<double>();
   }
-  EXPECT_GE(checked, 8);  // measured 0.931 over 11 walks
+  EXPECT_GE(checked, 12);  // measured 0.925 over 12 walks
   EXPECT_NEAR(detected / reference, 1.0, 0.1);
   EXPECT_GT(paper / reference, 1.4);
 }

@@ -1,0 +1,107 @@
+// Unit tests for core/gyro_stride_period: rotation rates with known periods, at rest, and
+// without any period.
+#include "core/gyro_stride_period.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+using pdr::GyroStridePeriod;
+using pdr::GyroStridePeriodSettings;
+
+namespace {
+
+constexpr double kRate = 100;
+constexpr double kPi = 3.14159265358979323846;
+
+// `seconds` of a rotation about the device z axis with the given shape, plus white noise on
+// all three axes.
+template <class Shape>
+void feed(GyroStridePeriod& estimator, double seconds, Shape shape, double noise_rad_s, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0, noise_rad_s);
+  for (int i = 0; i < static_cast<int>(seconds * kRate); ++i) {
+    const double t = i / kRate;
+    estimator.update({gauss(rng), gauss(rng), shape(t) + gauss(rng)});
+  }
+}
+
+}  // namespace
+
+TEST(GyroStridePeriodTest, MeasuresTheStrideOfASwingingArm) {
+  for (double period_s : {1.0, 1.5, 1.9}) {
+    GyroStridePeriod estimator;
+    feed(estimator, 6, [&](double t) { return 2 * std::sin(2 * kPi * t / period_s); }, 0.2);
+    const auto measured = estimator.period_s();
+    ASSERT_TRUE(measured) << period_s;
+    EXPECT_NEAR(*measured, period_s, 0.03);
+  }
+}
+
+TEST(GyroStridePeriodTest, TakesTheStrideNotItsHarmonicNorItsMultiple) {
+  // A slow swing with a strong second harmonic (the arm's stop at each end): half the stride,
+  // 0.9 s, lies in the range but does not repeat the swing.
+  GyroStridePeriod slow;
+  feed(slow, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 1.8) + 1.2 * std::sin(4 * kPi * t / 1.8); }, 0.1);
+  ASSERT_TRUE(slow.period_s());
+  EXPECT_NEAR(*slow.period_s(), 1.8, 0.03);
+  // A quick swing: two strides, 2.2 s, correlate as well as one, but one comes first.
+  GyroStridePeriod quick;
+  feed(quick, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 1.1); }, 0.1);
+  ASSERT_TRUE(quick.period_s());
+  EXPECT_NEAR(*quick.period_s(), 1.1, 0.03);
+}
+
+TEST(GyroStridePeriodTest, ARunsStrideIsBelowTheRangeAndItsMultipleIsNotTakenForOne) {
+  GyroStridePeriod run;
+  feed(run, 6, [](double t) { return 4 * std::sin(2 * kPi * t / 0.7); }, 0.2);
+  EXPECT_FALSE(run.period_s());  // not 1.4 s
+  // A thigh's sharp turn every 0.7 s: its lobe is too narrow to reach the range, but 1.4 s
+  // correlates as well as 0.7 s.
+  GyroStridePeriod sharp_run;
+  feed(sharp_run, 6, [](double t) { return 4 * std::exp(-0.5 * std::pow((std::fmod(t, 0.7) - 0.35) / 0.04, 2)); }, 0.2);
+  EXPECT_FALSE(sharp_run.period_s());
+  // Just inside the range, a stride's lobe begins below it.
+  GyroStridePeriod brisk;
+  feed(brisk, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 0.86); }, 0.1);
+  ASSERT_TRUE(brisk.period_s());
+  EXPECT_NEAR(*brisk.period_s(), 0.86, 0.03);
+}
+
+TEST(GyroStridePeriodTest, APhoneAtRestOrTurnedAtRandomHasNoStride) {
+  GyroStridePeriod at_rest;
+  feed(at_rest, 6, [](double) { return 0.0; }, 0.05);
+  EXPECT_FALSE(at_rest.period_s());
+  GyroStridePeriod shaken;
+  feed(shaken, 6, [](double) { return 0.0; }, 1.0, 7);
+  EXPECT_FALSE(shaken.period_s());
+}
+
+TEST(GyroStridePeriodTest, NeedsAWindowAndItsLongestLagSinceTheLastReset) {
+  GyroStridePeriod estimator;
+  const auto swing = [](double t) { return 2 * std::sin(2 * kPi * t / 1.5); };
+  feed(estimator, 4.3, swing, 0.0);  // 2 s window + 2.4 s longest lag not reached yet
+  EXPECT_FALSE(estimator.period_s());
+  feed(estimator, 0.2, swing, 0.0);
+  EXPECT_TRUE(estimator.period_s());
+  estimator.reset();
+  feed(estimator, 1, swing, 0.0);
+  EXPECT_FALSE(estimator.period_s());
+}
+
+TEST(GyroStridePeriodTest, RejectsSettingsThatCannotWork) {
+  GyroStridePeriodSettings s;
+  s.sample_rate_hz = 0;
+  EXPECT_THROW(GyroStridePeriod{s}, std::invalid_argument);
+  s = {};
+  s.min_period_s = s.max_period_s;
+  EXPECT_THROW(GyroStridePeriod{s}, std::invalid_argument);
+  s = {};
+  s.max_period_s = 4;  // 2 s window + 4 s lag exceed the history at 100 Hz
+  EXPECT_THROW(GyroStridePeriod{s}, std::invalid_argument);
+  s = {};
+  s.min_correlation = std::nan("");
+  EXPECT_THROW(GyroStridePeriod{s}, std::invalid_argument);
+}
