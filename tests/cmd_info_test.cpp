@@ -1,29 +1,16 @@
 #include <gtest/gtest.h>
 
-#include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/commands.hpp"
+#include "tests/capture_stdout.hpp"
 
 namespace {
 
-// Sends std::cout to a string while it lives.
-class CaptureStdout {
- public:
-  CaptureStdout() : previous_(std::cout.rdbuf(out_.rdbuf())) {}
-  ~CaptureStdout() { std::cout.rdbuf(previous_); }
-  std::string text() const { return out_.str(); }
-
- private:
-  std::ostringstream out_;
-  std::streambuf* previous_;
-};
-
 // Runs `pdr info ARGS` in-process and returns its exit code and standard output.
 std::pair<int, std::string> run_info(const pdr::cli::Words& args) {
-  CaptureStdout capture;
+  pdr::test::CaptureStdout capture;
   const int code = pdr::cli::cmd_info(args);
   return {code, capture.text()};
 }

@@ -229,10 +229,10 @@ int eval_track(const Words& words) {
     print_row(group, std::to_string(members.size()) + " recordings", mean_distance, s,
               mean_distance > 0 ? 100.0 * s.mean / mean_distance : 0.0);
   }
-  std::printf("\nipin2023-track3, fitted rotation: median over recordings of mean error / distance = %.1f%%\n",
+  std::printf("\nipin2023-track3, fitted rotation: median over recordings of mean error / distance = %.2f%%\n",
               ipin_median_pct);
   std::printf("ipin2023-track3, absolute heading: 75%% landmark error = %.1f m\n", ipin_abs_p75);
-  std::printf("tyrex-attitude walking: mean of (mean error / distance) = %.1f%%\n", tyrex_mean_pct);
+  std::printf("tyrex-attitude walking: mean of (mean error / distance) = %.2f%%\n", tyrex_mean_pct);
   return 0;
 }
 
