@@ -27,6 +27,10 @@ GyroStridePeriod::GyroStridePeriod(const GyroStridePeriodSettings& settings) : s
 }
 
 void GyroStridePeriod::update(const Eigen::Vector3d& gyro_rad_s) {
+  if (!gyro_rad_s.allFinite()) {  // one NaN would poison every correlation over it
+    reset();
+    return;
+  }
   samples_[count_ % kCapacity] = gyro_rad_s;
   ++count_;
 }

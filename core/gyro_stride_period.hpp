@@ -42,7 +42,8 @@ class GyroStridePeriod {
   /// periods are not ordered, or whose window and longest lag exceed kCapacity samples.
   explicit GyroStridePeriod(const GyroStridePeriodSettings& settings = kDefaultGyroStridePeriodSettings);
 
-  /// One sample of the rotation rate (rad/s, device axes) on the fixed grid.
+  /// One sample of the rotation rate (rad/s, device axes) on the fixed grid. A non-finite one
+  /// restarts the history, as reset() does.
   void update(const Eigen::Vector3d& gyro_rad_s);
   /// Forgets the samples (a gap in the frames, or no gyroscope).
   void reset() { count_ = 0; }

@@ -291,7 +291,7 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
     restart_signal();
   }
   last_frame_t_s_ = frame.t_s;
-  if (frame.has_gyro && frame.gyro.allFinite()) {
+  if (frame.has_gyro) {
     gyro_stride_.update(frame.gyro);
   } else {
     gyro_stride_.reset();

@@ -79,7 +79,7 @@ TEST(GyroStridePeriodTest, APhoneAtRestOrTurnedAtRandomHasNoStride) {
   EXPECT_FALSE(shaken.period_s());
 }
 
-TEST(GyroStridePeriodTest, NeedsAWindowAndItsLongestLagSinceTheLastReset) {
+TEST(GyroStridePeriodTest, NeedsAWindowAndItsLongestLagSinceTheLastResetOrNonFiniteSample) {
   GyroStridePeriod estimator;
   const auto swing = [](double t) { return 2 * std::sin(2 * kPi * t / 1.5); };
   feed(estimator, 4.3, swing, 0.0);  // 2 s window + 2.4 s longest lag not reached yet
@@ -89,6 +89,14 @@ TEST(GyroStridePeriodTest, NeedsAWindowAndItsLongestLagSinceTheLastReset) {
   estimator.reset();
   feed(estimator, 1, swing, 0.0);
   EXPECT_FALSE(estimator.period_s());
+  // A non-finite sample restarts it too.
+  feed(estimator, 5, swing, 0.0);
+  ASSERT_TRUE(estimator.period_s());
+  estimator.update({0, std::nan(""), 0});
+  EXPECT_FALSE(estimator.period_s());
+  feed(estimator, 4.5, swing, 0.0);
+  ASSERT_TRUE(estimator.period_s());
+  EXPECT_NEAR(*estimator.period_s(), 1.5, 0.02);
 }
 
 TEST(GyroStridePeriodTest, RejectsSettingsThatCannotWork) {
