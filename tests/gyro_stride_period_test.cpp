@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -28,13 +29,19 @@ void feed(GyroStridePeriod& estimator, double seconds, Shape shape, double noise
   }
 }
 
+// The period a fresh estimator measures after 6 s of `shape`.
+template <class Shape>
+std::optional<double> period_after_6_s(Shape shape, double noise_rad_s, unsigned seed = 1) {
+  GyroStridePeriod estimator;
+  feed(estimator, 6, shape, noise_rad_s, seed);
+  return estimator.period_s();
+}
+
 }  // namespace
 
 TEST(GyroStridePeriodTest, MeasuresTheStrideOfASwingingArm) {
   for (double period_s : {1.0, 1.5, 1.9}) {
-    GyroStridePeriod estimator;
-    feed(estimator, 6, [&](double t) { return 2 * std::sin(2 * kPi * t / period_s); }, 0.2);
-    const auto measured = estimator.period_s();
+    const auto measured = period_after_6_s([&](double t) { return 2 * std::sin(2 * kPi * t / period_s); }, 0.2);
     ASSERT_TRUE(measured) << period_s;
     EXPECT_NEAR(*measured, period_s, 0.03);
   }
@@ -43,40 +50,31 @@ TEST(GyroStridePeriodTest, MeasuresTheStrideOfASwingingArm) {
 TEST(GyroStridePeriodTest, TakesTheStrideNotItsHarmonicNorItsMultiple) {
   // A slow swing with a strong second harmonic (the arm's stop at each end): half the stride,
   // 0.9 s, lies in the range but does not repeat the swing.
-  GyroStridePeriod slow;
-  feed(slow, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 1.8) + 1.2 * std::sin(4 * kPi * t / 1.8); }, 0.1);
-  ASSERT_TRUE(slow.period_s());
-  EXPECT_NEAR(*slow.period_s(), 1.8, 0.03);
+  const auto slow =
+      period_after_6_s([](double t) { return 2 * std::sin(2 * kPi * t / 1.8) + 1.2 * std::sin(4 * kPi * t / 1.8); }, 0.1);
+  ASSERT_TRUE(slow);
+  EXPECT_NEAR(*slow, 1.8, 0.03);
   // A quick swing: two strides, 2.2 s, correlate as well as one, but one comes first.
-  GyroStridePeriod quick;
-  feed(quick, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 1.1); }, 0.1);
-  ASSERT_TRUE(quick.period_s());
-  EXPECT_NEAR(*quick.period_s(), 1.1, 0.03);
+  const auto quick = period_after_6_s([](double t) { return 2 * std::sin(2 * kPi * t / 1.1); }, 0.1);
+  ASSERT_TRUE(quick);
+  EXPECT_NEAR(*quick, 1.1, 0.03);
 }
 
 TEST(GyroStridePeriodTest, ARunsStrideIsBelowTheRangeAndItsMultipleIsNotTakenForOne) {
-  GyroStridePeriod run;
-  feed(run, 6, [](double t) { return 4 * std::sin(2 * kPi * t / 0.7); }, 0.2);
-  EXPECT_FALSE(run.period_s());  // not 1.4 s
+  EXPECT_FALSE(period_after_6_s([](double t) { return 4 * std::sin(2 * kPi * t / 0.7); }, 0.2));  // not 1.4 s
   // A thigh's sharp turn every 0.7 s: its lobe is too narrow to reach the range, but 1.4 s
   // correlates as well as 0.7 s.
-  GyroStridePeriod sharp_run;
-  feed(sharp_run, 6, [](double t) { return 4 * std::exp(-0.5 * std::pow((std::fmod(t, 0.7) - 0.35) / 0.04, 2)); }, 0.2);
-  EXPECT_FALSE(sharp_run.period_s());
+  EXPECT_FALSE(period_after_6_s(
+      [](double t) { return 4 * std::exp(-0.5 * std::pow((std::fmod(t, 0.7) - 0.35) / 0.04, 2)); }, 0.2));
   // Just inside the range, a stride's lobe begins below it.
-  GyroStridePeriod brisk;
-  feed(brisk, 6, [](double t) { return 2 * std::sin(2 * kPi * t / 0.86); }, 0.1);
-  ASSERT_TRUE(brisk.period_s());
-  EXPECT_NEAR(*brisk.period_s(), 0.86, 0.03);
+  const auto brisk = period_after_6_s([](double t) { return 2 * std::sin(2 * kPi * t / 0.86); }, 0.1);
+  ASSERT_TRUE(brisk);
+  EXPECT_NEAR(*brisk, 0.86, 0.03);
 }
 
 TEST(GyroStridePeriodTest, APhoneAtRestOrTurnedAtRandomHasNoStride) {
-  GyroStridePeriod at_rest;
-  feed(at_rest, 6, [](double) { return 0.0; }, 0.05);
-  EXPECT_FALSE(at_rest.period_s());
-  GyroStridePeriod shaken;
-  feed(shaken, 6, [](double) { return 0.0; }, 1.0, 7);
-  EXPECT_FALSE(shaken.period_s());
+  EXPECT_FALSE(period_after_6_s([](double) { return 0.0; }, 0.05));
+  EXPECT_FALSE(period_after_6_s([](double) { return 0.0; }, 1.0, 7));
 }
 
 TEST(GyroStridePeriodTest, NeedsAWindowAndItsLongestLagSinceTheLastResetOrNonFiniteSample) {
