@@ -8,9 +8,9 @@
 // The period is the lag (within [min_period_s, max_period_s]) at the top of the first lobe
 // of at least min_correlation in the normalised autocorrelation of the axis that varies most
 // over the last window_s; nothing when that lobe tops below min_period_s, or correlates
-// positively half its lag back (a run's stride, whose multiples would otherwise pass for one). It needs window_s plus max_period_s of samples since the last reset
-// (4.4 s by default). Computed on demand (at most some 10^5 multiply-adds); bounded memory,
-// no heap.
+// positively half its lag back (a run's stride, whose multiples would otherwise pass for
+// one). It needs window_s plus max_period_s of samples since the last reset (4.4 s by
+// default). Computed on demand (at most some 10^5 multiply-adds); bounded memory, no heap.
 
 #include <Eigen/Core>
 #include <array>
