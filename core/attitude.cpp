@@ -30,6 +30,36 @@ std::optional<Eigen::Vector3d> up_from_mean_acc(std::span<const ImuFrame> frames
   return mean.normalized();
 }
 
+std::optional<Eigen::Vector3d> up_from_gyro_stabilised_mean(std::span<const ImuFrame> frames, double max_gap_s) {
+  if (frames.empty()) return std::nullopt;
+  // q: the rotation from the current frame's device axes to the first frame's. Sums in one pass:
+  // the acceleration in the first frame, and the rotations back (q^-1) applied later to its up.
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d acc_sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d back_sum = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const ImuFrame& f = frames[k];
+    if (!finite(f.acc) || !f.has_gyro || !finite(f.gyro)) return std::nullopt;
+    if (k > 0) {
+      const ImuFrame& previous = frames[k - 1];
+      const double dt = f.t_s - previous.t_s;
+      if (!(dt > 0) || dt > max_gap_s) return std::nullopt;
+      const Eigen::Vector3d rotation = 0.5 * (previous.gyro + f.gyro) * dt;  // trapezoid, radians
+      if (const double angle = rotation.norm(); angle > 0) {
+        q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))).normalized();
+      }
+    }
+    const Eigen::Matrix3d to_first = q.toRotationMatrix();
+    acc_sum += to_first * f.acc;
+    back_sum += to_first.transpose();
+  }
+  const double n = static_cast<double>(frames.size());
+  if ((acc_sum / n).norm() < 1.0) return std::nullopt;
+  const Eigen::Vector3d up = back_sum * acc_sum.normalized();
+  if (!(up.norm() > 1e-6)) return std::nullopt;
+  return up.normalized();
+}
+
 std::optional<EarthAxes> earth_axes(const Eigen::Vector3d& up, const Eigen::Vector3d& mag) {
   if (!finite(up) || !finite(mag) || up.norm() == 0 || mag.norm() == 0) return std::nullopt;
   EarthAxes axes;

@@ -3,6 +3,8 @@
 // screen, z out of the screen).
 //  - up_from_mean_acc(): the gravity direction from the mean acceleration over one stride
 //    (the paper's eq. 5): the periodic walking accelerations average out over a stride.
+//  - up_from_gyro_stabilised_mean(): the same mean taken in a frame the gyroscope holds still
+//    over the stride, where the walking accelerations do average out even while the phone turns.
 //  - AttitudeFilter: a gyro+accelerometer (Mahony-style) filter, for comparison and for the
 //    gyro-integrated heading change that carries the heading through magnetic disturbances.
 //  - earth_axes(): east, north and up in device axes from gravity and the tilt-compensated
@@ -21,6 +23,19 @@ namespace pdr {
 /// accelerometer reading over `frames` (eq. 5). nullopt when there are no frames, a reading
 /// is not finite, or the mean is under 1 m/s^2 (free fall, nonsense).
 std::optional<Eigen::Vector3d> up_from_mean_acc(std::span<const ImuFrame> frames);
+
+/// Unit vector pointing up in device axes, averaged over the stride like the device-axes
+/// readings it goes with. Eq. 5 assumes the accelerations other than gravity average out over a
+/// stride, which holds in a frame fixed to the room but not in device axes while the phone turns:
+/// a swinging hand's centripetal acceleration points at the shoulder all stride long, and on
+/// tyrex-attitude's Swinging walks the stride mean tilts 3-12 degrees from the captured up
+/// (median per walk), which the field's 60-degree dip turns into up to 20 degrees of heading.
+/// Here each reading is rotated into the stride's first frame with the gyroscope, the mean there
+/// is gravity, and that up is rotated back into every frame and averaged in device axes (1.5-5
+/// degrees off on the same walks). nullopt where up_from_mean_acc() gives none, or a frame has no
+/// finite gyroscope reading, or frames are more than `max_gap_s` apart or out of order.
+std::optional<Eigen::Vector3d> up_from_gyro_stabilised_mean(std::span<const ImuFrame> frames,
+                                                            double max_gap_s = 0.1);
 
 /// The earth's axes seen from the device: unit vectors in device axes, right-handed
 /// (east x north = up). North is magnetic north.

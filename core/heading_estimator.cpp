@@ -64,8 +64,10 @@ void HeadingEstimator::for_each_buffered(double t0_s, double t1_s, F&& f) const 
 
 std::optional<EarthAxes> HeadingEstimator::stride_axes(std::span<const ImuFrame> stride) const {
   const double t0 = stride.front().t_s, t1 = stride.back().t_s;
-  if (settings_.gravity == GravitySource::StrideMean) {
-    const auto up = up_from_mean_acc(stride);
+  if (settings_.gravity != GravitySource::Filter) {
+    auto up = settings_.gravity == GravitySource::GyroStabilisedMean ? up_from_gyro_stabilised_mean(stride)
+                                                                     : std::nullopt;
+    if (!up) up = up_from_mean_acc(stride);
     Eigen::Vector3d mag = Eigen::Vector3d::Zero();
     int n = 0;
     for (const auto& f : stride) {
@@ -114,7 +116,7 @@ std::optional<FieldGeometry> HeadingEstimator::stride_field(std::span<const ImuF
 std::optional<double> HeadingEstimator::stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes,
                                                    double reference_rad) {
   horizontal_.clear();
-  if (settings_.gravity == GravitySource::StrideMean) {
+  if (settings_.gravity != GravitySource::Filter) {
     for (const auto& f : stride) horizontal_.emplace_back(f.acc.dot(axes.east), f.acc.dot(axes.north));
   } else {
     const Eigen::Quaterniond to_world = attitude_.device_to_world();

@@ -35,8 +35,10 @@ namespace pdr {
 
 /// Where a stride's gravity (and so its horizontal plane) comes from.
 enum class GravitySource {
-  StrideMean,  // the mean acceleration over the stride (the paper's eq. 5)
-  Filter,      // the gyro+accelerometer attitude filter, frame by frame
+  StrideMean,            // the mean acceleration over the stride (the paper's eq. 5)
+  GyroStabilisedMean,    // the same mean in a frame the gyroscope holds still (eq. 5 where the
+                         // phone turns within the stride); the plain mean without a gyroscope
+  Filter,                // the gyro+accelerometer attitude filter, frame by frame
 };
 
 struct HeadingEstimate {
@@ -62,7 +64,7 @@ struct HeadingEstimate {
 
 struct HeadingEstimatorSettings {
   double declination_rad = 0;  // true minus magnetic north, radians, east positive
-  GravitySource gravity = GravitySource::StrideMean;
+  GravitySource gravity = GravitySource::GyroStabilisedMean;
   AttitudeFilterSettings attitude = kDefaultAttitudeFilterSettings;
   HeadingOffsetSettings offset = kDefaultHeadingOffsetSettings;
   RightVectorVoteSettings ambiguity_vote = kDefaultRightVectorVoteSettings;

@@ -65,7 +65,10 @@ struct StrideResult {
   bool disturbed_flag = false;
   bool ambiguity_ok = false;  // PCA-GA's forward (up x right) within 90 degrees of the truth
   double uncertainty_rad = 0;
-  double tilt_error_rad = 0;  // stride-mean gravity against the captured phone's
+  // The stride's up against the captured phone's (both averaged in device axes): from the plain
+  // mean acceleration (eq. 5) and from the gyro-stabilised mean.
+  double tilt_error_rad = 0;
+  double gyro_stabilised_tilt_error_rad = 0;
   double turn_rate_rad_s = 0;  // |change of the true heading| since the previous stride per second
 };
 
@@ -335,9 +338,12 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     for (const auto& f : stride) {
       if (const auto p = mocap_at(recording.mocap, f.t_s - delay_s)) true_up += true_up_device(*p);
     }
-    if (const auto up = up_from_mean_acc(stride); up && true_up.norm() > 0) {
-      s.tilt_error_rad = std::acos(std::clamp(up->dot(true_up.normalized()), -1.0, 1.0));
-    }
+    const auto tilt_error_rad = [&](const std::optional<Eigen::Vector3d>& up) {
+      return up && true_up.norm() > 0 ? std::acos(std::clamp(up->dot(true_up.normalized()), -1.0, 1.0))
+                                      : std::numeric_limits<double>::quiet_NaN();
+    };
+    s.tilt_error_rad = tilt_error_rad(up_from_mean_acc(stride));
+    s.gyro_stabilised_tilt_error_rad = tilt_error_rad(up_from_gyro_stabilised_mean(stride));
     r.strides.push_back(s);
   }
   for (int m = 0; m < kMethods; ++m) {
@@ -373,19 +379,23 @@ json stats_json(const std::vector<const StrideResult*>& strides) {
   out["methods"] = method_stats_json(strides, &StrideResult::error_rad);
   out["methods_field_north"] = method_stats_json(strides, &StrideResult::field_north_error_rad);
   std::size_t ok = 0, flagged = 0, pca_ga = 0;
-  std::vector<double> tilt_deg, sigma_deg;
+  std::vector<double> tilt_deg, gyro_stabilised_tilt_deg, sigma_deg;
   for (const auto* s : strides) {
     if (std::isfinite(s->error_rad[kPcaGa])) {
       ++pca_ga;
       ok += s->ambiguity_ok;
     }
     flagged += s->disturbed_flag;
-    tilt_deg.push_back(rad_to_deg(s->tilt_error_rad));
+    if (std::isfinite(s->tilt_error_rad)) tilt_deg.push_back(rad_to_deg(s->tilt_error_rad));
+    if (std::isfinite(s->gyro_stabilised_tilt_error_rad)) {
+      gyro_stabilised_tilt_deg.push_back(rad_to_deg(s->gyro_stabilised_tilt_error_rad));
+    }
     if (std::isfinite(s->uncertainty_rad)) sigma_deg.push_back(rad_to_deg(s->uncertainty_rad));
   }
   out["ambiguity_correct"] = pca_ga ? static_cast<double>(ok) / static_cast<double>(pca_ga) : 0.0;
   out["disturbed_fraction"] = strides.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(strides.size());
   out["gravity_tilt_error_p50_deg"] = percentile(tilt_deg, 50);
+  out["gyro_stabilised_tilt_error_p50_deg"] = percentile(gyro_stabilised_tilt_deg, 50);
   out["robust_sigma_p50_deg"] = percentile(sigma_deg, 50);
   return out;
 }
@@ -397,6 +407,15 @@ std::vector<double> sorted_abs_errors_deg(const std::vector<const StrideResult*>
   }
   std::sort(e.begin(), e.end());
   return e;
+}
+
+const char* gravity_name(GravitySource source) {
+  switch (source) {
+    case GravitySource::StrideMean: return "stride mean (eq. 5)";
+    case GravitySource::GyroStabilisedMean: return "gyro-stabilised stride mean";
+    case GravitySource::Filter: return "attitude filter";
+  }
+  return "";
 }
 
 bool is_walking_target(const io::TyrexName& t) {
@@ -435,7 +454,7 @@ json run_heading_eval(const EvalHeadingOptions& options) {
   out["magnetometer_calibration"] =
       "core MagnetometerCalibration: of the dataset's calibration sessions and the recording's own fit, the one "
       "that makes the recording's field strength the most constant";
-  out["gravity"] = options.settings.gravity == GravitySource::Filter ? "attitude filter" : "stride mean (eq. 5)";
+  out["gravity"] = gravity_name(options.settings.gravity);
   std::map<std::string, std::vector<const StrideResult*>> groups;
   for (const auto& r : results) {
     std::vector<const StrideResult*> mine;
@@ -529,15 +548,17 @@ void print_table(const json& rows, const std::string& title, const std::string& 
 
 int eval_heading(const Words& words) {
   Args args(words, {"plot", "only", "gravity"});
-  args.expect_positionals(0, 0, "pdr eval heading [--only TEXT] [--gravity mean|filter] [--plot OUT.svg] [--json]");
+  args.expect_positionals(0, 0, "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--plot OUT.svg] [--json]");
   const auto datasets = io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set PDR_DATASETS)");
   EvalHeadingOptions options;
   options.dataset_dir = *datasets / "tyrex-attitude";
   options.only = args.option_or("only", "");
   if (const auto gravity = args.option("gravity")) {
-    if (*gravity != "mean" && *gravity != "filter") throw UsageError("--gravity takes mean or filter");
-    options.settings.gravity = *gravity == "mean" ? GravitySource::StrideMean : GravitySource::Filter;
+    if (*gravity == "gyro") options.settings.gravity = GravitySource::GyroStabilisedMean;
+    else if (*gravity == "mean") options.settings.gravity = GravitySource::StrideMean;
+    else if (*gravity == "filter") options.settings.gravity = GravitySource::Filter;
+    else throw UsageError("--gravity takes gyro, mean or filter");
   }
   json result = run_heading_eval(options);
   if (const auto plot = args.option("plot")) io::write_file(*plot, heading_error_plot_svg(result));
