@@ -212,3 +212,34 @@ TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
   }
   FAIL() << "no NoDist walking group";
 }
+
+TEST(HeadingDatasetTest, GyroStabilisedUpHoldsOnASwingingArm) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = "Jakob_Nexus5_Dist_Swinging";
+  const auto result = cli::run_heading_eval(options);
+  const auto& r = result.at("recordings").at(0);
+  // Measured 2026-12-13: the stride's up against the captured one, median 11.9 degrees from the
+  // plain mean acceleration (the hand's centripetal acceleration), 2.6 gyro-stabilised.
+  EXPECT_GT(r.at("gravity_tilt_error_p50_deg").get<double>(), 8);
+  EXPECT_LT(r.at("gyro_stabilised_tilt_error_p50_deg").get<double>(), 4);
+}
+
+TEST(HeadingDatasetTest, CapturedFloorIsUnderEveryMethod) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = "Jakob_Nexus5_NoDist_FrontPocket";
+  const auto result = cli::run_heading_eval(options);
+  const auto& methods = result.at("recordings").at(0).at("methods");
+  // Measured 2026-12-13: the fixed device direction headed with the captured orientation, p75
+  // 2.5 degrees on this walk; the methods that use the phone's own sensors 6.1-11.1.
+  const double floor_p75 = methods.at("captured").at("p75_deg").get<double>();
+  EXPECT_LT(floor_p75, 5);
+  for (const char* m : {"offset", "PCA", "PCA-GA", "robust", "pipeline"}) {
+    EXPECT_LT(floor_p75, methods.at(m).at("p75_deg").get<double>()) << m;
+  }
+}

@@ -9,6 +9,12 @@
 // orientation (samples more than 30 degrees off the first mean left out). The metric
 // instead fits that rotation in hindsight per recording and method (see evaluate_recording).
 //
+// The "captured" column is no method but the floor under the offset method: one fixed device
+// direction, chosen in hindsight per recording (the mean of the true walking direction in device
+// axes), headed with the captured orientation instead of the magnetometer and the accelerometer.
+// What it misses is the walker's own: the phone does not point where the walker goes (a turn, a
+// glance at the screen, an arm swing that is not symmetric).
+//
 // The "pipeline" method is not composed here: it is the heading of every position the real
 // streaming Pipeline (what pdrd and `pdr eval track` run) emits for the recording, with the same
 // forced mode and magnetometer calibration, scored at the same step events. Its truth is the
@@ -45,8 +51,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-enum Method { kOffset, kPca, kPcaGa, kRobust, kPipeline, kMethods };
-constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust", "pipeline"};
+enum Method { kOffset, kPca, kPcaGa, kRobust, kPipeline, kCaptured, kMethods };
+constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust", "pipeline", "captured"};
 
 constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
 // A pipeline position belongs to a step event this close: both come from the same conditioner
@@ -70,7 +76,26 @@ struct StrideResult {
   double tilt_error_rad = 0;
   double gyro_stabilised_tilt_error_rad = 0;
   double turn_rate_rad_s = 0;  // |change of the true heading| since the previous stride per second
+  // For the captured floor: the captured device-to-room rotation averaged over the stride (zero
+  // where the capture has none) and the true walking direction, room frame.
+  Eigen::Matrix3d captured_device_to_room = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d true_direction_room = Eigen::Vector3d::Zero();
 };
+
+// The captured floor's error per stride (see the file comment), room frame; NaN where the
+// capture missed the stride.
+void add_captured_floor(std::vector<StrideResult>& strides) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& s : strides) sum += s.captured_device_to_room.transpose() * s.true_direction_room;
+  if (!(sum.norm() > 0)) return;
+  const Eigen::Vector3d forward_device = sum.normalized();
+  for (auto& s : strides) {
+    const Eigen::Vector3d v = s.captured_device_to_room * forward_device;
+    if (std::hypot(v.x(), v.y()) < 1e-6) continue;
+    s.field_north_error_rad[kCaptured] = wrap_angle(std::atan2(v.x(), v.y()) -
+                                                    std::atan2(s.true_direction_room.x(), s.true_direction_room.y()));
+  }
+}
 
 // Magnetometer calibration per recording: the walking recordings turn the phone about the
 // vertical only, too little for a fit of their own (most are rejected or settle on a 25-42
@@ -318,6 +343,7 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     const double estimates[kPipeline] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
     for (int m = 0; m < kPipeline; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
     s.field_north_error_rad[kPipeline] = std::numeric_limits<double>::quiet_NaN();
+    s.field_north_error_rad[kCaptured] = std::numeric_limits<double>::quiet_NaN();
     if (position) {
       const auto [t0_s, t1_s] = pipeline_truth_window(positions, *position, r.pipeline_step_interval_s);
       const double heading_rad = deg_to_rad(positions[*position].heading_deg);
@@ -335,9 +361,16 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     }
     s.uncertainty_rad = h.uncertainty_rad;
     Eigen::Vector3d true_up = Eigen::Vector3d::Zero();
+    int captured = 0;
     for (const auto& f : stride) {
-      if (const auto p = mocap_at(recording.mocap, f.t_s - delay_s)) true_up += true_up_device(*p);
+      if (const auto p = mocap_at(recording.mocap, f.t_s - delay_s)) {
+        true_up += true_up_device(*p);
+        s.captured_device_to_room += p->rotation.transpose();
+        ++captured;
+      }
     }
+    if (captured > 0) s.captured_device_to_room /= captured;
+    s.true_direction_room = Eigen::Vector3d(d.x(), d.y(), 0).normalized();
     const auto tilt_error_rad = [&](const std::optional<Eigen::Vector3d>& up) {
       return up && true_up.norm() > 0 ? std::acos(std::clamp(up->dot(true_up.normalized()), -1.0, 1.0))
                                       : std::numeric_limits<double>::quiet_NaN();
@@ -346,6 +379,7 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     s.gyro_stabilised_tilt_error_rad = tilt_error_rad(up_from_gyro_stabilised_mean(stride));
     r.strides.push_back(s);
   }
+  add_captured_floor(r.strides);
   for (int m = 0; m < kMethods; ++m) {
     std::vector<double> errors;
     for (const auto& s : r.strides) {
@@ -444,6 +478,9 @@ json run_heading_eval(const EvalHeadingOptions& options) {
 
   json out;
   out["truth"] = "direction of the captured phone's horizontal displacement over each stride";
+  out["captured"] =
+      "not a method: one fixed device direction chosen in hindsight per recording, headed with the captured "
+      "orientation (no magnetometer, no accelerometer): the floor under the offset method";
   out["pipeline_truth"] =
       "the same over one stride (two steps at the walk's median step interval) centred on the frames the "
       "pipeline headed the position over (since its previous position)";
