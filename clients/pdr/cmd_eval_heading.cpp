@@ -181,16 +181,15 @@ double fit_room_north(const std::vector<ImuFrame>& frames, const std::vector<Moc
   return circular_mean(first, deg_to_rad(30));
 }
 
-// TEMPORARY stride segmentation: the step detector's events mark the strides' ends; one
-// stride lasts the lag, between 1.5 and 2.5 median event intervals, that maximises the
-// autocorrelation of the 3-axis angular rate (arm and thigh swing and trunk sway repeat once
-// per stride). The detector's events are steps in every pose today (a Pocket "stride" event
-// comes every 0.6 s while the thigh's rotation repeats every 1.2 s); should they become
-// strides, this still spans a whole number of strides.
+// Stride segmentation: the step detector's events mark the strides' ends; one stride lasts the
+// lag, between 1.5 and 2.5 median step intervals, that maximises the autocorrelation of the
+// 3-axis angular rate (arm and thigh swing and trunk sway repeat once per stride). An event of
+// two steps (Swinging and Pocket, where one |acc| peak is a stride) counts its interval per
+// step: counted per event, the lag spanned two strides there (2.1-3.4 s on tyrex-attitude).
 double stride_period_s(const std::vector<ImuFrame>& frames, const std::vector<StepEvent>& events) {
   std::vector<double> intervals;
   for (std::size_t i = 1; i < events.size(); ++i) {
-    if (const double d = events[i].t_s - events[i - 1].t_s; d < 2) intervals.push_back(d);
+    if (const double d = events[i].t_s - events[i - 1].t_s; d < 2) intervals.push_back(d / events[i].steps);
   }
   const double median = intervals.empty() ? 0.6 : percentile(intervals, 50);
   if (frames.size() < 2) return 2 * median;
