@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/eval_heading.hpp"
@@ -20,6 +23,17 @@ HeadingEstimatorSettings with_reference(const synthetic::SyntheticWalk& walk) {
   const Eigen::Vector3d f = walk.field_enu_ut;
   s.magnetic_reference = {f.norm(), std::asin(-f.z() / f.norm())};
   return s;
+}
+
+// pdr eval heading over the tyrex-attitude recordings whose names contain `only` (every one for
+// ""); nullopt without the shared datasets.
+std::optional<nlohmann::json> heading_eval(const std::string& only) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) return std::nullopt;
+  cli::EvalHeadingOptions options;
+  options.dataset_dir = *datasets / "tyrex-attitude";
+  options.only = only;
+  return cli::run_heading_eval(options);
 }
 
 }  // namespace
@@ -155,12 +169,9 @@ TEST(HeadingEstimatorTest, HostileInputGivesNoHeadingAndNoCrash) {
 }
 
 TEST(HeadingDatasetTest, FrontPocketPcaGaResolvesTheAmbiguity) {
-  const auto datasets = io::datasets_dir();
-  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
-  cli::EvalHeadingOptions options;
-  options.dataset_dir = *datasets / "tyrex-attitude";
-  options.only = "Guillaume_Nexus5_NoDist_FrontPocket";
-  const auto result = cli::run_heading_eval(options);
+  const auto evaluated = heading_eval("Guillaume_Nexus5_NoDist_FrontPocket");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const nlohmann::json& result = *evaluated;
   const auto& r = result.at("recordings").at(0);
   // Measured 2026-12-12 with the step detector as merged: 88 strides, ambiguity resolved on
   // 95% (against the capture, in device axes), PCA-GA p50 9.3 degrees with its rotation fitted
@@ -172,12 +183,9 @@ TEST(HeadingDatasetTest, FrontPocketPcaGaResolvesTheAmbiguity) {
 }
 
 TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
-  const auto datasets = io::datasets_dir();
-  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
-  cli::EvalHeadingOptions options;
-  options.dataset_dir = *datasets / "tyrex-attitude";
-  options.only = "Jakob_Nexus5_NoDist_Texting";
-  const auto result = cli::run_heading_eval(options);
+  const auto evaluated = heading_eval("Jakob_Nexus5_NoDist_Texting");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const nlohmann::json& result = *evaluated;
   const auto& offset = result.at("recordings").at(0).at("methods").at("offset");
   // Measured 2026-12-12: p50 12.0 degrees with its rotation fitted in hindsight (23.4 with the
   // offset learnt over 20 strides and the field-derived north). A regression guard; the issue
@@ -186,11 +194,9 @@ TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
 }
 
 TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
-  const auto datasets = io::datasets_dir();
-  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
-  cli::EvalHeadingOptions options;
-  options.dataset_dir = *datasets / "tyrex-attitude";
-  const auto result = cli::run_heading_eval(options);
+  const auto evaluated = heading_eval("");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const nlohmann::json& result = *evaluated;
   // Every position the streaming Pipeline emits lands on one of the eval's step events (same
   // conditioner, same detector, same forced mode), so each one can be scored.
   for (const auto& r : result.at("recordings")) {
@@ -214,12 +220,9 @@ TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
 }
 
 TEST(HeadingDatasetTest, GyroStabilisedUpHoldsOnASwingingArm) {
-  const auto datasets = io::datasets_dir();
-  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
-  cli::EvalHeadingOptions options;
-  options.dataset_dir = *datasets / "tyrex-attitude";
-  options.only = "Jakob_Nexus5_Dist_Swinging";
-  const auto result = cli::run_heading_eval(options);
+  const auto evaluated = heading_eval("Jakob_Nexus5_Dist_Swinging");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const nlohmann::json& result = *evaluated;
   const auto& r = result.at("recordings").at(0);
   // Measured 2026-12-13: the stride's up against the captured one, median 11.9 degrees from the
   // plain mean acceleration (the hand's centripetal acceleration), 2.6 gyro-stabilised.
@@ -228,12 +231,9 @@ TEST(HeadingDatasetTest, GyroStabilisedUpHoldsOnASwingingArm) {
 }
 
 TEST(HeadingDatasetTest, CapturedFloorIsUnderEveryMethod) {
-  const auto datasets = io::datasets_dir();
-  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
-  cli::EvalHeadingOptions options;
-  options.dataset_dir = *datasets / "tyrex-attitude";
-  options.only = "Jakob_Nexus5_NoDist_FrontPocket";
-  const auto result = cli::run_heading_eval(options);
+  const auto evaluated = heading_eval("Jakob_Nexus5_NoDist_FrontPocket");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const nlohmann::json& result = *evaluated;
   const auto& methods = result.at("recordings").at(0).at("methods");
   // Measured 2026-12-13: the fixed device direction headed with the captured orientation, p75
   // 2.5 degrees on this walk; the methods that use the phone's own sensors 6.1-11.1.
