@@ -1,6 +1,7 @@
 #include "core/mode_evaluation.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -25,15 +26,41 @@ std::vector<std::size_t> all_features(bool uses_gyro) {
   return out;
 }
 
-template <class Classifier>
-std::vector<MotionMode> predict_all(const Classifier& classifier, std::span<const LabelledWindow> test,
-                                    const std::vector<std::size_t>& features) {
+// A baseline the way train_mode_model builds the proposed model: one classifier on the
+// accelerometer features of every training window, one on all features of the windows with a
+// gyroscope (when there are any). Each test window goes to the gyro one when it has a
+// gyroscope, as in the recogniser: one window whose gyroscope starts late must not take the
+// gyroscope away from the rest.
+template <class Classifier, class Settings>
+std::vector<MotionMode> train_and_predict_baseline(const std::vector<LabelledWindow>& posed, std::span<const LabelledWindow> test,
+                                                   const Settings& settings) {
+  struct Set {
+    std::vector<std::size_t> features;
+    Classifier classifier;
+  };
+  auto train_set = [&](bool uses_gyro) -> std::optional<Set> {
+    std::vector<const LabelledWindow*> windows;
+    for (const auto& w : posed) {
+      if (w.has_gyro || !uses_gyro) windows.push_back(&w);
+    }
+    if (windows.empty()) return std::nullopt;
+    const auto features = all_features(uses_gyro);
+    SampleMatrix x(Eigen::Index(windows.size()), Eigen::Index(features.size()));
+    LabelVector y;
+    for (std::size_t r = 0; r < windows.size(); ++r) {
+      for (std::size_t c = 0; c < features.size(); ++c) x(Eigen::Index(r), Eigen::Index(c)) = windows[r]->features[features[c]];
+      y.push_back(mode_label({windows[r]->state, *windows[r]->pose}));
+    }
+    return Set{features, Classifier::train(x, y, settings)};
+  };
+  const std::optional<Set> acc_only = train_set(false), with_gyro = train_set(true);
   std::vector<MotionMode> out;
-  Eigen::VectorXd x(Eigen::Index(features.size()));
   for (const auto& w : test) {
     if (!w.pose || w.augmented) continue;
-    for (std::size_t c = 0; c < features.size(); ++c) x[Eigen::Index(c)] = w.features[features[c]];
-    out.push_back(mode_of(classifier.predict(x).label));
+    const Set& set = (w.has_gyro && with_gyro) ? *with_gyro : *acc_only;
+    Eigen::VectorXd x(Eigen::Index(set.features.size()));
+    for (std::size_t c = 0; c < set.features.size(); ++c) x[Eigen::Index(c)] = w.features[set.features[c]];
+    out.push_back(mode_of(set.classifier.predict(x).label));
   }
   return out;
 }
@@ -61,33 +88,23 @@ std::string_view to_string(ModeMethod method) {
 
 std::vector<MotionMode> train_and_predict(ModeMethod method, std::span<const LabelledWindow> train,
                                           std::span<const LabelledWindow> test, const ModeMethodSettings& settings) {
-  const bool uses_gyro = std::all_of(test.begin(), test.end(), [](const LabelledWindow& w) { return w.has_gyro; }) &&
-                         std::all_of(train.begin(), train.end(), [](const LabelledWindow& w) { return w.has_gyro; });
   std::vector<LabelledWindow> posed;
   for (const auto& w : train) {
     if (w.pose) posed.push_back(w);
   }
   if (posed.empty()) throw std::invalid_argument("mode evaluation: no training window has a pose");
-  if (method == ModeMethod::SvmTrees) {
-    const ModeModel model = train_mode_model(posed, settings.proposed);
-    std::vector<MotionMode> out;
-    for (const auto& w : test) {
-      if (w.pose && !w.augmented) out.push_back(classify_mode_window(model, w.features, uses_gyro).mode);
-    }
-    return out;
-  }
-  const auto features = all_features(uses_gyro);
-  SampleMatrix x(Eigen::Index(posed.size()), Eigen::Index(features.size()));
-  LabelVector y;
-  for (std::size_t r = 0; r < posed.size(); ++r) {
-    for (std::size_t c = 0; c < features.size(); ++c) x(Eigen::Index(r), Eigen::Index(c)) = posed[r].features[features[c]];
-    y.push_back(mode_label({posed[r].state, *posed[r].pose}));
-  }
   switch (method) {
-    case ModeMethod::FlatSvm: return predict_all(SvmClassifier::train(x, y, settings.flat_svm), test, features);
-    case ModeMethod::Knn: return predict_all(KnnClassifier::train(x, y, settings.knn), test, features);
-    case ModeMethod::Mlp: return predict_all(MlpClassifier::train(x, y, settings.mlp), test, features);
-    case ModeMethod::SvmTrees: break;
+    case ModeMethod::SvmTrees: {
+      const ModeModel model = train_mode_model(posed, settings.proposed);
+      std::vector<MotionMode> out;
+      for (const auto& w : test) {
+        if (w.pose && !w.augmented) out.push_back(classify_mode_window(model, w.features, w.has_gyro).mode);
+      }
+      return out;
+    }
+    case ModeMethod::FlatSvm: return train_and_predict_baseline<SvmClassifier>(posed, test, settings.flat_svm);
+    case ModeMethod::Knn: return train_and_predict_baseline<KnnClassifier>(posed, test, settings.knn);
+    case ModeMethod::Mlp: return train_and_predict_baseline<MlpClassifier>(posed, test, settings.mlp);
   }
   return {};
 }

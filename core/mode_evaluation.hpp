@@ -25,9 +25,10 @@ struct ModeMethodSettings {
   MlpSettings mlp;
 };
 
-/// Trains `method` on `train` and classifies every window of `test` (all features of the
-/// sensor set the windows share: gyro when every window has one). Baselines see the
-/// time-domain and spectrum features together and predict the combined mode directly.
+/// Trains `method` on `train` and classifies every window of `test`, as the recogniser does:
+/// with the gyroscope's features when the window has a gyroscope and the training had any,
+/// with the accelerometer's alone otherwise. Baselines see the time-domain and spectrum
+/// features together and predict the combined mode directly.
 /// Windows without a pose are dropped from training and test alike; augmented (rotated) test
 /// windows are skipped, so the result has one mode per real posed test window.
 std::vector<MotionMode> train_and_predict(ModeMethod method, std::span<const LabelledWindow> train,

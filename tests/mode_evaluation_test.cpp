@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "tests/mode_test_data.hpp"
 
 using namespace pdr;
@@ -30,5 +32,51 @@ TEST(ModeEvaluationTest, EveryMethodLearnsTheSyntheticModes) {
   for (ModeMethod m : kAllModeMethods) {
     const auto predicted = train_and_predict(m, train, held_out, settings);
     EXPECT_GT(confusion(truth, predicted).combined.accuracy(), 0.95) << to_string(m);
+  }
+}
+
+// Walking/Holding and a "Walking/Swinging" whose only difference is a rotation rate 20 times
+// larger: the accelerometer alone cannot tell them apart, the gyroscope can.
+std::vector<LabelledWindow> gyro_only_modes(int per_mode, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<LabelledWindow> out;
+  for (const MotionMode mode : {MotionMode{MovementState::Still, Pose::Holding}, MotionMode{MovementState::Walking, Pose::Holding},
+                                MotionMode{MovementState::Walking, Pose::Swinging}}) {
+    for (int i = 0; i < per_mode; ++i) {
+      auto frames = test::mode_frames({mode.state, Pose::Holding}, kModeWindowFrames, 10.0 * i / per_mode, rng);
+      if (mode.pose == Pose::Swinging) {
+        for (auto& f : frames) f.gyro *= 20;
+      }
+      LabelledWindow w;
+      w.features = compute_mode_features(frames);
+      w.has_gyro = true;
+      w.state = mode.state;
+      w.pose = mode.pose;
+      w.subject = "a";
+      w.source = "synthetic";
+      out.push_back(w);
+    }
+  }
+  return out;
+}
+
+// The recogniser takes the gyroscope's features for every window that has one. So must the
+// evaluation: one training window whose gyroscope had not started yet (tyrex recordings begin
+// so) once sent every held-out window to the accelerometer-only classifiers.
+TEST(ModeEvaluationTest, OneWindowWithoutGyroscopeDoesNotTakeItFromTheOthers) {
+  auto train = gyro_only_modes(16, 3);
+  std::mt19937 rng(4);
+  LabelledWindow late_gyro = train[20];
+  late_gyro.features = compute_mode_features(test::mode_frames({MovementState::Walking, Pose::Holding}, kModeWindowFrames, 0, rng, false));
+  late_gyro.has_gyro = false;
+  train.push_back(late_gyro);
+  const auto held_out = gyro_only_modes(8, 5);
+  std::vector<MotionMode> truth;
+  for (const auto& w : held_out) truth.push_back({w.state, *w.pose});
+  ModeMethodSettings settings;
+  settings.proposed = test::quick_settings();
+  for (ModeMethod m : kAllModeMethods) {
+    const auto predicted = train_and_predict(m, train, held_out, settings);
+    EXPECT_GT(confusion(truth, predicted).pose.accuracy(), 0.95) << to_string(m);
   }
 }
