@@ -70,9 +70,10 @@ TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
     }
   }
   const auto c = confusion(truth, predicted);
-  // Measured with the shipped settings (C = 1, depth 4, one-standard-error rule): state 0.979,
-  // combined 0.802, pose 0.813 (C = 10, depth 3 before: 0.967, 0.822, 0.845).
+  // Measured with the built-in settings (orientation-free+cadence, C = 1, depth 4), every
+  // window classified with its gyroscope: state 0.978, combined 0.856, pose 0.862 (0.979,
+  // 0.802, 0.813 while one gyro-less window sent every window to the accelerometer-only set).
   EXPECT_GT(c.state.accuracy(), 0.95);
-  EXPECT_GT(c.combined.accuracy(), 0.78);
-  EXPECT_GT(c.pose.accuracy(), 0.80);
+  EXPECT_GT(c.combined.accuracy(), 0.83);
+  EXPECT_GT(c.pose.accuracy(), 0.84);
 }
