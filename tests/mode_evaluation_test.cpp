@@ -47,14 +47,7 @@ std::vector<LabelledWindow> gyro_only_modes(int per_mode, unsigned seed) {
       if (mode.pose == Pose::Swinging) {
         for (auto& f : frames) f.gyro *= 20;
       }
-      LabelledWindow w;
-      w.features = compute_mode_features(frames);
-      w.has_gyro = true;
-      w.state = mode.state;
-      w.pose = mode.pose;
-      w.subject = "a";
-      w.source = "synthetic";
-      out.push_back(w);
+      out.push_back(test::labelled_window(frames, mode, true, "a"));
     }
   }
   return out;
@@ -66,10 +59,8 @@ std::vector<LabelledWindow> gyro_only_modes(int per_mode, unsigned seed) {
 TEST(ModeEvaluationTest, OneWindowWithoutGyroscopeDoesNotTakeItFromTheOthers) {
   auto train = gyro_only_modes(16, 3);
   std::mt19937 rng(4);
-  LabelledWindow late_gyro = train[20];
-  late_gyro.features = compute_mode_features(test::mode_frames({MovementState::Walking, Pose::Holding}, kModeWindowFrames, 0, rng, false));
-  late_gyro.has_gyro = false;
-  train.push_back(late_gyro);
+  const MotionMode walking_holding{MovementState::Walking, Pose::Holding};
+  train.push_back(test::labelled_window(test::mode_frames(walking_holding, kModeWindowFrames, 0, rng, false), walking_holding, false, "a"));
   const auto held_out = gyro_only_modes(8, 5);
   std::vector<MotionMode> truth;
   for (const auto& w : held_out) truth.push_back({w.state, *w.pose});

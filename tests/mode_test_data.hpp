@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/mode_trainer.hpp"
@@ -40,21 +42,26 @@ inline constexpr MotionMode kSyntheticModes[] = {{MovementState::Still, Pose::Ho
                                                  {MovementState::Walking, Pose::Pocket},
                                                  {MovementState::Running, Pose::Pocket}};
 
+/// The labelled window of `frames` (kModeWindowFrames of them) in `mode`, from `subject`.
+inline LabelledWindow labelled_window(const std::vector<ImuFrame>& frames, MotionMode mode, bool gyro, std::string subject) {
+  LabelledWindow w;
+  w.features = compute_mode_features(frames);
+  w.has_gyro = gyro;
+  w.state = mode.state;
+  w.pose = mode.pose;
+  w.subject = std::move(subject);
+  w.source = "synthetic";
+  return w;
+}
+
 /// `per_mode` windows of every synthetic mode, half of them from subject "a", half from "b".
 inline std::vector<LabelledWindow> synthetic_windows(int per_mode, unsigned seed, bool gyro = true) {
   std::mt19937 rng(seed);
   std::vector<LabelledWindow> out;
   for (const auto& mode : kSyntheticModes) {
     for (int i = 0; i < per_mode; ++i) {
-      LabelledWindow w;
       const double t0_s = 10.0 * double(rng()) / double(std::mt19937::max());  // every phase of the stride
-      w.features = compute_mode_features(mode_frames(mode, kModeWindowFrames, t0_s, rng, gyro));
-      w.has_gyro = gyro;
-      w.state = mode.state;
-      w.pose = mode.pose;
-      w.subject = i % 2 ? "a" : "b";
-      w.source = "synthetic";
-      out.push_back(w);
+      out.push_back(labelled_window(mode_frames(mode, kModeWindowFrames, t0_s, rng, gyro), mode, gyro, i % 2 ? "a" : "b"));
     }
   }
   return out;
