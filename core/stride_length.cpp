@@ -151,13 +151,18 @@ StrideFit fit_stride_params(const std::vector<WalkSegment>& segments, const Stri
   fit.variance_spread = mean_v > 0 ? std::sqrt(var_v / n) / mean_v : 0;
 
   bool fit_a = rows.size() >= 2 && fit.frequency_spread_hz >= settings.min_frequency_spread_hz;
-  bool fit_b = rows.size() >= 3 && fit.variance_spread >= settings.min_variance_spread;
+  // At one speed the segments' variance spread is not a speed: it is how the phone was held or
+  // swung in each stretch (turns, handling), and b learnt from it does not carry over. On
+  // tyrex-attitude, fitted on one walk and tested on the same user's other walks in the pose,
+  // it made Swinging walks 41-67 % too long (b from one walk's 10 s segments, applied to a walk
+  // whose |acc| varies more); so b waits for a.
+  bool fit_b = fit_a && rows.size() >= 3 && fit.variance_spread >= settings.min_variance_spread;
   std::vector<std::string> notes;
-  if (!fit_a) notes.push_back("a kept at its default: one speed only (step frequency spread " +
+  if (!fit_a) notes.push_back("a and b kept at their defaults: one speed only (step frequency spread " +
                               std::to_string(fit.frequency_spread_hz) + " Hz over " + std::to_string(rows.size()) +
                               " segment(s))");
-  if (!fit_b) notes.push_back("b kept at its default: acceleration variance spread " +
-                              std::to_string(fit.variance_spread) + " too small or too few segments");
+  else if (!fit_b) notes.push_back("b kept at its default: acceleration variance spread " +
+                                   std::to_string(fit.variance_spread) + " too small or too few segments");
   StrideParams p = solve(rows, defaults, fit_a, fit_b);
   // Implausible or rank-deficient: fewer free parameters, b first.
   if (fit_b && !plausible(p, rows)) {

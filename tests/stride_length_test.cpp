@@ -107,6 +107,38 @@ TEST(StrideLengthTest, OneSpeedOnlyFitsTheOffsetAndSaysSo) {
   EXPECT_NEAR(fit4.params.c, fit.params.c, 1e-9);
 }
 
+TEST(StrideLengthTest, OneSpeedKeepsBAtItsDefaultHoweverTheVarianceSpreads) {
+  // One walk at one speed whose stretches differ only in |acc| variance (a turn, the phone
+  // handled): the variances would pin b exactly, but b learnt at one speed does not carry over
+  // to the user's next walk, so it stays at the default with a, and c takes the whole distance.
+  const StrideParams truth{0.35, 0.004, 0.12};
+  const StrideParams defaults{0.26, 0.0, 0.22};
+  std::vector<WalkSegment> stretches;
+  for (double variance : {2.0, 6.0, 12.0, 20.0}) stretches.push_back(walk(truth, 50, 1.8, variance));
+  const StrideFit fit = fit_stride_params(stretches, defaults);
+  EXPECT_GT(fit.variance_spread, 0.15);  // enough spread for b, were there two speeds
+  EXPECT_FALSE(fit.fitted_a);
+  EXPECT_FALSE(fit.fitted_b);
+  EXPECT_NE(fit.note.find("a and b kept at their defaults: one speed only"), std::string::npos) << fit.note;
+  EXPECT_EQ(fit.params.a, defaults.a);
+  EXPECT_EQ(fit.params.b, defaults.b);
+  StrideModel model;
+  model.set_params(Pose::Holding, fit.params);
+  double predicted = 0, truth_m = 0;
+  for (const auto& s : stretches) {
+    truth_m += s.distance_m;
+    for (const auto& e : s.events) predicted += model.event_length_m(Pose::Holding, e);
+  }
+  EXPECT_NEAR(predicted, truth_m, 1e-9);
+
+  // The same stretches at two speeds: now a and b are both learnt, exactly.
+  for (std::size_t i = 0; i < stretches.size(); i += 2) stretches[i] = walk(truth, 50, 2.2, 4.0 + 4.0 * i);
+  const StrideFit two_speeds = fit_stride_params(stretches, defaults);
+  EXPECT_TRUE(two_speeds.fitted_a);
+  EXPECT_TRUE(two_speeds.fitted_b);
+  EXPECT_NEAR(two_speeds.params.b, truth.b, 1e-6);
+}
+
 TEST(StrideLengthTest, FitRejectsInputWithNothingToFit) {
   const StrideParams d = default_stride_params(Pose::Holding);
   EXPECT_THROW(fit_stride_params({}, d), std::invalid_argument);

@@ -3,6 +3,7 @@
 // motion capture, IPIN landmarks), reports the distance-walked error before (population
 // defaults) and after, and cross-validates: fitted on one walk of a user, tested on that
 // user's other walks in the same pose.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/step_tools.hpp"
+#include "core/error_stats.hpp"
 
 namespace pdr::cli {
 
@@ -43,6 +45,23 @@ double truth_distance_m(const Walk& walk) {
   double d = 0;
   for (const WalkSegment& s : walk.segments) d += s.distance_m;
   return d;
+}
+
+constexpr double kCrossWithin_percent = 5;  // the bar for a user's other walks
+
+// How the cross-validated pairs did: how many within kCrossWithin_percent, and the median
+// absolute error with the population defaults and with the one-walk calibration.
+json cross_summary_json(const json& cross) {
+  std::vector<double> before, after;
+  for (const auto& c : cross) {
+    before.push_back(std::abs(c["error_before_percent"].get<double>()));
+    after.push_back(std::abs(c["error_after_percent"].get<double>()));
+  }
+  const auto within = std::count_if(after.begin(), after.end(), [](double e) { return e <= kCrossWithin_percent; });
+  return {{"pairs", cross.size()}, {"within_percent", kCrossWithin_percent}, {"pairs_within", within},
+          {"median_abs_error_before_percent", percentile(before, 50)},
+          {"median_abs_error_after_percent", percentile(after, 50)},
+          {"max_abs_error_after_percent", after.empty() ? NAN : *std::max_element(after.begin(), after.end())}};
 }
 
 json fit_json(const StrideFit& fit) {
@@ -104,8 +123,13 @@ int cmd_calibrate_stride(const Words& words) {
   if (const auto out = args.option("out")) io::write_file(*out, model.to_json().dump(2) + "\n");
 
   if (args.flag("json")) {
-    std::cout << json{{"fits", poses}, {"recordings", rows}, {"cross_validation", cross}, {"skipped", skipped},
-                      {"stride_params", model.to_json()}}.dump(1)
+    std::cout << json{{"fits", poses},
+                      {"recordings", rows},
+                      {"cross_validation", cross},
+                      {"cross_validation_summary", cross_summary_json(cross)},
+                      {"skipped", skipped},
+                      {"stride_params", model.to_json()}}
+                     .dump(1)
               << "\n";
     return 0;
   }
@@ -130,6 +154,12 @@ int cmd_calibrate_stride(const Words& words) {
                   c["tested_on"].get<std::string>().c_str(), c["error_before_percent"].get<double>(),
                   c["error_after_percent"].get<double>());
     }
+    const json summary = cross_summary_json(cross);
+    std::printf("%zu of %zu pairs within %.0f %%; median |error| %.1f %% before, %.1f %% after (worst %.1f %%)\n",
+                summary["pairs_within"].get<std::size_t>(), summary["pairs"].get<std::size_t>(), kCrossWithin_percent,
+                summary["median_abs_error_before_percent"].get<double>(),
+                summary["median_abs_error_after_percent"].get<double>(),
+                summary["max_abs_error_after_percent"].get<double>());
   }
   for (const auto& s : skipped) std::printf("skipped (no ground truth): %s\n", s.get<std::string>().c_str());
   if (const auto out = args.option("out")) std::printf("parameters written to %s\n", out->c_str());
