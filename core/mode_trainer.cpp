@@ -22,6 +22,12 @@ bool is_pose_geometry(std::string_view name) {
   }
   return false;
 }
+// Which device axis a limb turns the phone about is how it sits in the hand or pocket, not the
+// pose: on tyrex-attitude Guillaume's running pocket phone turns about its y axis, Jakob's
+// about x, and the augmentation's half turns cannot make a share of one axis carry over.
+bool is_gyro_axis_share(std::string_view name) {
+  return name == "gyro_x_share" || name == "gyro_y_share" || name == "gyro_z_share";
+}
 bool is_magnitude(std::string_view name) { return name.starts_with("acc_norm") || name.starts_with("gyro_total"); }
 bool is_orientation_free(std::string_view name) {
   if (is_pose_geometry(name)) return false;  // made for the pose stage, not in the older sets
@@ -175,7 +181,7 @@ std::vector<std::size_t> pose_feature_indices(PoseFeatureSet set, bool uses_gyro
       case PoseFeatureSet::SpectrumAndVariances: wanted = !f.time_domain || is_variance(f.name); break;
       case PoseFeatureSet::OrientationFree: wanted = is_orientation_free(f.name); break;
       case PoseFeatureSet::GeometryAndCadence:
-        wanted = is_pose_geometry(f.name) || f.name == "gravity_x_abs_cos" ||
+        wanted = (is_pose_geometry(f.name) && !is_gyro_axis_share(f.name)) || f.name == "gravity_x_abs_cos" ||
                  (is_magnitude(f.name) && (!f.time_domain || is_variance(f.name)));
         break;
     }

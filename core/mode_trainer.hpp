@@ -43,9 +43,10 @@ enum class PoseFeatureSet {
   SpectrumAndVariances,      // the paper's choice: frequency features and variances
   OrientationFree,           // magnitudes, gyro totals and gravity cosines, time and spectrum
   // How the phone sits and moves relative to gravity (the pose geometry of mode_features.hpp,
-  // with |gravity x|) plus the variances and spectra of |acc| and of the gyro total: nothing
-  // that changes sign when the phone is upside down or at the other ear, so a tree learnt on
-  // one walker's grip has less of it to memorise.
+  // with |gravity x|, without the per-axis gyro shares) plus the variances and spectra of |acc|
+  // and of the gyro total: nothing that changes sign when the phone is upside down or at the
+  // other ear, nor with the device axis a limb turns it about, so a tree learnt on one walker's
+  // grip has less of it to memorise.
   GeometryAndCadence,
 };
 

@@ -71,9 +71,11 @@ TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
   }
   const auto c = confusion(truth, predicted);
   // Measured with the built-in settings (orientation-free+cadence, C = 1, depth 4), every
-  // window classified with its gyroscope: state 0.978, combined 0.856, pose 0.862 (0.979,
-  // 0.802, 0.813 while one gyro-less window sent every window to the accelerometer-only set).
+  // window classified with its gyroscope: state 0.978, combined 0.892, pose 0.904 (0.856 and
+  // 0.862 while the pose set held the per-axis gyro shares: the running pocket tree learnt
+  // Guillaume's axis; 0.802 and 0.813 while one gyro-less window sent every window to the
+  // accelerometer-only set).
   EXPECT_GT(c.state.accuracy(), 0.95);
-  EXPECT_GT(c.combined.accuracy(), 0.83);
-  EXPECT_GT(c.pose.accuracy(), 0.84);
+  EXPECT_GT(c.combined.accuracy(), 0.87);
+  EXPECT_GT(c.pose.accuracy(), 0.88);
 }

@@ -1,8 +1,13 @@
 // Unit tests for core/mode_trainer.cpp: grouped cross-validation and the one-standard-error rule.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <random>
 
+#include "core/mode_features.hpp"
 #include "core/mode_trainer.hpp"
 #include "mode_test_data.hpp"
 
@@ -80,6 +85,32 @@ TEST(ModeTrainerTest, CrossValidationMatchesTrainingEachCandidateAlone) {
   }
   // Depth 0 cannot tell Holding from Pocket while walking: the deeper trees must score higher.
   EXPECT_GT(scores[1].accuracy(), scores[0].accuracy());
+}
+
+TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurnsThePhoneAbout) {
+  // A pocket walk (phone upright: gravity on y, the leg turning it about x), and the same walk
+  // with the phone turned a quarter about its long axis in the pocket, so the leg turns it about
+  // z. The pose set must see the same pose: one walker's pocket is another's turned phone.
+  std::mt19937 rng(5);
+  const std::vector<ImuFrame> frames =
+      test::mode_frames({MovementState::Walking, Pose::Pocket}, kModeWindowFrames, 0.3, rng);
+  const Eigen::Matrix3d quarter_turn = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  std::vector<ImuFrame> turned = frames;
+  for (auto& f : turned) {
+    f.acc = quarter_turn * f.acc;
+    f.gyro = quarter_turn * f.gyro;
+  }
+  const ModeFeatureVector a = compute_mode_features(frames), b = compute_mode_features(turned);
+  const auto table = mode_feature_table();
+  const auto features = pose_feature_indices(PoseFeatureSet::GeometryAndCadence, true);
+  ASSERT_FALSE(features.empty());
+  for (const std::size_t i : features) {
+    EXPECT_NEAR(a[i], b[i], 0.02 * std::max(1.0, std::abs(a[i]))) << table[i].name;
+  }
+  // What the turn does change: the share of the rotation about x goes to z.
+  const std::size_t x_share = *mode_feature_index("gyro_x_share"), z_share = *mode_feature_index("gyro_z_share");
+  EXPECT_GT(a[x_share], 0.9);
+  EXPECT_GT(b[z_share], 0.9);
 }
 
 }  // namespace
