@@ -20,6 +20,22 @@ WalkSegment walk(const StrideParams& truth, int steps, double frequency_hz, doub
   return s;
 }
 
+// The distance the model with `params` gives the events of `segments`, and the true one, metres.
+double predicted_distance_m(const StrideParams& params, const std::vector<WalkSegment>& segments) {
+  StrideModel model;
+  model.set_params(Pose::Holding, params);
+  double distance = 0;
+  for (const auto& s : segments) {
+    for (const auto& e : s.events) distance += model.event_length_m(Pose::Holding, e);
+  }
+  return distance;
+}
+double true_distance_m(const std::vector<WalkSegment>& segments) {
+  double distance = 0;
+  for (const auto& s : segments) distance += s.distance_m;
+  return distance;
+}
+
 }  // namespace
 
 TEST(StrideLengthTest, ModelGivesStepsTimesStepLengthWithinPhysicalBounds) {
@@ -94,11 +110,7 @@ TEST(StrideLengthTest, OneSpeedOnlyFitsTheOffsetAndSaysSo) {
   EXPECT_EQ(fit.params.a, defaults.a);
   EXPECT_EQ(fit.params.b, defaults.b);
   // ... and reproduces that walk's distance exactly.
-  StrideModel model;
-  model.set_params(Pose::Holding, fit.params);
-  double distance = 0;
-  for (const auto& e : one[0].events) distance += model.event_length_m(Pose::Holding, e);
-  EXPECT_NEAR(distance, one[0].distance_m, 1e-9);
+  EXPECT_NEAR(predicted_distance_m(fit.params, one), true_distance_m(one), 1e-9);
 
   // Several segments of the same walk, still one speed: the same answer.
   std::vector<WalkSegment> same(4, walk(truth, 50, 1.8, 6.0));
@@ -122,14 +134,7 @@ TEST(StrideLengthTest, OneSpeedKeepsBAtItsDefaultHoweverTheVarianceSpreads) {
   EXPECT_NE(fit.note.find("a and b kept at their defaults: one speed only"), std::string::npos) << fit.note;
   EXPECT_EQ(fit.params.a, defaults.a);
   EXPECT_EQ(fit.params.b, defaults.b);
-  StrideModel model;
-  model.set_params(Pose::Holding, fit.params);
-  double predicted = 0, truth_m = 0;
-  for (const auto& s : stretches) {
-    truth_m += s.distance_m;
-    for (const auto& e : s.events) predicted += model.event_length_m(Pose::Holding, e);
-  }
-  EXPECT_NEAR(predicted, truth_m, 1e-9);
+  EXPECT_NEAR(predicted_distance_m(fit.params, stretches), true_distance_m(stretches), 1e-9);
 
   // The same stretches at two speeds: now a and b are both learnt, exactly.
   for (std::size_t i = 0; i < stretches.size(); i += 2) stretches[i] = walk(truth, 50, 2.2, 4.0 + 4.0 * i);
