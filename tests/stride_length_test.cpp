@@ -36,6 +36,15 @@ double true_distance_m(const std::vector<WalkSegment>& segments) {
   return distance;
 }
 
+// The one-speed answer: a and b at their defaults, and c alone reproduces the distance walked.
+void expect_offset_only_fit(const StrideFit& fit, const StrideParams& defaults, const std::vector<WalkSegment>& segments) {
+  EXPECT_FALSE(fit.fitted_a);
+  EXPECT_FALSE(fit.fitted_b);
+  EXPECT_EQ(fit.params.a, defaults.a);
+  EXPECT_EQ(fit.params.b, defaults.b);
+  EXPECT_NEAR(predicted_distance_m(fit.params, segments), true_distance_m(segments), 1e-9);
+}
+
 }  // namespace
 
 TEST(StrideLengthTest, ModelGivesStepsTimesStepLengthWithinPhysicalBounds) {
@@ -104,13 +113,8 @@ TEST(StrideLengthTest, OneSpeedOnlyFitsTheOffsetAndSaysSo) {
   // One walk, one speed: the total distance fixes c only.
   const std::vector<WalkSegment> one{walk(truth, 200, 1.8, 6.0)};
   const StrideFit fit = fit_stride_params(one, defaults);
-  EXPECT_FALSE(fit.fitted_a);
-  EXPECT_FALSE(fit.fitted_b);
+  expect_offset_only_fit(fit, defaults, one);
   EXPECT_NE(fit.note.find("one speed"), std::string::npos) << fit.note;
-  EXPECT_EQ(fit.params.a, defaults.a);
-  EXPECT_EQ(fit.params.b, defaults.b);
-  // ... and reproduces that walk's distance exactly.
-  EXPECT_NEAR(predicted_distance_m(fit.params, one), true_distance_m(one), 1e-9);
 
   // Several segments of the same walk, still one speed: the same answer.
   std::vector<WalkSegment> same(4, walk(truth, 50, 1.8, 6.0));
@@ -129,12 +133,8 @@ TEST(StrideLengthTest, OneSpeedKeepsBAtItsDefaultHoweverTheVarianceSpreads) {
   for (double variance : {2.0, 6.0, 12.0, 20.0}) stretches.push_back(walk(truth, 50, 1.8, variance));
   const StrideFit fit = fit_stride_params(stretches, defaults);
   EXPECT_GT(fit.variance_spread, 0.15);  // enough spread for b, were there two speeds
-  EXPECT_FALSE(fit.fitted_a);
-  EXPECT_FALSE(fit.fitted_b);
+  expect_offset_only_fit(fit, defaults, stretches);
   EXPECT_NE(fit.note.find("a and b kept at their defaults: one speed only"), std::string::npos) << fit.note;
-  EXPECT_EQ(fit.params.a, defaults.a);
-  EXPECT_EQ(fit.params.b, defaults.b);
-  EXPECT_NEAR(predicted_distance_m(fit.params, stretches), true_distance_m(stretches), 1e-9);
 
   // The same stretches at two speeds: now a and b are both learnt, exactly.
   for (std::size_t i = 0; i < stretches.size(); i += 2) stretches[i] = walk(truth, 50, 2.2, 4.0 + 4.0 * i);
