@@ -1,6 +1,7 @@
 #include "core/mode_evaluation.hpp"
 
 #include <algorithm>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -14,8 +15,6 @@ MotionMode mode_of(int label) {
   const int poses = int(std::size(kAllPoses));
   return {MovementState(label / poses), Pose(label % poses)};
 }
-
-std::string mode_name(const MotionMode& m) { return std::string(to_string(m.state)) + "/" + std::string(to_string(m.pose)); }
 
 std::vector<std::size_t> all_features(bool uses_gyro) {
   std::vector<std::size_t> out;
@@ -137,16 +136,52 @@ ModeConfusion confusion(std::span<const MotionMode> truth, std::span<const Motio
     for (const auto& m : *list) modes.insert(mode_label(m));
   }
   std::vector<std::string> mode_names, state_names, pose_names;
-  for (int m : modes) mode_names.push_back(mode_name(mode_of(m)));
+  for (int m : modes) mode_names.push_back(to_string(mode_of(m)));
   for (auto s : kAllStates) state_names.emplace_back(to_string(s));
   for (auto p : kAllPoses) pose_names.emplace_back(to_string(p));
   std::vector<std::pair<std::string, std::string>> combined, state, pose;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    combined.emplace_back(mode_name(truth[i]), mode_name(predicted[i]));
+    combined.emplace_back(to_string(truth[i]), to_string(predicted[i]));
     state.emplace_back(to_string(truth[i].state), to_string(predicted[i].state));
     pose.emplace_back(to_string(truth[i].pose), to_string(predicted[i].pose));
   }
   return {matrix(mode_names, combined), matrix(state_names, state), matrix(pose_names, pose)};
+}
+
+std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const MotionMode> truth,
+                                                                std::span<const MotionMode> predicted,
+                                                                std::span<const std::string> recordings) {
+  if (truth.size() != predicted.size() || truth.size() != recordings.size()) {
+    throw std::invalid_argument("walking_running_scores_by_recording: truth, prediction and recordings differ in length");
+  }
+  std::vector<RecordingScore> scores;
+  std::vector<std::map<int, int>> wrong;  // per score: mode label -> windows given it wrongly
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i].state != MovementState::Walking && truth[i].state != MovementState::Running) continue;
+    auto it = std::find_if(scores.begin(), scores.end(), [&](const RecordingScore& s) { return s.recording == recordings[i]; });
+    if (it == scores.end()) {
+      RecordingScore score;
+      score.recording = recordings[i];
+      scores.push_back(std::move(score));
+      wrong.emplace_back();
+      it = scores.end() - 1;
+    }
+    ++it->windows;
+    if (predicted[i] == truth[i]) {
+      ++it->correct;
+    } else {
+      ++wrong[std::size_t(it - scores.begin())][mode_label(predicted[i])];
+    }
+  }
+  for (std::size_t k = 0; k < scores.size(); ++k) {
+    for (const auto& [label, n] : wrong[k]) {  // ascending label: the first of equals wins
+      if (n > scores[k].most_confused_windows) {
+        scores[k].most_confused_with = mode_of(label);
+        scores[k].most_confused_windows = n;
+      }
+    }
+  }
+  return scores;
 }
 
 }  // namespace pdr

@@ -3,6 +3,7 @@
 // matrices of the combined mode, the movement state and the pose, with per-class accuracy,
 // for the proposed SVM + trees and the baselines (flat SVM over all modes, kNN, MLP).
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -50,5 +51,23 @@ struct ModeConfusion {
 
 /// Throws std::invalid_argument when the two lists differ in length.
 ModeConfusion confusion(std::span<const MotionMode> truth, std::span<const MotionMode> predicted);
+
+/// One recording's walking and running windows (true state Walking or Running) scored on the
+/// combined mode: where a pooled accuracy comes from, and what a user's own recording that
+/// scores low is taken for.
+struct RecordingScore {
+  std::string recording;
+  int windows = 0;
+  int correct = 0;
+  std::optional<MotionMode> most_confused_with;  // the wrong mode given most often; nullopt: none
+  int most_confused_windows = 0;                 // windows given that mode
+};
+
+/// One score per recording that has walking or running windows, in order of first appearance;
+/// ties for the most frequent wrong mode go to the first in (state, pose) order. Throws
+/// std::invalid_argument when the three lists differ in length.
+std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const MotionMode> truth,
+                                                                std::span<const MotionMode> predicted,
+                                                                std::span<const std::string> recordings);
 
 }  // namespace pdr

@@ -27,6 +27,10 @@ std::string_view to_string(MovementState state) {
   return "?";
 }
 
+std::string to_string(const MotionMode& mode) {
+  return std::string(to_string(mode.state)) + "/" + std::string(to_string(mode.pose));
+}
+
 std::string_view to_string(Pose pose) {
   switch (pose) {
     case Pose::Holding: return "Holding";

@@ -2,6 +2,7 @@
 // Motion mode = movement state x phone pose (the paper's 16 combinations), plus Still.
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace pdr {
@@ -22,6 +23,7 @@ inline constexpr Pose kAllPoses[] = {Pose::Holding, Pose::Calling, Pose::Swingin
 
 std::string_view to_string(MovementState state);
 std::string_view to_string(Pose pose);
+std::string to_string(const MotionMode& mode);  // "Walking/Pocket"
 /// Case-insensitive name ("walking", "Pocket"); nullopt for anything else.
 std::optional<MovementState> parse_movement_state(std::string_view name);
 std::optional<Pose> parse_pose(std::string_view name);

@@ -23,6 +23,40 @@ TEST(ModeEvaluationTest, ConfusionCountsAndPerClassAccuracy) {
   EXPECT_THROW(confusion(truth, std::vector<MotionMode>{wh}), std::invalid_argument);
 }
 
+TEST(ModeEvaluationTest, ScoresEachRecordingsWalkingAndRunningWindowsAndWhatTheyAreTakenFor) {
+  const MotionMode wp{MovementState::Walking, Pose::Pocket}, wc{MovementState::Walking, Pose::Calling},
+      wh{MovementState::Walking, Pose::Holding}, rs{MovementState::Running, Pose::Swinging},
+      ws{MovementState::Walking, Pose::Swinging}, still{MovementState::Still, Pose::Pocket};
+  // "pocket": 5 walking windows, 2 read as Calling and 1 as Holding, and one Still window
+  // (read wrongly, but not a walking window); "swing": 2 running windows, both right.
+  const std::vector<MotionMode> truth{wp, still, wp, rs, wp, wp, wp, rs};
+  const std::vector<MotionMode> predicted{wc, wh, wp, rs, wh, wc, wp, rs};
+  const std::vector<std::string> recordings{"pocket", "pocket", "pocket", "swing", "pocket", "pocket", "pocket", "swing"};
+  const auto scores = walking_running_scores_by_recording(truth, predicted, recordings);
+  ASSERT_EQ(scores.size(), 2u);
+  EXPECT_EQ(scores[0].recording, "pocket");
+  EXPECT_EQ(scores[0].windows, 5);
+  EXPECT_EQ(scores[0].correct, 2);
+  ASSERT_TRUE(scores[0].most_confused_with);
+  EXPECT_EQ(*scores[0].most_confused_with, wc);
+  EXPECT_EQ(scores[0].most_confused_windows, 2);
+  EXPECT_EQ(scores[1].recording, "swing");
+  EXPECT_EQ(scores[1].windows, 2);
+  EXPECT_EQ(scores[1].correct, 2);
+  EXPECT_FALSE(scores[1].most_confused_with);
+  EXPECT_EQ(scores[1].most_confused_windows, 0);
+
+  // A tie goes to the first mode in (state, pose) order: Walking/Holding before Walking/Swinging.
+  const std::vector<MotionMode> tie_truth{wp, wp}, tie_predicted{ws, wh};
+  const auto tie = walking_running_scores_by_recording(tie_truth, tie_predicted, std::vector<std::string>{"a", "a"});
+  ASSERT_EQ(tie.size(), 1u);
+  EXPECT_EQ(*tie[0].most_confused_with, wh);
+  EXPECT_EQ(tie[0].most_confused_windows, 1);
+
+  EXPECT_THROW(walking_running_scores_by_recording(truth, predicted, std::vector<std::string>{"pocket"}),
+               std::invalid_argument);
+}
+
 TEST(ModeEvaluationTest, EveryMethodLearnsTheSyntheticModes) {
   const auto train = test::synthetic_windows(16, 1), held_out = test::synthetic_windows(8, 2);
   ModeMethodSettings settings;

@@ -3,6 +3,8 @@
 // random split and leave-one-subject-out, for the proposed SVM + trees and each baseline.
 // SVM + trees chooses its features and hyper-parameters inside each fold's training part
 // (the trainer's grid and one-standard-error rule), so no score has seen its test windows.
+// Each result also scores every recording's walking and running windows, with the wrong mode
+// they are most often given (printed for SVM + trees, leave-one-subject-out).
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -27,6 +29,7 @@ struct Result {
   ModeMethod method;
   ModeConfusion confusion;
   double moving_accuracy = 0;  // combined accuracy over windows whose true state is Walking or Running
+  std::vector<RecordingScore> by_recording;
 };
 
 nlohmann::json matrix_json(const ConfusionMatrix& m) {
@@ -50,12 +53,12 @@ void print_matrix(const char* title, const ConfusionMatrix& m) {
   }
 }
 
-double moving_accuracy(const std::vector<MotionMode>& truth, const std::vector<MotionMode>& predicted) {
+// Combined accuracy over all the walking and running windows of the recordings.
+double moving_accuracy(const std::vector<RecordingScore>& scores) {
   int n = 0, correct = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    if (truth[i].state != MovementState::Walking && truth[i].state != MovementState::Running) continue;
-    ++n;
-    correct += truth[i] == predicted[i];
+  for (const auto& score : scores) {
+    n += score.windows;
+    correct += score.correct;
   }
   return n ? double(correct) / n : 0.0;
 }
@@ -99,9 +102,10 @@ void select_for(Fold& fold, const std::vector<LabelledWindow>& windows) {
   fold.selection["settings"] = to_json(s.chosen);
 }
 
-// Pooled truth and predictions of `method` over `folds`.
+// Pooled truth, predictions and recordings of `method` over `folds`.
 void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<Fold>& folds,
-               ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted) {
+               ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted,
+               std::vector<std::string>& recordings) {
   for (const Fold& fold : folds) {
     std::vector<LabelledWindow> train, test;
     for (std::size_t i = 0; i < windows.size(); ++i) (fold.in_test[i] ? test : train).push_back(windows[i]);
@@ -109,7 +113,9 @@ void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, co
     const auto p = train_and_predict(method, train, test, settings);
     predicted.insert(predicted.end(), p.begin(), p.end());
     for (const auto& w : test) {
-      if (w.pose && !w.augmented) truth.push_back({w.state, *w.pose});
+      if (!w.pose || w.augmented) continue;
+      truth.push_back({w.state, *w.pose});
+      recordings.push_back(w.source);
     }
   }
 }
@@ -161,20 +167,32 @@ int eval_modes(const Words& words) {
   for (ModeMethod method : kAllModeMethods) {
     for (const std::string split : {"random-60/40", "leave-one-subject-out"}) {
       std::vector<MotionMode> truth, predicted;
-      run_folds(method, windows, splits[split], {}, truth, predicted);
-      results.push_back({split, method, confusion(truth, predicted), moving_accuracy(truth, predicted)});
+      std::vector<std::string> recordings;
+      run_folds(method, windows, splits[split], {}, truth, predicted, recordings);
+      auto by_recording = walking_running_scores_by_recording(truth, predicted, recordings);
+      const double moving = moving_accuracy(by_recording);
+      results.push_back({split, method, confusion(truth, predicted), moving, std::move(by_recording)});
     }
   }
 
   if (args.flag("json")) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& r : results) {
+      nlohmann::json by_recording = nlohmann::json::array();
+      for (const auto& score : r.by_recording) {
+        by_recording.push_back({{"recording", score.recording},
+                                {"windows", score.windows},
+                                {"correct", score.correct},
+                                {"most_confused_with", score.most_confused_with ? to_string(*score.most_confused_with) : ""},
+                                {"most_confused_windows", score.most_confused_windows}});
+      }
       rows.push_back({{"split", r.split},
                       {"method", to_string(r.method)},
                       {"combined", matrix_json(r.confusion.combined)},
                       {"state", matrix_json(r.confusion.state)},
                       {"pose", matrix_json(r.confusion.pose)},
-                      {"walking_running_combined_accuracy", r.moving_accuracy}});
+                      {"walking_running_combined_accuracy", r.moving_accuracy},
+                      {"walking_running_by_recording", by_recording}});
     }
     std::cout << nlohmann::json{{"dataset", "tyrex-attitude"}, {"subjects", subjects}, {"selection", selection}, {"results", rows}}.dump(2)
               << "\n";
@@ -191,6 +209,18 @@ int eval_modes(const Words& words) {
     print_matrix("combined mode", r.confusion.combined);
     print_matrix("movement state", r.confusion.state);
     print_matrix("pose", r.confusion.pose);
+  }
+  for (const auto& r : results) {
+    if (r.split != "leave-one-subject-out" || r.method != ModeMethod::SvmTrees) continue;
+    std::printf("\n%s, %s, walking/running windows per recording\n", r.split.c_str(), to_string(r.method).data());
+    std::printf("  %-54s %7s %7s   most often read as\n", "recording", "windows", "right");
+    for (const auto& score : r.by_recording) {
+      std::printf("  %-54s %7d %6.1f%%", score.recording.c_str(), score.windows, 100.0 * score.correct / score.windows);
+      if (score.most_confused_with) {
+        std::printf("   %s (%d)", to_string(*score.most_confused_with).c_str(), score.most_confused_windows);
+      }
+      std::printf("\n");
+    }
   }
   std::printf("\nsummary (combined / walking+running combinations / state / pose, %%)\n");
   for (const auto& r : results) {

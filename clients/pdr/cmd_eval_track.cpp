@@ -159,8 +159,7 @@ int eval_track(const Words& words) {
     const auto name = io::parse_tyrex_name(path.filename().string());
     if (!name || !name->mode) continue;
     const Recording rec = io::load_recording(path);
-    const std::string group = std::string(to_string(name->mode->state)) + "/" + std::string(to_string(name->mode->pose)) +
-                              (name->disturbed ? " Dist" : " NoDist");
+    const std::string group = to_string(*name->mode) + (name->disturbed ? " Dist" : " NoDist");
     PipelineSettings recording_settings = settings;
     if (true_modes) recording_settings.forced_mode = name->mode;
     results.push_back(evaluate_tyrex(rec, estimated_track(rec, recording_settings, tyrex_calibration), group));

@@ -26,7 +26,7 @@ int cmd_modes(const Words& words) {
     if (auto d = recognizer.update(frame)) decisions.push_back(*d);
   }
   std::map<std::string, int> counts;
-  for (const auto& d : decisions) counts[std::string(to_string(d.smoothed.state)) + "/" + std::string(to_string(d.smoothed.pose))]++;
+  for (const auto& d : decisions) counts[to_string(d.smoothed)]++;
   const auto common = [&](double t_s) { return t_s + recording.common_minus_sensor_s; };
 
   if (args.flag("json")) {
