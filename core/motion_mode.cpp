@@ -27,10 +27,6 @@ std::string_view to_string(MovementState state) {
   return "?";
 }
 
-std::string to_string(const MotionMode& mode) {
-  return std::string(to_string(mode.state)) + "/" + std::string(to_string(mode.pose));
-}
-
 std::string_view to_string(Pose pose) {
   switch (pose) {
     case Pose::Holding: return "Holding";
@@ -39,6 +35,10 @@ std::string_view to_string(Pose pose) {
     case Pose::Pocket: return "Pocket";
   }
   return "?";
+}
+
+std::string to_string(const MotionMode& mode) {
+  return std::string(to_string(mode.state)) + "/" + std::string(to_string(mode.pose));
 }
 
 std::optional<MovementState> parse_movement_state(std::string_view name) {

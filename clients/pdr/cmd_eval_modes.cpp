@@ -28,8 +28,7 @@ struct Result {
   std::string split;
   ModeMethod method;
   ModeConfusion confusion;
-  double moving_accuracy = 0;  // combined accuracy over windows whose true state is Walking or Running
-  std::vector<RecordingScore> by_recording;
+  std::vector<RecordingScore> by_recording;  // windows whose true state is Walking or Running
 };
 
 nlohmann::json matrix_json(const ConfusionMatrix& m) {
@@ -169,9 +168,8 @@ int eval_modes(const Words& words) {
       std::vector<MotionMode> truth, predicted;
       std::vector<std::string> recordings;
       run_folds(method, windows, splits[split], {}, truth, predicted, recordings);
-      auto by_recording = walking_running_scores_by_recording(truth, predicted, recordings);
-      const double moving = moving_accuracy(by_recording);
-      results.push_back({split, method, confusion(truth, predicted), moving, std::move(by_recording)});
+      results.push_back({split, method, confusion(truth, predicted),
+                         walking_running_scores_by_recording(truth, predicted, recordings)});
     }
   }
 
@@ -191,7 +189,7 @@ int eval_modes(const Words& words) {
                       {"combined", matrix_json(r.confusion.combined)},
                       {"state", matrix_json(r.confusion.state)},
                       {"pose", matrix_json(r.confusion.pose)},
-                      {"walking_running_combined_accuracy", r.moving_accuracy},
+                      {"walking_running_combined_accuracy", moving_accuracy(r.by_recording)},
                       {"walking_running_by_recording", by_recording}});
     }
     std::cout << nlohmann::json{{"dataset", "tyrex-attitude"}, {"subjects", subjects}, {"selection", selection}, {"results", rows}}.dump(2)
@@ -204,7 +202,7 @@ int eval_modes(const Words& words) {
   }
   for (const auto& r : results) {
     std::printf("\n== %s, %s: combined %.1f%% (walking/running combinations %.1f%%), state %.1f%%, pose %.1f%%\n", r.split.c_str(),
-                to_string(r.method).data(), 100 * r.confusion.combined.accuracy(), 100 * r.moving_accuracy,
+                to_string(r.method).data(), 100 * r.confusion.combined.accuracy(), 100 * moving_accuracy(r.by_recording),
                 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
     print_matrix("combined mode", r.confusion.combined);
     print_matrix("movement state", r.confusion.state);
@@ -225,7 +223,7 @@ int eval_modes(const Words& words) {
   std::printf("\nsummary (combined / walking+running combinations / state / pose, %%)\n");
   for (const auto& r : results) {
     std::printf("  %-22s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
-                100 * r.moving_accuracy, 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
+                100 * moving_accuracy(r.by_recording), 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
   }
   return 0;
 }
