@@ -30,11 +30,13 @@ struct LabelledWindow {
   bool augmented = false;    // a rotated copy (training only): evaluation skips these
 };
 
-/// Named feature sets the selection chooses among. Both stage-1 sets hold the spectrum of
-/// |acc|: the step rate (and its power in the running band, 2.5-4 Hz) is what tells running
-/// from a vigorous walk for any walker, while variances scale with how vigorously one walks
-/// (Jakob's swinging walk has the |acc| variance of Guillaume's run); a selection within one
-/// walker's data cannot see that, so it is not left to choose.
+/// Named feature sets the selection chooses among. Both stage-1 sets hold the spectra of
+/// |acc| and of the gyro total: the step rate (and the power in the running band, 2.5-4 Hz)
+/// and the rate at which the limb carrying the phone turns (on tyrex-attitude a swinging arm's
+/// dominant rotation is 0.55-0.75 Hz walking and 1.3-1.4 Hz running, median per walk) tell
+/// running from a vigorous walk for any walker, while variances scale with how vigorously one
+/// walks (Jakob's swinging walk has the |acc| variance of Guillaume's run); a selection within
+/// one walker's data cannot see that, so it is not left to choose.
 enum class StateFeatureSet {
   AllTimeAndCadence,          // mean, variance, energy of every axis and both magnitudes
   OrientationFreeAndCadence,  // the magnitudes' statistics and the axis variances: no gravity direction

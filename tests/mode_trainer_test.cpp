@@ -113,5 +113,39 @@ TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurn
   EXPECT_GT(b[z_share], 0.9);
 }
 
+TEST(ModeTrainerTest, StateFeaturesTellHowFastTheLimbCarryingThePhoneTurns) {
+  // The same steps, the phone turning as fast and as far (same gyro variance), at an arm
+  // swing's walking rate (2 cycles per window, 0.78 Hz) or its running rate (4 cycles,
+  // 1.56 Hz): only the spectrum of the gyro total tells them apart, and both stage-1 sets
+  // must carry it, since variances scale with how vigorously one walks.
+  auto window = [](double cycles) {
+    std::vector<ImuFrame> frames(kModeWindowFrames);
+    for (std::size_t n = 0; n < frames.size(); ++n) {
+      const double t = double(n) / kModeSampleRateHz;
+      const double turn = 2 * std::numbers::pi * cycles * double(n) / double(kModeWindowFrames);
+      frames[n].t_s = t;
+      frames[n].acc = Eigen::Vector3d(0, 0, 9.81 + 2 * std::sin(2 * std::numbers::pi * 1.9 * t));
+      frames[n].gyro = Eigen::Vector3d(3 * std::sin(turn), 0, 0);
+      frames[n].has_gyro = true;
+    }
+    return compute_mode_features(frames);
+  };
+  const ModeFeatureVector walking = window(2), running = window(4);
+  const std::size_t dominant = *mode_feature_index("gyro_total_dominant_hz");
+  const auto table = mode_feature_table();
+  for (const auto set : {StateFeatureSet::AllTimeAndCadence, StateFeatureSet::OrientationFreeAndCadence}) {
+    const auto features = state_feature_indices(set, true);
+    EXPECT_NE(std::find(features.begin(), features.end(), dominant), features.end()) << to_string(set);
+    for (const std::size_t i : features) {
+      if (table[i].time_domain && table[i].name.starts_with("gyro")) {  // its statistics, not the swing fit
+        EXPECT_NEAR(walking[i], running[i], 0.01 * std::max(1.0, std::abs(walking[i]))) << table[i].name;
+      }
+    }
+    for (const std::size_t i : state_feature_indices(set, false)) EXPECT_FALSE(table[i].needs_gyro) << table[i].name;
+  }
+  EXPECT_NEAR(walking[dominant], 2 * kModeSampleRateHz / double(kModeWindowFrames), 0.1);
+  EXPECT_NEAR(running[dominant], 4 * kModeSampleRateHz / double(kModeWindowFrames), 0.1);
+}
+
 }  // namespace
 }  // namespace pdr
