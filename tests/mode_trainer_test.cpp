@@ -114,10 +114,10 @@ TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurn
 }
 
 TEST(ModeTrainerTest, StateFeaturesTellHowFastTheLimbCarryingThePhoneTurns) {
-  // The same steps, the phone turning as fast and as far (same gyro variance), at an arm
-  // swing's walking rate (2 cycles per window, 0.78 Hz) or its running rate (4 cycles,
-  // 1.56 Hz): only the spectrum of the gyro total tells them apart, and both stage-1 sets
-  // must carry it, since variances scale with how vigorously one walks.
+  // The same steps and the same gyro amplitude (so the same gyro variance), the phone turning
+  // at an arm swing's walking rate (2 cycles per window, 0.78 Hz) or its running rate (4
+  // cycles, 1.56 Hz): only the spectrum of the gyro total tells them apart, and both stage-1
+  // sets must carry it, since variances scale with how vigorously one walks.
   auto window = [](double cycles) {
     std::vector<ImuFrame> frames(kModeWindowFrames);
     for (std::size_t n = 0; n < frames.size(); ++n) {
