@@ -165,7 +165,7 @@ std::vector<std::size_t> state_feature_indices(StateFeatureSet set, bool uses_gy
     const auto& f = table[i];
     const bool time_wanted =
         f.time_domain && (set == StateFeatureSet::AllTimeAndCadence || is_orientation_free(f.name) || is_variance(f.name));
-    const bool cadence = !f.time_domain && (f.name.starts_with("acc_norm") || f.name.starts_with("gyro_total"));
+    const bool cadence = !f.time_domain && is_magnitude(f.name);  // the spectra of |acc| and of the gyro total
     if ((time_wanted || cadence) && usable(f, uses_gyro)) out.push_back(i);
   }
   return out;
