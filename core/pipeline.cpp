@@ -209,15 +209,20 @@ void Pipeline::set_mode(double t_s, MotionMode mode) {
 }
 
 void Pipeline::on_step(const StepEvent& step) {
-  // The frames of this step or stride: from the previous event (or one period back) to now.
+  // The frames of this step or stride: from the previous event (or one period back) to the
+  // event; the scratch goes on to the newest frame, which the detector gives the event out after.
   const double t0 = last_step_t_s_ ? std::max(*last_step_t_s_, step.t_s - step.period_s) : step.t_s - step.period_s;
   last_step_t_s_ = step.t_s;
   stride_scratch_.clear();
+  std::size_t stride_frames = 0;
   for (std::size_t i = 0; i < recent_frames_.size(); ++i) {
     const ImuFrame& f = recent_frames_[i];
-    if (f.t_s > t0 && f.t_s <= step.t_s) stride_scratch_.push_back(f);
+    if (f.t_s <= t0) continue;
+    stride_scratch_.push_back(f);
+    if (f.t_s <= step.t_s) stride_frames = stride_scratch_.size();
   }
-  const HeadingEstimate h = heading_.update(stride_scratch_, mode_.pose);
+  const std::span<const ImuFrame> since_t0(stride_scratch_);
+  const HeadingEstimate h = heading_.update(since_t0.first(stride_frames), mode_.pose);
 
   double heading_deg = std::isfinite(h.heading_rad) ? h.heading_rad * kRadToDeg : NAN;
   if (std::isfinite(heading_deg) && heading_offset_pending_) {
@@ -237,7 +242,15 @@ void Pipeline::on_step(const StepEvent& step) {
   const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
   PositionEvent e;
   e.t_s = step.t_s;
-  e.heading_deg = heading_deg;
+  // The turn rate from the event's start to the newest frame: on tyrex-attitude's Texting walks
+  // it explains the phone's lead better than the heading change between the events (pipeline
+  // heading error p75 14.7 against 18.7 degrees; 19.4 without a lead).
+  const auto turn_rate = turn_rate_rad_s(since_t0);
+  const double lead_rad =
+      turn_rate ? lever_arm_lead_rad(settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)], *turn_rate,
+                                     length_m / step.period_s)
+                : 0.0;
+  e.heading_deg = wrap_deg(heading_deg + lead_rad * kRadToDeg);
   const double psi = e.heading_deg * kDegToRad;
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);

@@ -23,6 +23,7 @@
 #include "core/conditioning.hpp"
 #include "core/hard_iron_refiner.hpp"
 #include "core/heading_estimator.hpp"
+#include "core/lever_arm.hpp"
 #include "core/magnetometer_calibration.hpp"
 #include "core/mode_model.hpp"
 #include "core/mode_recognizer.hpp"
@@ -46,7 +47,7 @@ struct PositionEvent {
   double t_s = 0;          // sensor clock of the event
   double east_m = 0;       // position, metres east of the origin
   double north_m = 0;      // position, metres north of the origin
-  double heading_deg = 0;  // walking direction, clockwise from north
+  double heading_deg = 0;  // direction the phone moved over the event, clockwise from north
   double length_m = 0;     // horizontal length of this step or stride
   int steps = 0;           // 1 or 2
   MotionMode mode;
@@ -106,6 +107,9 @@ struct PipelineSettings {
   // the hard iron it leaves over (core/hard_iron_refiner); off: the calibration is applied as it is.
   bool refine_hard_iron = true;
   HardIronRefinerSettings hard_iron = kDefaultHardIronRefinerSettings;
+  // Each position is headed where the phone moves: in a turn a phone held in front leads the
+  // direction it points (core/lever_arm).
+  LeverArmSettings lever_arm = kDefaultLeverArmSettings;
 };
 
 class Pipeline {

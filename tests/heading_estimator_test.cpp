@@ -193,6 +193,15 @@ TEST(HeadingDatasetTest, TextingScreenAxisFollowsTheWalk) {
   EXPECT_LT(offset.at("p50_deg").get<double>(), 16);
 }
 
+TEST(HeadingDatasetTest, PipelineHeadsWhereAPhoneHeldInFrontMoves) {
+  const auto evaluated = heading_eval("Jakob_Nexus5_NoDist_Texting");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const auto& pipeline = evaluated->at("recordings").at(0).at("methods").at("pipeline");
+  // Measured 2026-12-18: p75 15.4 degrees with the pipeline's lever arm (core/lever_arm), 21.8
+  // headed where the phone points; the captured floor, which has no lever arm, is 14.8.
+  EXPECT_LT(pipeline.at("p75_deg").get<double>(), 18);
+}
+
 TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
   const auto evaluated = heading_eval("");
   if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";

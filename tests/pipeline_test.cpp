@@ -12,6 +12,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/mode_dataset.hpp"
+#include "core/angle.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
 #include "core/track_alignment.hpp"
@@ -20,18 +21,20 @@ using namespace pdr;
 
 namespace {
 
-// A phone held flat in front (screen up, top pointing north) by someone walking north at
-// `step_hz` steps per second: vertical acceleration bounces once per step, the field points
-// north and down (dip 60 degrees), no rotation.
-std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0) {
+// A phone held flat in front (screen up, top pointing where the walker goes) by someone walking
+// north at `step_hz` steps per second and turning clockwise at `turn_rad_s` from t = 0: vertical
+// acceleration bounces once per step, the field points north and down (dip 60 degrees).
+std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0, double turn_rad_s = 0) {
   std::vector<RawSample> samples;
-  const Eigen::Vector3d field(0, 47.0 * std::cos(M_PI / 3), -47.0 * std::sin(M_PI / 3));
+  const double horizontal = 47.0 * std::cos(M_PI / 3), down = 47.0 * std::sin(M_PI / 3);
   for (int i = 0; i < static_cast<int>(duration_s * 200); ++i) {
     const double t = t0_s + i / 200.0;
+    const double heading = turn_rad_s * (t - t0_s);
     const double bounce = 2.5 * std::sin(2 * M_PI * step_hz * t);
     const double sway = 0.8 * std::sin(M_PI * step_hz * t);  // lateral, once per stride
     samples.push_back({SensorType::Accelerometer, t, {sway, 0.3 * bounce, 9.81 + bounce}});
-    samples.push_back({SensorType::Gyroscope, t, {0, 0, 0}});
+    samples.push_back({SensorType::Gyroscope, t, {0, 0, -turn_rad_s}});  // clockwise: about -up
+    const Eigen::Vector3d field(-horizontal * std::sin(heading), horizontal * std::cos(heading), -down);
     if (i % 4 == 0) samples.push_back({SensorType::Magnetometer, t, field});
   }
   return samples;
@@ -109,6 +112,29 @@ TEST(PipelineTest, CountsTheStepsOfASyntheticWalkAndMovesAlongOneDirection) {
   for (const auto& e : track) {
     EXPECT_TRUE(std::isfinite(e.east_m) && std::isfinite(e.north_m) && std::isfinite(e.heading_deg));
     EXPECT_EQ(e.mode, (MotionMode{MovementState::Walking, Pose::Holding}));
+  }
+}
+
+TEST(PipelineTest, HeadsWhereAPhoneHeldInFrontMovesInATurn) {
+  // Turning clockwise at 0.5 rad/s: a phone 0.3 m ahead of the turning axis moves at
+  // atan(0.3 * 0.5 / v) clockwise of where it points; at the ear it moves where it points.
+  const double turn_rad_s = 0.5;
+  const auto samples = synthetic_walk(30, 2.0, 0, turn_rad_s);
+  for (const Pose pose : {Pose::Holding, Pose::Calling}) {
+    PipelineSettings with = holding(), without = holding();
+    with.forced_mode = without.forced_mode = MotionMode{MovementState::Walking, pose};
+    without.lever_arm.forward_m = {0, 0, 0, 0};
+    Pipeline p_with(with), p_without(without);
+    const auto led = positions(run(p_with, samples)), pointed = positions(run(p_without, samples));
+    ASSERT_EQ(led.size(), pointed.size());
+    ASSERT_GT(led.size(), 40u);
+    for (std::size_t i = led.size() / 2; i < led.size(); ++i) {  // the turn under way
+      ASSERT_GT(led[i].length_m, 0);
+      const double speed_m_s = led[i].length_m / (led[i].t_s - led[i - 1].t_s);
+      const double expected_deg = pose == Pose::Holding ? rad_to_deg(std::atan(0.3 * turn_rad_s / speed_m_s)) : 0.0;
+      EXPECT_NEAR(rad_to_deg(wrap_angle(deg_to_rad(led[i].heading_deg - pointed[i].heading_deg))), expected_deg, 0.5)
+          << to_string(pose) << " at " << led[i].t_s << " s";
+    }
   }
 }
 

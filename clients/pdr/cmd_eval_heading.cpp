@@ -13,7 +13,9 @@
 // direction, chosen in hindsight per recording (the mean of the true walking direction in device
 // axes), headed with the captured orientation instead of the magnetometer and the accelerometer.
 // What it misses is the walker's own: the phone does not point where the walker goes (a turn, a
-// glance at the screen, an arm swing that is not symmetric).
+// glance at the screen, an arm swing that is not symmetric). It has no lever arm: a phone held in
+// front moves towards the turn from where it points, which the pipeline adds (core/lever_arm) and
+// which can take it under this floor on the Texting walks.
 //
 // The "pipeline" method is not composed here: it is the heading of every position the real
 // streaming Pipeline (what pdrd and `pdr eval track` run) emits for the recording, with the same

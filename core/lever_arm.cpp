@@ -1,0 +1,30 @@
+#include "core/lever_arm.hpp"
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace pdr {
+
+std::optional<double> turn_rate_rad_s(std::span<const ImuFrame> frames) {
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  for (const auto& f : frames) acc += f.acc;
+  if (!acc.allFinite() || !(acc.norm() > 0)) return std::nullopt;
+  const Eigen::Vector3d up = acc.normalized();  // the accelerometer reads up when held still
+  double sum = 0;
+  int n = 0;
+  for (const auto& f : frames) {
+    if (!f.has_gyro || !f.gyro.allFinite()) continue;
+    sum += f.gyro.dot(up);
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return -sum / n;  // gyro . up is counter-clockwise seen from above
+}
+
+double lever_arm_lead_rad(double forward_m, double turn_rate_rad_s, double speed_m_s) {
+  if (!(speed_m_s > 0) || !std::isfinite(speed_m_s) || !std::isfinite(turn_rate_rad_s)) return 0;
+  return std::atan(forward_m * turn_rate_rad_s / speed_m_s);
+}
+
+}  // namespace pdr
