@@ -20,6 +20,7 @@ HeadingEstimator::HeadingEstimator(const HeadingEstimatorSettings& settings)
       attitude_(settings.attitude),
       offset_(settings.offset),
       vote_(settings.ambiguity_vote),
+      swing_vote_(settings.ambiguity_vote),
       disturbance_(settings.magnetic_reference, settings.disturbance),
       reference_tracker_(settings.reference_tracker),
       buffer_(kBufferFrames) {
@@ -30,6 +31,7 @@ void HeadingEstimator::reset() {
   attitude_.reset();
   offset_.reset();
   vote_.reset();
+  swing_vote_.reset();
   reference_tracker_.reset();
   buffer_.clear();
   last_vertical_rotation_rad_ = 0;
@@ -167,17 +169,27 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
 
   // Per-method headings, magnetic north.
   double offset = HeadingEstimate::kNone, pca = HeadingEstimate::kNone, pca_ga = HeadingEstimate::kNone;
+  double swing_axis = HeadingEstimate::kNone;
+  // The pose's walking reference: PCA-GA, in Swinging the arm's rotation axis.
+  double walking = HeadingEstimate::kNone;
   if (const auto axes = stride_axes(stride)) {
     e.pca_ga = pca_ga_heading(stride, *axes, pose);
     if (e.pca_ga) {
       vote_.apply(pose, *e.pca_ga);
       pca_ga = e.pca_ga->heading_rad;
     }
+    if (pose == Pose::Swinging) e.swing_axis = swing_axis_heading(stride, *axes);
+    if (e.swing_axis) {
+      swing_vote_.apply(pose, *e.swing_axis);
+      swing_axis = e.swing_axis->heading_rad;
+    }
+    walking = pose == Pose::Swinging ? swing_axis : pca_ga;
     if (const auto h = stride_pca(stride, *axes, e.pca_ga ? pca_ga : heading_rad_)) pca = *h;
-    // The offset learns only from strides where PCA and PCA-GA agree: on a held phone each
-    // alone is often tens of degrees off (tyrex-attitude Texting, Phoning).
-    const bool agree = std::abs(wrap_angle(pca - pca_ga)) < settings_.offset_reference_agreement_rad;
-    std::optional<double> reference = agree ? std::optional<double>(pca_ga) : std::nullopt;
+    // The offset learns only from strides where PCA's axis and the walking reference agree: on
+    // a held phone each alone is often tens of degrees off (tyrex-attitude Texting, Phoning).
+    // As axes: PCA's direction was resolved towards PCA-GA, not towards the swing axis.
+    const bool agree = std::abs(wrap_angle(2 * (pca - walking))) / 2 < settings_.offset_reference_agreement_rad;
+    std::optional<double> reference = agree ? std::optional<double>(walking) : std::nullopt;
     if (reference && (pose == Pose::Swinging || pose == Pose::Pocket) && std::isfinite(variance_rad2_) &&
         variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
       const double predicted = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
@@ -190,14 +202,15 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
   // The offset method in every pose once it has learnt: on tyrex-attitude a device direction
   // with a constant offset follows the walk within 5-14 degrees (median, every pose but
   // Swinging), while a single stride's PCA-GA right vector is 20-75 degrees off even with the
-  // captured attitude. PCA-GA remains the offset's reference and the fallback.
-  const double magnetic = std::isfinite(offset) ? offset : pca_ga;
+  // captured attitude. The walking reference remains the offset's reference and the fallback.
+  const double magnetic = std::isfinite(offset) ? offset : walking;
 
   fuse(e, magnetic, pose);
   const auto true_north = [&](double h) { return std::isfinite(h) ? wrap_angle(h + settings_.declination_rad) : h; };
   e.offset_rad = true_north(offset);
   e.pca_rad = true_north(pca);
   e.pca_ga_rad = true_north(pca_ga);
+  e.swing_axis_rad = true_north(swing_axis);
   e.magnetic_rad = true_north(magnetic);
   if (std::isfinite(variance_rad2_)) {
     e.heading_rad = true_north(heading_rad_);

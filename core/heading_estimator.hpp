@@ -7,7 +7,8 @@
 // Robust heading: a one-state Kalman filter on the heading. Each stride it is predicted
 // with the gyro-integrated rotation about the vertical since the previous stride, and
 // corrected with the magnetic heading of the offset method once it has learnt (in every pose:
-// see update()), PCA-GA before. A disturbed stride's correction counts for less the further its
+// see update()), before that the pose's walking reference: PCA-GA, in Swinging the arm's rotation
+// axis. A disturbed stride's correction counts for less the further its
 // field departs from the undisturbed one (its variance grows with the square of the departure:
 // a stray field of d microtesla turns a horizontal field H by up to d / H radians), so the
 // gyroscope carries the heading past magnets, and once the field is clean again the
@@ -54,10 +55,13 @@ struct HeadingEstimate {
   double offset_rad = kNone;    // heading-offset method
   double pca_rad = kNone;       // traditional PCA, ambiguity resolved towards PCA-GA
   double pca_ga_rad = kNone;    // PCA-GA, sign by the pose's ambiguity cue voted over the pose
-  double magnetic_rad = kNone;  // the robust heading's input: offset once learnt, else PCA-GA
+  double swing_axis_rad = kNone;  // Swinging only: the arm's rotation axis (swing_axis_heading)
+  double magnetic_rad = kNone;  // the robust heading's input: offset once learnt, else the
+                                // pose's walking reference (PCA-GA; in Swinging the swing axis)
 
   double gyro_heading_change_rad = 0;  // clockwise rotation since the previous stride
   std::optional<PcaGaResult> pca_ga;   // PCA-GA details (right vector, cue margin)
+  std::optional<PcaGaResult> swing_axis;  // the swing axis's, in Swinging
   std::optional<FieldGeometry> field;  // stride's mean field strength and dip
   MagneticDisturbance::Assessment disturbance;
 };
@@ -144,7 +148,8 @@ class HeadingEstimator {
   HeadingEstimatorSettings settings_;
   AttitudeFilter attitude_;
   HeadingOffset offset_;
-  RightVectorVote vote_;
+  RightVectorVote vote_;        // PCA-GA's
+  RightVectorVote swing_vote_;  // the swing axis's
   MagneticDisturbance disturbance_;
   MagneticReferenceTracker reference_tracker_;  // used when no reference is given
   RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames

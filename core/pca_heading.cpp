@@ -70,6 +70,30 @@ Sign thigh_flexion_sign(std::span<const ImuFrame> frames, const Eigen::Vector3d&
   return {peak < -trough ? -1.0 : 1.0, std::abs(peak + trough) / (peak - trough)};
 }
 
+// The right vector's sign by the cue and the heading of the forward vector up x right.
+std::optional<PcaGaResult> signed_right_heading(const Eigen::Vector3d& raw, const Eigen::Vector3d& eigenvalues,
+                                                AmbiguityCue cue, std::span<const ImuFrame> frames,
+                                                const EarthAxes& axes) {
+  PcaGaResult r;
+  r.eigenvalues = eigenvalues;
+  r.cue = cue;
+  Sign s;
+  switch (cue) {
+    case AmbiguityCue::ScreenForward: s = forward_axis_sign(raw, axes, Eigen::Vector3d::UnitY()); break;
+    case AmbiguityCue::MouthForward: s = forward_axis_sign(raw, axes, -Eigen::Vector3d::UnitY()); break;
+    case AmbiguityCue::ArmSwing: s = arm_swing_sign(frames, raw, axes); break;
+    case AmbiguityCue::ThighFlexion: s = thigh_flexion_sign(frames, raw); break;
+  }
+  r.right = s.sign * raw;
+  r.flipped = s.sign < 0;
+  r.cue_margin = s.margin;
+  // Forward = up x right; its heading equals the signed angle from east to the right vector.
+  const auto heading = heading_of(axes, axes.up.cross(r.right));
+  if (!heading) return std::nullopt;
+  r.heading_rad = *heading;
+  return r;
+}
+
 }  // namespace
 
 std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en,
@@ -117,25 +141,31 @@ std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, cons
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   if (eig.info() != Eigen::Success) return std::nullopt;
 
-  PcaGaResult r;
-  r.eigenvalues = eig.eigenvalues().reverse();
-  r.cue = ambiguity_cue(pose);
-  const Eigen::Vector3d raw = eig.eigenvectors().col(0);  // smallest eigenvalue first
-  Sign s;
-  switch (r.cue) {
-    case AmbiguityCue::ScreenForward: s = forward_axis_sign(raw, axes, Eigen::Vector3d::UnitY()); break;
-    case AmbiguityCue::MouthForward: s = forward_axis_sign(raw, axes, -Eigen::Vector3d::UnitY()); break;
-    case AmbiguityCue::ArmSwing: s = arm_swing_sign(frames, raw, axes); break;
-    case AmbiguityCue::ThighFlexion: s = thigh_flexion_sign(frames, raw); break;
+  // The smallest eigenvalue's eigenvector comes first.
+  return signed_right_heading(eig.eigenvectors().col(0), eig.eigenvalues().reverse(), ambiguity_cue(pose), frames,
+                              axes);
+}
+
+std::optional<PcaGaResult> swing_axis_heading(std::span<const ImuFrame> frames, const EarthAxes& axes) {
+  if (!usable(frames)) return std::nullopt;
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (const auto& f : frames) {
+    if (!f.has_gyro || !f.gyro.allFinite()) continue;
+    moment += f.gyro * f.gyro.transpose();
+    ++n;
   }
-  r.right = s.sign * raw;
-  r.flipped = s.sign < 0;
-  r.cue_margin = s.margin;
-  // Forward = up x right; its heading equals the signed angle from east to the right vector.
-  const auto heading = heading_of(axes, axes.up.cross(r.right));
-  if (!heading) return std::nullopt;
-  r.heading_rad = *heading;
-  return r;
+  if (n < 3) return std::nullopt;
+  moment /= n;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(moment);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(2) > 0)) return std::nullopt;
+  // The largest eigenvalue's eigenvector comes last; its vertical part is the turn and the tilt
+  // of the swing plane, not the walker's right.
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2);
+  const Eigen::Vector3d horizontal = axis - axis.dot(axes.up) * axes.up;
+  if (horizontal.norm() < 0.1) return std::nullopt;
+  return signed_right_heading(horizontal.normalized(), eig.eigenvalues().reverse(), AmbiguityCue::ArmSwing, frames,
+                              axes);
 }
 
 }  // namespace pdr

@@ -1,5 +1,6 @@
 #pragma once
-// Walking direction over one stride from the accelerations' principal axes.
+// Walking direction over one stride from the principal axes of the accelerations (and, for a
+// swinging arm, of the rotation rate).
 //  - Traditional PCA: the first principal axis of the horizontal accelerations (earth
 //    frame). It gives a line, not a direction: the 180-degree ambiguity is resolved against
 //    a reference heading supplied by the caller.
@@ -7,6 +8,8 @@
 //    axes; walking accelerates the phone forward and up, so the third (smallest) eigenvector
 //    is the walker's right vector. Its sign is resolved per pose, then it is projected onto
 //    the horizontal plane and the heading is the signed angle from east to it.
+//  - Swing axis (Swinging, beyond the paper): the same right vector from the gyroscope's
+//    principal axis (see swing_axis_heading).
 
 #include <Eigen/Core>
 #include <optional>
@@ -50,5 +53,14 @@ struct PcaGaResult {
 /// computed.
 std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes,
                                           Pose pose);
+
+/// Swinging, beyond the paper: the arm swings like a pendulum about the walker's right axis
+/// through the shoulder, so the principal axis of the gyroscope's rate over a stride (of its
+/// second moment) is the right vector, whichever way the hand grips the phone. It is projected
+/// onto the horizontal plane and signed by the ArmSwing cue; `eigenvalues` are the rate's,
+/// (rad/s)^2. On tyrex-attitude's NoDist Swinging walks its heading error is 11.2 / 20.5
+/// degrees at p50 / p75 against PCA-GA's 48.6 / 77.1. nullopt with fewer than 3 gyroscope
+/// frames, non-finite accelerations, no rotation, or an axis within 6 degrees of vertical.
+std::optional<PcaGaResult> swing_axis_heading(std::span<const ImuFrame> frames, const EarthAxes& axes);
 
 }  // namespace pdr

@@ -59,9 +59,29 @@ TEST(HeadingEstimatorTest, EveryMethodFindsAStraightWalk) {
     EXPECT_LT(error_deg(e.pca_ga_rad, walk.heading_rad), 1) << to_string(pose);
     EXPECT_LT(error_deg(e.pca_rad, walk.heading_rad), 1) << to_string(pose);
     EXPECT_LT(error_deg(e.offset_rad, walk.heading_rad), 1) << to_string(pose);
+    if (pose == Pose::Swinging) EXPECT_LT(error_deg(e.swing_axis_rad, walk.heading_rad), 1);
+    else EXPECT_TRUE(std::isnan(e.swing_axis_rad)) << to_string(pose);
     EXPECT_FALSE(e.magnetically_disturbed);
     EXPECT_GT(e.uncertainty_rad, 0);
     EXPECT_LT(e.uncertainty_rad, walk.heading_rad);
+  }
+}
+
+TEST(HeadingEstimatorTest, SwingingIsHeadedByTheArmsRotationAxis) {
+  // Sideways acceleration larger than the forward one turns PCA-GA's right vector forward (90
+  // degrees off); the swing axis is the robust heading's reference and first heading.
+  synthetic::SyntheticWalk walk;
+  walk.heading_rad = deg_to_rad(30);
+  walk.arm_rate_rad_s = 0.5;
+  walk.lateral_amplitude = 2.0;
+  HeadingEstimator estimator(with_reference(walk));
+  HeadingEstimate e;
+  for (int i = 0; i < 10; ++i) {
+    e = estimator.update(walk.stride(i * walk.stride_s), Pose::Swinging);
+    ASSERT_GT(error_deg(e.pca_ga_rad, walk.heading_rad), 80);
+    EXPECT_LT(error_deg(e.swing_axis_rad, walk.heading_rad), 1);
+    EXPECT_LT(error_deg(e.magnetic_rad, walk.heading_rad), 1);
+    EXPECT_LT(error_deg(e.heading_rad, walk.heading_rad), 1);
   }
 }
 
@@ -237,6 +257,20 @@ TEST(HeadingDatasetTest, GyroStabilisedUpHoldsOnASwingingArm) {
   // plain mean acceleration (the hand's centripetal acceleration), 2.6 gyro-stabilised.
   EXPECT_GT(r.at("gravity_tilt_error_p50_deg").get<double>(), 8);
   EXPECT_LT(r.at("gyro_stabilised_tilt_error_p50_deg").get<double>(), 4);
+}
+
+TEST(HeadingDatasetTest, SwingAxisFollowsASwingingArmWherePcaGaDoesNot) {
+  const auto evaluated = heading_eval("NoDist_Swinging");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  ASSERT_EQ(evaluated->at("recordings").size(), 2u);
+  for (const auto& r : evaluated->at("recordings")) {
+    const auto& methods = r.at("methods");
+    // Measured 2026-12-18, p75: swing axis 16.8 (Guillaume) and 27.8 degrees (Jakob), PCA-GA
+    // 83.6 and 60.1.
+    const double swing_axis = methods.at("swing axis").at("p75_deg").get<double>();
+    EXPECT_LT(swing_axis, 35) << r.at("name");
+    EXPECT_LT(swing_axis, 0.6 * methods.at("PCA-GA").at("p75_deg").get<double>()) << r.at("name");
+  }
 }
 
 TEST(HeadingDatasetTest, CapturedFloorIsUnderEveryMethod) {

@@ -102,6 +102,47 @@ TEST(PcaHeadingTest, SwingingSignFromTheArmRotationWhateverTheGrip) {
   }
 }
 
+TEST(PcaHeadingTest, SwingAxisIsTheArmsRotationAxisWhateverTheAccelerations) {
+  // A swinging hand whose sideways acceleration outgrows the forward one: the accelerations'
+  // smallest axis is then forward, and PCA-GA is 90 degrees off. The arm still turns about the
+  // walker's right, and the swing axis finds it in either grip.
+  const Eigen::Matrix3d upside_down = (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
+  const Eigen::Matrix3d sideways = (Eigen::Matrix3d() << 0, 0, 1, 0, 1, 0, -1, 0, 0).finished();
+  for (const Eigen::Matrix3d& grip : {upside_down, sideways}) {
+    synthetic::SyntheticWalk walk;
+    walk.heading_rad = deg_to_rad(-35);
+    walk.device_in_walker = grip;
+    walk.arm_rate_rad_s = 0.8;
+    walk.lateral_amplitude = 2.0;
+    const auto frames = walk.stride(0);
+    const auto pca_ga = pca_ga_heading(frames, axes_of(walk), Pose::Swinging);
+    ASSERT_TRUE(pca_ga);
+    EXPECT_GT(error_deg(pca_ga->heading_rad, walk.heading_rad), 80);
+    const auto r = swing_axis_heading(frames, axes_of(walk));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->cue, AmbiguityCue::ArmSwing);
+    EXPECT_LT(error_deg(r->heading_rad, walk.heading_rad), 0.5);
+    EXPECT_GT(r->cue_margin, 0.5);
+    EXPECT_NEAR(r->eigenvalues(0), 0.8 * 0.8 / 2, 0.01) << "the mean square of the arm's rate";
+  }
+}
+
+TEST(PcaHeadingTest, SwingAxisNeedsAHorizontalRotation) {
+  synthetic::SyntheticWalk walk;
+  walk.arm_rate_rad_s = 0.8;
+  auto frames = walk.stride(0);
+  for (auto& f : frames) f.has_gyro = false;
+  EXPECT_FALSE(swing_axis_heading(frames, axes_of(walk))) << "no gyroscope";
+  frames = walk.stride(0);
+  for (auto& f : frames) f.gyro = Eigen::Vector3d(0, 0, 0.5);  // the phone turns about up only
+  EXPECT_FALSE(swing_axis_heading(frames, axes_of(walk))) << "a vertical axis";
+  for (auto& f : frames) f.gyro.setZero();
+  EXPECT_FALSE(swing_axis_heading(frames, axes_of(walk))) << "no rotation";
+  frames = walk.stride(0);
+  frames[5].acc.x() = std::nan("");
+  EXPECT_FALSE(swing_axis_heading(frames, axes_of(walk))) << "a non-finite acceleration";
+}
+
 TEST(PcaHeadingTest, PcaGaRejectsTooFewOrBadFrames) {
   synthetic::SyntheticWalk walk;
   auto frames = walk.stride(0);

@@ -53,8 +53,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-enum Method { kOffset, kPca, kPcaGa, kRobust, kPipeline, kCaptured, kMethods };
-constexpr const char* kMethodNames[kMethods] = {"offset", "PCA", "PCA-GA", "robust", "pipeline", "captured"};
+enum Method { kOffset, kPca, kPcaGa, kSwingAxis, kRobust, kPipeline, kCaptured, kMethods };
+constexpr const char* kMethodNames[kMethods] = {"offset",     "PCA",    "PCA-GA",  "swing axis",
+                                                "robust",     "pipeline", "captured"};
 
 constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
 // A pipeline position belongs to a step event this close: both come from the same conditioner
@@ -341,7 +342,7 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
     previous_truth = truth;
     previous_t_s = e.t_s;
     // The composed methods against this stride's truth; the pipeline against its own stride's (below).
-    const double estimates[kPipeline] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.heading_rad};
+    const double estimates[kPipeline] = {h.offset_rad, h.pca_rad, h.pca_ga_rad, h.swing_axis_rad, h.heading_rad};
     for (int m = 0; m < kPipeline; ++m) s.field_north_error_rad[m] = wrap_angle(estimates[m] - truth);
     s.field_north_error_rad[kPipeline] = std::numeric_limits<double>::quiet_NaN();
     s.field_north_error_rad[kCaptured] = std::numeric_limits<double>::quiet_NaN();
@@ -482,6 +483,7 @@ json run_heading_eval(const EvalHeadingOptions& options) {
   out["captured"] =
       "not a method: one fixed device direction chosen in hindsight per recording, headed with the captured "
       "orientation (no magnetometer, no accelerometer): the floor under the offset method";
+  out["swing_axis"] = "Swinging only: the horizontal part of the gyroscope's principal axis over the stride";
   out["pipeline_truth"] =
       "the same over one stride (two steps at the walk's median step interval) centred on the frames the "
       "pipeline headed the position over (since its previous position)";

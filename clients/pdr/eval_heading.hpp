@@ -18,10 +18,10 @@ struct EvalHeadingOptions {
 
 /// Every walking recording of the folder (Texting, AR, Phoning, Swinging, FrontPocket,
 /// BackPocket; NoDist and Dist). The result: per recording, per motion and pooled (NoDist and
-/// Dist walking), for each method (offset, PCA, PCA-GA, robust, and "pipeline": the heading of
-/// each position the streaming Pipeline emits, i.e. what pdrd runs) the absolute heading error
-/// percentiles in degrees, the ambiguity resolution rate, and each pooled group's sorted
-/// absolute errors for cumulative plots. Throws std::runtime_error when nothing was found.
+/// Dist walking), for each method (offset, PCA, PCA-GA, "swing axis" in Swinging, robust, and
+/// "pipeline": the heading of each position the streaming Pipeline emits, i.e. what pdrd runs)
+/// the absolute heading error percentiles in degrees, the ambiguity resolution rate, and each
+/// pooled group's sorted absolute errors for cumulative plots. Throws std::runtime_error when nothing was found.
 nlohmann::json run_heading_eval(const EvalHeadingOptions& options);
 
 /// The cumulative-error plot (like the paper's Fig. 19) of a run_heading_eval() result, as SVG.
