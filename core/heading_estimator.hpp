@@ -7,10 +7,10 @@
 // Robust heading: a one-state Kalman filter on the heading. Each stride it is predicted
 // with the gyro-integrated rotation about the vertical since the previous stride, and
 // corrected with the magnetic heading of the offset method once it has learnt (in every pose:
-// see update()), before that the pose's walking reference: PCA-GA, in Swinging the arm's rotation
-// axis. A disturbed stride's correction counts for less the further its
-// field departs from the undisturbed one (its variance grows with the square of the departure:
-// a stray field of d microtesla turns a horizontal field H by up to d / H radians), so the
+// see update()), before that with the pose's walking reference (PCA-GA; in Swinging the arm's
+// rotation axis). A disturbed stride's correction counts for less the further its field departs
+// from the undisturbed one (its variance grows with the square of the departure: a stray field
+// of d microtesla turns a horizontal field H by up to d / H radians), so the
 // gyroscope carries the heading past magnets, and once the field is clean again the
 // correction pulls the heading back to magnetic.
 

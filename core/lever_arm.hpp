@@ -4,11 +4,13 @@
 // of a body moving at v while turning at omega moves at atan(r * omega / v) from the direction
 // the body (and the phone's top) points, towards the turn. On tyrex-attitude's Texting walks the
 // captured phone's displacement over a stride leads its pointing direction by 0.35-0.5 s times
-// the turn rate (both walkers), which is this lead at walking speed; at the ear, swinging in the
-// hand or in a pocket the phone stays within a few centimetres of the axis (no such lead there).
+// the turn rate (both walkers), which is this lead at walking speed. At the ear and in the
+// swinging hand tyrex shows no lead that holds for both walkers, and in a pocket the front one
+// leads and the back one lags (ahead of and behind the hip), which the recogniser does not tell
+// apart: those poses have none.
 //
 // Summed over a turn the leads add up to r times the change of the forward vector, so a track
-// headed with them follows the phone and stays within r of one headed without.
+// headed with them follows the phone and stays within 2 r of one headed without.
 
 #include <array>
 #include <optional>

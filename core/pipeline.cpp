@@ -242,9 +242,9 @@ void Pipeline::on_step(const StepEvent& step) {
   const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
   PositionEvent e;
   e.t_s = step.t_s;
-  // The turn rate from the event's start to the newest frame: on tyrex-attitude's Texting walks
-  // it explains the phone's lead better than the heading change between the events (pipeline
-  // heading error p75 14.7 against 18.7 degrees; 19.4 without a lead).
+  // The turn rate from the event's start to the newest frame: on tyrex-attitude's NoDist Texting
+  // walks it explains the phone's lead better than the heading change between the events
+  // (pipeline heading error p75 14.7 against 18.7 degrees; 19.4 without a lead).
   const auto turn_rate = turn_rate_rad_s(since_t0);
   const double lead_rad =
       turn_rate ? lever_arm_lead_rad(settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)], *turn_rate,

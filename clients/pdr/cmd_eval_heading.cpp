@@ -54,8 +54,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 enum Method { kOffset, kPca, kPcaGa, kSwingAxis, kRobust, kPipeline, kCaptured, kMethods };
-constexpr const char* kMethodNames[kMethods] = {"offset",     "PCA",    "PCA-GA",  "swing axis",
-                                                "robust",     "pipeline", "captured"};
+constexpr const char* kMethodNames[kMethods] = {"offset", "PCA",      "PCA-GA",  "swing axis",
+                                                "robust", "pipeline", "captured"};
 
 constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
 // A pipeline position belongs to a step event this close: both come from the same conditioner

@@ -21,7 +21,8 @@ struct EvalHeadingOptions {
 /// Dist walking), for each method (offset, PCA, PCA-GA, "swing axis" in Swinging, robust, and
 /// "pipeline": the heading of each position the streaming Pipeline emits, i.e. what pdrd runs)
 /// the absolute heading error percentiles in degrees, the ambiguity resolution rate, and each
-/// pooled group's sorted absolute errors for cumulative plots. Throws std::runtime_error when nothing was found.
+/// pooled group's sorted absolute errors for cumulative plots. Throws std::runtime_error when
+/// nothing was found.
 nlohmann::json run_heading_eval(const EvalHeadingOptions& options);
 
 /// The cumulative-error plot (like the paper's Fig. 19) of a run_heading_eval() result, as SVG.
