@@ -2,20 +2,18 @@
 
 #include <cmath>
 
-#include <Eigen/Core>
+#include "core/attitude.hpp"
 
 namespace pdr {
 
 std::optional<double> turn_rate_rad_s(std::span<const ImuFrame> frames) {
-  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-  for (const auto& f : frames) acc += f.acc;
-  if (!acc.allFinite() || !(acc.norm() > 0)) return std::nullopt;
-  const Eigen::Vector3d up = acc.normalized();  // the accelerometer reads up when held still
+  const auto up = up_from_mean_acc(frames);  // the accelerometer reads up when held still
+  if (!up) return std::nullopt;
   double sum = 0;
   int n = 0;
   for (const auto& f : frames) {
     if (!f.has_gyro || !f.gyro.allFinite()) continue;
-    sum += f.gyro.dot(up);
+    sum += f.gyro.dot(*up);
     ++n;
   }
   if (n == 0) return std::nullopt;

@@ -30,7 +30,8 @@ inline const LeverArmSettings kDefaultLeverArmSettings{};
 
 /// Clockwise (seen from above) rotation rate about the frames' mean acceleration direction,
 /// rad/s: the walker's turn rate while the phone is held still against the body. nullopt
-/// without gyroscope frames or with a mean acceleration of zero or non-finite.
+/// without gyroscope frames or without an up (up_from_mean_acc: a non-finite acceleration, a
+/// mean under 1 m/s^2).
 std::optional<double> turn_rate_rad_s(std::span<const ImuFrame> frames);
 
 /// Clockwise angle from the direction the phone points to the direction it moves, radians:
