@@ -170,7 +170,8 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
   // Per-method headings, magnetic north.
   double offset = HeadingEstimate::kNone, pca = HeadingEstimate::kNone, pca_ga = HeadingEstimate::kNone;
   double swing_axis = HeadingEstimate::kNone;
-  // The pose's walking reference: PCA-GA, in Swinging the arm's rotation axis.
+  // The pose's walking reference: PCA-GA, in Swinging the arm's rotation axis where the
+  // gyroscope gives one.
   double walking = HeadingEstimate::kNone;
   if (const auto axes = stride_axes(stride)) {
     e.pca_ga = pca_ga_heading(stride, *axes, pose);
@@ -183,7 +184,7 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
       swing_vote_.apply(pose, *e.swing_axis);
       swing_axis = e.swing_axis->heading_rad;
     }
-    walking = pose == Pose::Swinging ? swing_axis : pca_ga;
+    walking = e.swing_axis ? swing_axis : pca_ga;
     if (const auto h = stride_pca(stride, *axes, e.pca_ga ? pca_ga : heading_rad_)) pca = *h;
     // The offset learns only from strides where PCA's axis and the walking reference agree: on
     // a held phone each alone is often tens of degrees off (tyrex-attitude Texting, Phoning).

@@ -85,6 +85,19 @@ TEST(HeadingEstimatorTest, SwingingIsHeadedByTheArmsRotationAxis) {
   }
 }
 
+TEST(HeadingEstimatorTest, SwingingWithoutGyroscopeFallsBackToPcaGa) {
+  synthetic::SyntheticWalk walk;
+  walk.heading_rad = deg_to_rad(30);
+  HeadingEstimator estimator(with_reference(walk));
+  auto frames = walk.stride(0);
+  for (auto& f : frames) f.has_gyro = false;
+  const HeadingEstimate e = estimator.update(frames, Pose::Swinging);
+  EXPECT_TRUE(std::isnan(e.swing_axis_rad));
+  ASSERT_TRUE(std::isfinite(e.pca_ga_rad));
+  EXPECT_NEAR(e.magnetic_rad, e.pca_ga_rad, 1e-12);
+  EXPECT_TRUE(std::isfinite(e.heading_rad));
+}
+
 TEST(HeadingEstimatorTest, GyroCarriesTheHeadingThroughADisturbance) {
   synthetic::SyntheticWalk walk;
   walk.heading_rad = deg_to_rad(-60);
