@@ -73,6 +73,7 @@ Pipeline::Pipeline(const PipelineSettings& settings)
       conditioner_(settings.conditioning),
       hard_iron_(settings.hard_iron),
       step_detector_(settings.steps),
+      step_sway_(settings.step_sway),
       recent_frames_(kRecentFrames) {
   stride_scratch_.reserve(kRecentFrames);
   restart_stages();
@@ -88,6 +89,7 @@ void Pipeline::restart_stages() {
   step_detector_.reset();
   step_detector_.set_mode(mode_);
   restart_heading();
+  step_sway_.reset();
   recent_frames_.clear();
   newest_t_s_.reset();
   last_step_t_s_.reset();
@@ -248,7 +250,7 @@ void Pipeline::on_step(const StepEvent& step) {
   const double forward_m = settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)];
   const auto turn_rate = forward_m != 0 ? turn_rate_rad_s(since_t0) : std::nullopt;
   const double lead_rad = turn_rate ? lever_arm_lead_rad(forward_m, *turn_rate, length_m / step.period_s) : 0.0;
-  e.heading_deg = wrap_deg(heading_deg + lead_rad * kRadToDeg);
+  e.heading_deg = wrap_deg(step_sway_.filter(step.t_s, heading_deg + lead_rad * kRadToDeg, step.steps));
   const double psi = e.heading_deg * kDegToRad;
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);

@@ -30,6 +30,7 @@
 #include "core/motion_mode.hpp"
 #include "core/ring_buffer.hpp"
 #include "core/step_detector.hpp"
+#include "core/step_sway_filter.hpp"
 #include "core/stride_length.hpp"
 
 namespace pdr {
@@ -110,6 +111,9 @@ struct PipelineSettings {
   // Each position is headed where the phone moves: in a turn a phone held in front leads the
   // direction it points (core/lever_arm).
   LeverArmSettings lever_arm = kDefaultLeverArmSettings;
+  // Consecutive single steps are freed of the trunk's left-right sway (core/step_sway_filter);
+  // max_gap_s = 0 turns it off.
+  StepSwayFilterSettings step_sway = kDefaultStepSwayFilterSettings;
 };
 
 class Pipeline {
@@ -179,6 +183,7 @@ class Pipeline {
   std::optional<ModeRecognizer> recognizer_;
   StepDetector step_detector_;
   HeadingEstimator heading_;
+  StepSwayFilter step_sway_;
   RingBuffer<ImuFrame> recent_frames_;  // the last few seconds, for the stride's heading
   std::vector<ImuFrame> stride_scratch_;  // reserved once
 

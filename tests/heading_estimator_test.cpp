@@ -231,7 +231,8 @@ TEST(HeadingDatasetTest, PipelineHeadsWhereAPhoneHeldInFrontMoves) {
   if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
   const auto& pipeline = evaluated->at("recordings").at(0).at("methods").at("pipeline");
   // Measured 2026-12-18: p75 15.4 degrees with the pipeline's lever arm (core/lever_arm), 21.8
-  // headed where the phone points; the captured floor, which has no lever arm, is 14.8.
+  // headed where the phone points; the captured floor, which has no lever arm, is 14.8. Measured
+  // 2026-12-19: 13.9 with the step sway filter as well (core/step_sway_filter).
   EXPECT_LT(pipeline.at("p75_deg").get<double>(), 18);
 }
 

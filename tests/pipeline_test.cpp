@@ -24,16 +24,19 @@ namespace {
 // A phone held flat in front (screen up, top pointing where the walker goes) by someone walking
 // north at `step_hz` steps per second and turning clockwise at `turn_rad_s` from t = 0: vertical
 // acceleration bounces once per step, the field points north and down (dip 60 degrees).
-std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0, double turn_rad_s = 0) {
+// `yaw_sway_rad`: the phone also turns left and right with the trunk, once per stride.
+std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0, double turn_rad_s = 0,
+                                      double yaw_sway_rad = 0) {
   std::vector<RawSample> samples;
   const double horizontal = 47.0 * std::cos(M_PI / 3), down = 47.0 * std::sin(M_PI / 3);
   for (int i = 0; i < static_cast<int>(duration_s * 200); ++i) {
     const double t = t0_s + i / 200.0;
-    const double heading = turn_rad_s * (t - t0_s);
+    const double heading = turn_rad_s * (t - t0_s) + yaw_sway_rad * std::sin(M_PI * step_hz * t);
+    const double heading_rate = turn_rad_s + yaw_sway_rad * M_PI * step_hz * std::cos(M_PI * step_hz * t);
     const double bounce = 2.5 * std::sin(2 * M_PI * step_hz * t);
     const double sway = 0.8 * std::sin(M_PI * step_hz * t);  // lateral, once per stride
     samples.push_back({SensorType::Accelerometer, t, {sway, 0.3 * bounce, 9.81 + bounce}});
-    samples.push_back({SensorType::Gyroscope, t, {0, 0, -turn_rad_s}});  // clockwise: about -up
+    samples.push_back({SensorType::Gyroscope, t, {0, 0, -heading_rate}});  // clockwise: about -up
     const Eigen::Vector3d field(-horizontal * std::sin(heading), horizontal * std::cos(heading), -down);
     if (i % 4 == 0) samples.push_back({SensorType::Magnetometer, t, field});
   }
@@ -113,6 +116,32 @@ TEST(PipelineTest, CountsTheStepsOfASyntheticWalkAndMovesAlongOneDirection) {
     EXPECT_TRUE(std::isfinite(e.east_m) && std::isfinite(e.north_m) && std::isfinite(e.heading_deg));
     EXPECT_EQ(e.mode, (MotionMode{MovementState::Walking, Pose::Holding}));
   }
+}
+
+TEST(PipelineTest, FreesTheHeadingOfEachStepOfTheTrunksSway) {
+  // Walking north while the phone turns 10 degrees left and right with the trunk: one step's
+  // heading leans one way, the next the other (core/step_sway_filter). Without a lever arm: the
+  // lead it adds for the sway's turn rate would cancel most of the lean here.
+  const auto samples = synthetic_walk(30, 2.0, 0, 0, deg_to_rad(10));
+  PipelineSettings with = holding();
+  with.lever_arm.forward_m = {0, 0, 0, 0};
+  PipelineSettings without = with;
+  without.step_sway.max_gap_s = 0;
+  Pipeline p_with(with), p_without(without);
+  const auto filtered = positions(run(p_with, samples)), swaying = positions(run(p_without, samples));
+  ASSERT_EQ(filtered.size(), swaying.size());
+  ASSERT_GT(filtered.size(), 40u);
+  const auto spread_deg = [](const std::vector<PositionEvent>& track) {
+    double lo = 180, hi = -180;
+    for (std::size_t i = track.size() / 2; i < track.size(); ++i) {  // the heading settled
+      const double h = std::remainder(track[i].heading_deg, 360.0);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+    return hi - lo;
+  };
+  EXPECT_GT(spread_deg(swaying), 4.0);
+  EXPECT_LT(spread_deg(filtered), 0.25 * spread_deg(swaying));
 }
 
 TEST(PipelineTest, HeadsWhereAPhoneHeldInFrontMovesInATurn) {
