@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -182,6 +183,30 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
     }
   }
   return scores;
+}
+
+std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
+                                              std::span<const std::string> recordings,
+                                              std::span<const double> t_s, int vote_windows, double max_gap_s) {
+  if (predicted.size() != recordings.size() || predicted.size() != t_s.size()) {
+    throw std::invalid_argument("smoothed_by_recording: predictions, recordings and times differ in length");
+  }
+  std::vector<std::size_t> order(predicted.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return recordings[a] != recordings[b] ? recordings[a] < recordings[b] : t_s[a] < t_s[b];
+  });
+  std::vector<MotionMode> smoothed(predicted.size());
+  ModeVote vote(vote_windows);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    if (k > 0) {
+      const std::size_t previous = order[k - 1];
+      if (recordings[previous] != recordings[i] || !(t_s[i] - t_s[previous] <= max_gap_s)) vote.reset();
+    }
+    smoothed[i] = vote.add(predicted[i]);
+  }
+  return smoothed;
 }
 
 }  // namespace pdr

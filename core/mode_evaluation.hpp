@@ -12,6 +12,7 @@
 #include "core/knn_classifier.hpp"
 #include "core/mlp_classifier.hpp"
 #include "core/mode_trainer.hpp"
+#include "core/mode_vote.hpp"
 
 namespace pdr {
 
@@ -69,5 +70,14 @@ struct RecordingScore {
 std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const MotionMode> truth,
                                                                 std::span<const MotionMode> predicted,
                                                                 std::span<const std::string> recordings);
+
+/// Decisions smoothed the way ModeRecognizer smooths them (ModeVote over `vote_windows`), for
+/// held-out windows that are whole recordings: each recording's windows in time order, a new
+/// vote where consecutive ones are more than `max_gap_s` apart (a stretch without labels).
+/// Returned in the order given. Throws std::invalid_argument when the lists differ in length
+/// or vote_windows is out of ModeVote's range.
+std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
+                                              std::span<const std::string> recordings,
+                                              std::span<const double> t_s, int vote_windows, double max_gap_s);
 
 }  // namespace pdr

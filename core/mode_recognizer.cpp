@@ -12,11 +12,8 @@ bool finite(const ImuFrame& f) {
 }  // namespace
 
 ModeRecognizer::ModeRecognizer(std::shared_ptr<const ModeModel> model, const ModeRecognizerSettings& settings)
-    : model_(std::move(model)), settings_(settings) {
+    : model_(std::move(model)), settings_(settings), vote_(settings.vote_windows) {
   if (!model_) throw std::invalid_argument("mode recognizer: no model");
-  if (settings_.vote_windows < 1 || settings_.vote_windows > kMaxVoteWindows) {
-    throw std::invalid_argument("mode recognizer: vote_windows must be 1.." + std::to_string(kMaxVoteWindows));
-  }
   reset();
 }
 
@@ -28,26 +25,7 @@ void ModeRecognizer::reset() {
 void ModeRecognizer::restart() {
   next_ = filled_ = since_decision_ = 0;
   last_t_s_.reset();
-  recent_count_ = recent_next_ = 0;
-}
-
-MotionMode ModeRecognizer::vote() const {
-  // Most frequent mode among the recent decisions; a tie keeps the current smoothed mode if
-  // it is among the tied, else goes to the newest.
-  std::array<int, kMaxVoteWindows> count{};
-  int best = 0;
-  for (int i = 0; i < recent_count_; ++i) {
-    for (int j = 0; j < recent_count_; ++j) count[std::size_t(i)] += recent_[std::size_t(i)] == recent_[std::size_t(j)];
-    best = std::max(best, count[std::size_t(i)]);
-  }
-  for (int i = 0; i < recent_count_; ++i) {
-    if (count[std::size_t(i)] == best && recent_[std::size_t(i)] == smoothed_) return smoothed_;
-  }
-  for (int age = 0; age < recent_count_; ++age) {
-    const int i = (recent_next_ - 1 - age + settings_.vote_windows) % settings_.vote_windows;
-    if (count[std::size_t(i)] == best) return recent_[std::size_t(i)];
-  }
-  return smoothed_;
+  vote_.reset();
 }
 
 std::optional<ModeDecision> ModeRecognizer::update(const ImuFrame& frame) {
@@ -83,11 +61,8 @@ std::optional<ModeDecision> ModeRecognizer::update(const ImuFrame& frame) {
   }
   const auto c = classify_mode_window(*model_, features, has_gyro);
   ++counters_.windows;
-  recent_[std::size_t(recent_next_)] = c.mode;
-  recent_next_ = (recent_next_ + 1) % settings_.vote_windows;
-  recent_count_ = std::min(recent_count_ + 1, settings_.vote_windows);
-  smoothed_ = vote();
-  return ModeDecision{frame.t_s, c.mode, smoothed_, c.state_prob, c.pose_prob, has_gyro && model_->with_gyro.has_value()};
+  const MotionMode smoothed = vote_.add(c.mode);
+  return ModeDecision{frame.t_s, c.mode, smoothed, c.state_prob, c.pose_prob, has_gyro && model_->with_gyro.has_value()};
 }
 
 }  // namespace pdr

@@ -1,7 +1,7 @@
 #pragma once
 // Streaming motion-mode recognition: conditioned frames in (100 Hz grid), one decision per
 // 256-frame window every 128 frames (50% overlap), smoothed by a majority vote over the
-// last few windows so that one odd window does not flip the mode.
+// last few windows so that one odd window does not flip the mode (core/mode_vote).
 
 #include <array>
 #include <cstddef>
@@ -11,6 +11,7 @@
 #include "core/imu_frame.hpp"
 #include "core/mode_features.hpp"
 #include "core/mode_model.hpp"
+#include "core/mode_vote.hpp"
 #include "core/motion_mode.hpp"
 
 namespace pdr {
@@ -25,7 +26,8 @@ struct ModeDecision {
 };
 
 struct ModeRecognizerSettings {
-  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing)
+  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing): a change of
+                             // mode shows after two windows, 2.56 s
   double max_gap_s = 0.015;  // a larger step between frames restarts the window (1.5 grid periods)
 };
 inline constexpr ModeRecognizerSettings kDefaultModeRecognizerSettings{};
@@ -40,7 +42,7 @@ struct ModeRecognizerCounters {
 
 class ModeRecognizer {
  public:
-  /// Throws std::invalid_argument for a null model or vote_windows outside 1..kMaxVoteWindows.
+  /// Throws std::invalid_argument for a null model or vote_windows outside 1..ModeVote::kMaxWindows.
   explicit ModeRecognizer(std::shared_ptr<const ModeModel> model,
                           const ModeRecognizerSettings& settings = kDefaultModeRecognizerSettings);
 
@@ -51,11 +53,8 @@ class ModeRecognizer {
   void reset();
   ModeRecognizerCounters counters() const { return counters_; }
 
-  static constexpr int kMaxVoteWindows = 15;
-
  private:
   void restart();
-  MotionMode vote() const;
 
   std::shared_ptr<const ModeModel> model_;
   ModeRecognizerSettings settings_;
@@ -65,10 +64,7 @@ class ModeRecognizer {
   std::size_t filled_ = 0;           // frames in the ring, up to kModeWindowFrames
   std::size_t since_decision_ = 0;   // frames since the last window
   std::optional<double> last_t_s_;
-  std::array<MotionMode, kMaxVoteWindows> recent_{};
-  int recent_count_ = 0;
-  int recent_next_ = 0;
-  MotionMode smoothed_;
+  ModeVote vote_;
   ModeRecognizerCounters counters_;
 };
 

@@ -105,3 +105,19 @@ TEST(ModeEvaluationTest, OneWindowWithoutGyroscopeDoesNotTakeItFromTheOthers) {
     EXPECT_GT(confusion(truth, predicted).pose.accuracy(), 0.95) << to_string(m);
   }
 }
+
+TEST(ModeEvaluationTest, SmoothsEachRecordingInTimeOrderAndStartsAgainAfterAGap) {
+  const MotionMode h{MovementState::Walking, Pose::Holding}, p{MovementState::Walking, Pose::Pocket};
+  // Recording "a" given out of time order, one odd Pocket among Holding; recording "b" a
+  // Pocket walk whose first window comes after a's Holding ones but must not be voted with
+  // them; "a" again after a 13 s gap starts a new vote (voted with the Holding before it, both
+  // of its windows would be Holding).
+  const std::vector<MotionMode> predicted{h, p, h, h, p, p, p, h};
+  const std::vector<std::string> recordings{"a", "a", "a", "a", "b", "b", "a", "a"};
+  const std::vector<double> t_s{2.56, 3.84, 5.12, 6.40, 3.84, 5.12, 20.0, 21.28};
+  const auto smoothed = smoothed_by_recording(predicted, recordings, t_s, 3, 1.92);
+  EXPECT_EQ(smoothed, (std::vector<MotionMode>{h, h, h, h, p, p, p, p}));
+  // The same decisions unsmoothed, and a mismatch of lengths.
+  EXPECT_EQ(smoothed_by_recording(predicted, recordings, t_s, 1, 1.92), predicted);
+  EXPECT_THROW(smoothed_by_recording(predicted, recordings, std::vector<double>{1.0}, 3, 1.92), std::invalid_argument);
+}

@@ -4,7 +4,9 @@
 // SVM + trees chooses its features and hyper-parameters inside each fold's training part
 // (the trainer's grid and one-standard-error rule), so no score has seen its test windows.
 // Each result also scores every recording's walking and running windows, with the wrong mode
-// they are most often given (printed for SVM + trees, leave-one-subject-out).
+// they are most often given (printed for SVM + trees, leave-one-subject-out). SVM + trees,
+// leave-one-subject-out, is also scored after the recogniser's majority vote (core/mode_vote),
+// which is the mode pdrd goes by; the raw windows are the paper's measure.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -17,6 +19,7 @@
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/mode_evaluation.hpp"
+#include "core/mode_recognizer.hpp"
 
 namespace pdr::cli {
 
@@ -101,10 +104,10 @@ void select_for(Fold& fold, const std::vector<LabelledWindow>& windows) {
   fold.selection["settings"] = to_json(s.chosen);
 }
 
-// Pooled truth, predictions and recordings of `method` over `folds`.
+// Pooled truth, predictions, recordings and window times of `method` over `folds`.
 void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<Fold>& folds,
                ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted,
-               std::vector<std::string>& recordings) {
+               std::vector<std::string>& recordings, std::vector<double>& t_s) {
   for (const Fold& fold : folds) {
     std::vector<LabelledWindow> train, test;
     for (std::size_t i = 0; i < windows.size(); ++i) (fold.in_test[i] ? test : train).push_back(windows[i]);
@@ -115,6 +118,7 @@ void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, co
       if (!w.pose || w.augmented) continue;
       truth.push_back({w.state, *w.pose});
       recordings.push_back(w.source);
+      t_s.push_back(w.t_s);
     }
   }
 }
@@ -163,13 +167,21 @@ int eval_modes(const Words& words) {
   }
 
   std::vector<Result> results;
+  const int vote_windows = kDefaultModeRecognizerSettings.vote_windows;
+  constexpr double hop_s = kModeWindowHopFrames / kModeSampleRateHz;
   for (ModeMethod method : kAllModeMethods) {
     for (const std::string split : {"random-60/40", "leave-one-subject-out"}) {
       std::vector<MotionMode> truth, predicted;
       std::vector<std::string> recordings;
-      run_folds(method, windows, splits[split], {}, truth, predicted, recordings);
+      std::vector<double> t_s;
+      run_folds(method, windows, splits[split], {}, truth, predicted, recordings, t_s);
       results.push_back({split, method, confusion(truth, predicted),
                          walking_running_scores_by_recording(truth, predicted, recordings)});
+      // What pdrd goes by: the recogniser's majority vote over each held-out recording.
+      if (method != ModeMethod::SvmTrees || split != "leave-one-subject-out") continue;
+      const auto smoothed = smoothed_by_recording(predicted, recordings, t_s, vote_windows, 1.5 * hop_s);
+      results.push_back({split + ", vote of " + std::to_string(vote_windows), method, confusion(truth, smoothed),
+                         walking_running_scores_by_recording(truth, smoothed, recordings)});
     }
   }
 
@@ -222,7 +234,7 @@ int eval_modes(const Words& words) {
   }
   std::printf("\nsummary (combined / walking+running combinations / state / pose, %%)\n");
   for (const auto& r : results) {
-    std::printf("  %-22s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
+    std::printf("  %-33s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
                 100 * moving_accuracy(r.by_recording), 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
   }
   return 0;

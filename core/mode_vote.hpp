@@ -1,0 +1,38 @@
+#pragma once
+// Online smoothing of the motion-mode decisions: the most frequent of the last few raw window
+// decisions, so that one odd window does not flip the mode. The recogniser runs it on every
+// window; `pdr eval modes` runs the same vote over each recording's held-out windows, so the
+// accuracy it reports for smoothed decisions is that of the mode pdrd uses.
+
+#include <array>
+
+#include "core/motion_mode.hpp"
+
+namespace pdr {
+
+class ModeVote {
+ public:
+  static constexpr int kMaxWindows = 15;
+
+  /// Throws std::invalid_argument for `windows` outside 1..kMaxWindows (1: no smoothing).
+  explicit ModeVote(int windows);
+
+  /// Adds one raw decision; returns the smoothed mode: the most frequent among the last
+  /// `windows` decisions. A tie keeps the previous smoothed mode if it is among the tied, else
+  /// goes to the newest of them.
+  MotionMode add(MotionMode raw);
+
+  /// Forgets the decisions (after a gap: the next one starts a new vote).
+  void reset();
+
+  int windows() const { return windows_; }
+
+ private:
+  int windows_;
+  std::array<MotionMode, kMaxWindows> recent_{};
+  int count_ = 0;
+  int next_ = 0;
+  MotionMode smoothed_{};
+};
+
+}  // namespace pdr
