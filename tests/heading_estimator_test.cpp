@@ -236,6 +236,24 @@ TEST(HeadingDatasetTest, PipelineHeadsWhereAPhoneHeldInFrontMoves) {
   EXPECT_LT(pipeline.at("p75_deg").get<double>(), 18);
 }
 
+TEST(HeadingDatasetTest, PipelineHeadsJakobsCleanWalksForwards) {
+  const auto evaluated = heading_eval("Jakob_Nexus5_NoDist");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  // The rotation fitted in hindsight against the field-derived north: beyond 90 degrees the
+  // walk was headed backwards, which the hindsight-fitted errors do not show. Measured
+  // 2026-12-19 on Jakob's five NoDist walks: -20 to 19 degrees; Phoning -35 (at the ear the
+  // learnt forward vector sits off the walking direction). Guillaume's NoDist BackPocket and
+  // FrontPocket and Dist FrontPocket walks are headed backwards (about -148): PCA-GA's sign
+  // resolved the wrong way at the start and kept.
+  int walks = 0;
+  for (const auto& r : evaluated->at("recordings")) {
+    if (!r.at("walking").get<bool>()) continue;
+    ++walks;
+    EXPECT_LT(std::abs(r.at("fitted_rotation_deg").at("pipeline").get<double>()), 60) << r.at("name");
+  }
+  EXPECT_EQ(walks, 5);
+}
+
 TEST(HeadingDatasetTest, PipelineMethodScoresWhatTheDaemonRuns) {
   const auto evaluated = heading_eval("");
   if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";

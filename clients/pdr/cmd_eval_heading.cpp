@@ -510,6 +510,7 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     for (int m = 0; m < kMethods; ++m) j["fitted_rotation_deg"][kMethodNames[m]] = rad_to_deg(r.fitted_rotation_rad[m]);
     j["calibration_offset_ut"] = {r.calibration.offset_ut.x(), r.calibration.offset_ut.y(), r.calibration.offset_ut.z()};
     j["calibration_model"] = std::string(to_string(r.calibration.model));
+    j["walking"] = is_walking_target(r.tyrex);
     out["recordings"].push_back(j);
     const std::string condition = r.tyrex.disturbed ? "Dist" : "NoDist";
     auto& by_motion = groups[condition + " " + r.tyrex.motion];
@@ -584,6 +585,35 @@ void print_table(const json& rows, const std::string& title, const std::string& 
   }
 }
 
+// The metric fits one rotation per recording and method in hindsight, which hides a
+// walk headed backwards all along (a 180-degree ambiguity resolved the wrong way at the start
+// and kept). The rotation it fits against the field-derived north shows it.
+void print_backwards(const json& recordings) {
+  constexpr const char* kShown[] = {"offset", "PCA-GA", "robust", "pipeline"};
+  std::cout << "\nwalking recordings: the rotation fitted in hindsight, against the field-derived north (deg); "
+               "beyond 90 the method heads the walk backwards\n";
+  std::cout << std::left << std::setw(36) << "" << std::right;
+  for (const char* m : kShown) std::cout << std::setw(10) << m;
+  std::cout << "\n";
+  std::map<std::string, int> backwards;
+  int walks = 0;
+  for (const auto& r : recordings) {
+    if (!r.at("walking").get<bool>()) continue;
+    ++walks;
+    std::cout << std::left << std::setw(36) << r.at("name").get<std::string>() << std::right << std::fixed
+              << std::setprecision(0);
+    for (const char* m : kShown) {
+      const double rotation_deg = r.at("fitted_rotation_deg").at(m).get<double>();
+      std::cout << std::setw(10) << rotation_deg;
+      backwards[m] += std::abs(rotation_deg) > 90;
+    }
+    std::cout << "\n";
+  }
+  std::cout << std::left << std::setw(36) << "headed backwards, of " + std::to_string(walks) << std::right;
+  for (const char* m : kShown) std::cout << std::setw(10) << backwards[m];
+  std::cout << "\n";
+}
+
 }  // namespace
 
 int eval_heading(const Words& words) {
@@ -616,6 +646,7 @@ int eval_heading(const Words& words) {
   print_table(result.at("by_motion"), "per motion, field-derived north (one rotation for all methods)",
               "methods_field_north");
   print_table(result.at("pooled"), "pooled walking, field-derived north", "methods_field_north");
+  print_backwards(result.at("recordings"));
   return 0;
 }
 
