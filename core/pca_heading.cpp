@@ -82,7 +82,13 @@ std::optional<PcaGaResult> signed_right_heading(const Eigen::Vector3d& raw, cons
     case AmbiguityCue::ScreenForward: s = forward_axis_sign(raw, axes, Eigen::Vector3d::UnitY()); break;
     case AmbiguityCue::MouthForward: s = forward_axis_sign(raw, axes, -Eigen::Vector3d::UnitY()); break;
     case AmbiguityCue::ArmSwing: s = arm_swing_sign(frames, raw, axes); break;
-    case AmbiguityCue::ThighFlexion: s = thigh_flexion_sign(frames, raw); break;
+    case AmbiguityCue::ThighFlexion: {
+      s = thigh_flexion_sign(frames, raw);
+      const Sign arm = arm_swing_sign(frames, raw, axes);
+      r.arm_swing_agrees = arm.sign == s.sign;
+      r.arm_swing_margin = arm.margin;
+      break;
+    }
   }
   r.right = s.sign * raw;
   r.flipped = s.sign < 0;

@@ -45,6 +45,12 @@ struct PcaGaResult {
   AmbiguityCue cue = AmbiguityCue::ScreenForward;
   bool flipped = false;   // the raw third eigenvector was reversed by the cue
   double cue_margin = 0;  // cue strength in [0, 1]: near 0 = the sign was a coin toss
+  // ThighFlexion only: the ArmSwing cue's verdict on the same right vector, and its margin. In a
+  // front pocket the two agree on 83-100 % of tyrex-attitude's strides, in a back pocket on
+  // 35-50 %, where the ArmSwing cue reversed is the better one: RightVectorVote tells the two
+  // pockets apart by it.
+  bool arm_swing_agrees = true;
+  double arm_swing_margin = 0;
 };
 
 /// PCA-GA over one stride. `axes` are the stride's earth axes (up from the same stride).

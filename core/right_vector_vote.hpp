@@ -4,7 +4,8 @@
 // nearly fixed in device axes; each stride's cue (PcaGaResult::cue_margin says how sure it
 // was) is one weighted vote on which way that fixed vector points, and every stride takes
 // the sign of the recent majority. A cue right on 60-90% of strides (tyrex-attitude Swinging
-// and Pocket) then almost never flips a stride. A new pose starts a new vote.
+// and Pocket) then almost never flips a stride. A new pose starts a new vote. In a pocket the
+// vote also tells a back pocket from a front one (see back_pocket_disagreement).
 
 #include <Eigen/Core>
 #include <optional>
@@ -17,6 +18,13 @@ namespace pdr {
 struct RightVectorVoteSettings {
   int window_strides = 30;  // strides: the vote forgets with this time constant, so a
                             // changed grip within the same pose wins back within a minute
+  // Pocket: above this share of strides on which the ThighFlexion and ArmSwing cues disagree
+  // (the same time constant), the phone is in a back pocket and votes with the ArmSwing cue
+  // reversed. On tyrex-attitude the share is 0.00-0.17 in the front pockets and 0.50-0.65 in the
+  // back ones, where the thigh cue alone resolves 40-86 % of the strides after the vote and the
+  // reversed arm cue 73-97 % (why the arm cue turns round there, this data does not show).
+  // 1: never.
+  double back_pocket_disagreement = 0.35;
 };
 inline constexpr RightVectorVoteSettings kDefaultRightVectorVoteSettings{};
 
@@ -30,10 +38,17 @@ class RightVectorVote {
   /// vector, heading, flipped) to the majority's sign. Non-finite input is ignored.
   void apply(Pose pose, PcaGaResult& result);
 
+  /// Pocket: the latest strides say back pocket (and vote with the ArmSwing cue reversed).
+  bool back_pocket() const;
+
  private:
+  static constexpr int kMinPocketStrides = 3;  // before a share means anything
+
   RightVectorVoteSettings settings_;
   std::optional<Pose> pose_;
   Eigen::Vector3d vote_{0, 0, 0};  // decayed sum of margin-weighted right vectors, device axes
+  int strides_ = 0;          // in the pose, up to window_strides
+  double disagreement_ = 0;  // share of them whose two pocket cues disagreed
 };
 
 }  // namespace pdr

@@ -236,6 +236,14 @@ TEST(HeadingDatasetTest, PipelineHeadsWhereAPhoneHeldInFrontMoves) {
   EXPECT_LT(pipeline.at("p75_deg").get<double>(), 18);
 }
 
+TEST(HeadingDatasetTest, BackPocketAmbiguityFollowsTheArmCueReversed) {
+  const auto evaluated = heading_eval("Jakob_Nexus5_NoDist_BackPocket");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  // Measured 2026-12-19: PCA-GA's forward within 90 degrees of the captured one on 97 % of the
+  // strides, 65 % with the thigh cue alone (core/right_vector_vote).
+  EXPECT_GT(evaluated->at("recordings").at(0).at("ambiguity_correct").get<double>(), 0.85);
+}
+
 TEST(HeadingDatasetTest, PipelineHeadsJakobsCleanWalksForwards) {
   const auto evaluated = heading_eval("Jakob_Nexus5_NoDist");
   if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";

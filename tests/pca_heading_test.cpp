@@ -80,6 +80,10 @@ TEST(PcaHeadingTest, PocketSignFollowsTheLargerThighRotation) {
   const auto reversed = pca_ga_heading(walk.stride(0), axes_of(walk), Pose::Pocket);
   ASSERT_TRUE(reversed);
   EXPECT_LT(error_deg(reversed->heading_rad, walk.heading_rad + std::numbers::pi), 0.5);
+  // The synthetic thigh moves as a front pocket's does: the arm-swing cue, which RightVectorVote
+  // weighs against the thigh's to tell a back pocket, agrees with it both ways round.
+  EXPECT_TRUE(forward->arm_swing_agrees && reversed->arm_swing_agrees);
+  EXPECT_GT(forward->arm_swing_margin, 0.02);
 }
 
 TEST(PcaHeadingTest, SwingingSignFromTheArmRotationWhateverTheGrip) {

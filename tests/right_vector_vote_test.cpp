@@ -67,3 +67,48 @@ TEST(RightVectorVoteTest, NonFiniteResultsAreIgnored) {
   EXPECT_LT(r.right.x(), 0);  // the NaN stride cast no vote: the first real cue decides
   EXPECT_NEAR(std::abs(r.heading_rad), std::numbers::pi, 1e-9);
 }
+
+TEST(RightVectorVoteTest, ABackPocketVotesWithTheArmCueReversed) {
+  // A back pocket as tyrex-attitude shows it: the thigh cue gets the right vector on only 4
+  // strides in 10, the arm-swing cue reversed on every one, so the two cues disagree on the 4.
+  const Eigen::Vector3d right = Eigen::Vector3d(0, 0.6, 0.8);
+  const auto back_pocket_stride = [&](int i) {
+    const bool thigh_right = i % 10 < 4;
+    PcaGaResult r = stride(right, 0, thigh_right, 0.3);
+    r.cue = AmbiguityCue::ThighFlexion;
+    r.arm_swing_agrees = !thigh_right;
+    r.arm_swing_margin = 0.3;
+    return r;
+  };
+  RightVectorVote vote;
+  for (int i = 0; i < 100; ++i) {
+    PcaGaResult r = back_pocket_stride(i);
+    vote.apply(Pose::Pocket, r);
+    if (i >= 10) {
+      EXPECT_GT(r.right.dot(right), 0) << i;
+    }
+  }
+  EXPECT_TRUE(vote.back_pocket());
+  // Voting with the thigh cue alone, the walk would be headed backwards most of the time.
+  RightVectorVote thigh_only({.back_pocket_disagreement = 1});
+  int backwards = 0;
+  for (int i = 0; i < 100; ++i) {
+    PcaGaResult r = back_pocket_stride(i);
+    thigh_only.apply(Pose::Pocket, r);
+    backwards += r.right.dot(right) < 0;
+  }
+  EXPECT_GT(backwards, 50);
+
+  // A front pocket: the thigh cue right on 9 strides in 10, the arm cue agreeing where it is.
+  RightVectorVote front;
+  for (int i = 0; i < 100; ++i) {
+    const bool thigh_right = i % 10 < 9;
+    PcaGaResult r = stride(right, 0, thigh_right, 0.3);
+    r.cue = AmbiguityCue::ThighFlexion;
+    r.arm_swing_agrees = thigh_right;
+    r.arm_swing_margin = 0.3;
+    front.apply(Pose::Pocket, r);
+    EXPECT_GT(r.right.dot(right), 0) << i;
+  }
+  EXPECT_FALSE(front.back_pocket());
+}
