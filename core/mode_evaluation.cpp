@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/mode_vote.hpp"
+
 namespace pdr {
 
 namespace {

@@ -12,7 +12,6 @@
 #include "core/knn_classifier.hpp"
 #include "core/mlp_classifier.hpp"
 #include "core/mode_trainer.hpp"
-#include "core/mode_vote.hpp"
 
 namespace pdr {
 
@@ -75,7 +74,7 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
 /// held-out windows that are whole recordings: each recording's windows in time order, a new
 /// vote where consecutive ones are more than `max_gap_s` apart (a stretch without labels).
 /// Returned in the order given. Throws std::invalid_argument when the lists differ in length
-/// or vote_windows is out of ModeVote's range.
+/// or vote_windows is out of ModeVote's range (core/mode_vote).
 std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
                                               std::span<const std::string> recordings,
                                               std::span<const double> t_s, int vote_windows, double max_gap_s);

@@ -25,8 +25,6 @@ class ModeVote {
   /// Forgets the decisions (after a gap: the next one starts a new vote).
   void reset();
 
-  int windows() const { return windows_; }
-
  private:
   int windows_;
   std::array<MotionMode, kMaxWindows> recent_{};
