@@ -26,8 +26,8 @@ struct ModeDecision {
 };
 
 struct ModeRecognizerSettings {
-  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing): a change of
-                             // mode shows after two windows, 2.56 s
+  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing): a new mode
+                             // shows at the second window that sees it, a hop (1.28 s) after the first
   double max_gap_s = 0.015;  // a larger step between frames restarts the window (1.5 grid periods)
 };
 inline constexpr ModeRecognizerSettings kDefaultModeRecognizerSettings{};

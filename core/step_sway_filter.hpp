@@ -2,8 +2,8 @@
 // Walking sways the body towards the stance foot, so a heading taken over a single step leans
 // left on one step and right on the next. A phone held in front or at the ear sways with the
 // trunk, and its per-step heading carries that alternation on top of the walk's (on
-// tyrex-attitude's NoDist Texting and Phoning walks the pipeline's heading error p75 drops
-// from 14.7 to 13.9 and from 12.4 to 12.2 degrees without it).
+// tyrex-attitude's NoDist Texting and Phoning walks the pipeline's heading error p75 goes
+// from 14.7 to 13.8 and from 12.4 to 12.2 degrees with it).
 //
 // The filter is the shortest one that both removes an alternation exactly and follows a
 // steady turn without lag: out_k = (3 h_k + 2 h_{k-1} - h_{k-2}) / 4. A two-step mean also
