@@ -191,7 +191,7 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     // As axes: PCA's direction was resolved towards PCA-GA, not towards the swing axis.
     const bool agree = std::abs(wrap_angle(2 * (pca - walking))) / 2 < settings_.offset_reference_agreement_rad;
     std::optional<double> reference = agree ? std::optional<double>(walking) : std::nullopt;
-    if (reference && (pose == Pose::Swinging || pose == Pose::Pocket) && std::isfinite(variance_rad2_) &&
+    if (reference && pose != Pose::Calling && std::isfinite(variance_rad2_) &&
         variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
       const double predicted = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
       if (std::abs(wrap_angle(*reference - predicted)) > std::numbers::pi / 2) {

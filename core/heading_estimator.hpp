@@ -74,11 +74,16 @@ struct HeadingEstimatorSettings {
   RightVectorVoteSettings ambiguity_vote = kDefaultRightVectorVoteSettings;
   double offset_reference_agreement_rad = 0.35;  // PCA and PCA-GA within this (20 degrees)
                                                  // make a stride a reference for the offset
-  // Swinging and Pocket: once the robust heading is known within this (one standard deviation,
+  // Every pose but Calling: once the robust heading is known within this (one standard deviation,
   // radians; 0: never), a reference more than 90 degrees from the gyro-carried heading is PCA-GA's
   // 180-degree ambiguity resolved the wrong way, and the offset learns it turned back. The pose's
   // cue fails on 20-40 % of tyrex-attitude's pocket strides, and runs of them turned the learnt
-  // forward vector (Jakob's NoDist BackPocket walk: 55 degrees median error, 8.5 with this).
+  // forward vector (Jakob's NoDist BackPocket walk: 55 degrees median error, 8.5 with this). Held
+  // in front it fails on 15 %, and each such reference pulls the forward vector off the walk
+  // (NoDist Texting, the pipeline's p75: 13.8 -> 12.2 degrees with the check). At the ear the sign
+  // is a coin toss (53 % right) and, once fixed, the references sit farther from the walk than
+  // the prior (-y): unchecked they cancel out and the prior stays, checked they take over
+  // (NoDist Phoning p75 12.2 -> 14.0), so Calling is left unchecked.
   double reference_flip_max_sigma_rad = 0.3;
   // The undisturbed field. field_ut = 0: learnt from the walk's own strides (the pipeline's
   // case: it knows nothing about the place).

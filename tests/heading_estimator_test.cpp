@@ -232,8 +232,21 @@ TEST(HeadingDatasetTest, PipelineHeadsWhereAPhoneHeldInFrontMoves) {
   const auto& pipeline = evaluated->at("recordings").at(0).at("methods").at("pipeline");
   // Measured 2026-12-18: p75 15.4 degrees with the pipeline's lever arm (core/lever_arm), 21.8
   // headed where the phone points; the captured floor, which has no lever arm, is 14.8. Measured
-  // 2026-12-19: 13.9 with the step sway filter as well (core/step_sway_filter).
+  // 2026-12-19: 13.9 with the step sway filter as well (core/step_sway_filter); 2026-12-20: 12.2 with
+  // the references checked against the gyroscope (PipelineChecksAHeldPhonesReferencesAgainstTheGyroscope).
   EXPECT_LT(pipeline.at("p75_deg").get<double>(), 18);
+}
+
+TEST(HeadingDatasetTest, PipelineChecksAHeldPhonesReferencesAgainstTheGyroscope) {
+  const auto evaluated = heading_eval("NoDist_Texting");
+  if (!evaluated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  // Both walkers' NoDist Texting walks pooled. Measured 2026-12-20: the pipeline's p75 12.2
+  // degrees (Guillaume 11.8, Jakob 12.2) with the screen-forward references more than 90 degrees
+  // from the gyro-carried heading turned back (HeadingEstimatorSettings::
+  // reference_flip_max_sigma_rad), 13.8 (12.6, 13.9) with them learnt as they came.
+  const auto& pooled = evaluated->at("pooled").at(0);
+  ASSERT_EQ(pooled.at("name"), "NoDist walking");
+  EXPECT_LT(pooled.at("methods").at("pipeline").at("p75_deg").get<double>(), 13);
 }
 
 TEST(HeadingDatasetTest, BackPocketAmbiguityFollowsTheArmCueReversed) {
