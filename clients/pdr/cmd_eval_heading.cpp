@@ -516,6 +516,11 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     auto& by_motion = groups[condition + " " + r.tyrex.motion];
     by_motion.insert(by_motion.end(), mine.begin(), mine.end());
     if (is_walking_target(r.tyrex)) {
+      // The paper's pose Pocket is both pockets: its PCA-GA against PCA claim is about the pose.
+      if (r.tyrex.motion.ends_with("Pocket")) {
+        auto& pocket = groups[condition + " Pocket, front and back"];
+        pocket.insert(pocket.end(), mine.begin(), mine.end());
+      }
       auto& pooled = groups[condition + " walking"];
       pooled.insert(pooled.end(), mine.begin(), mine.end());
       for (const auto* s : mine) {
