@@ -129,20 +129,26 @@ void replay_udp(client::UdpClient& udp, const std::vector<protocol::IngestBatch>
 }
 
 // The daemon's view of the user (GET /v1/users/U), once it has taken every batch it will
-// take: UDP has no acks, so wait (at most 5 s) until its counters stop moving.
+// take: UDP has no acks, so wait (at most 10 s) until its counters have not moved for 1 s. A
+// daemon short of CPU (sanitiser builds, a loaded host) can pause for a few hundred
+// milliseconds with datagrams still queued; one unchanged read 100 ms later took that pause
+// for the end (CI under ASan: 46 of 158 batches counted).
 std::optional<json> daemon_status(const std::string& host, std::uint16_t port, const std::string& user,
                                   const std::string& token, std::uint64_t expected_next_seq) {
+  constexpr auto kPoll = std::chrono::milliseconds(100);
+  constexpr int kQuietPolls = 10;
   std::optional<json> status;
-  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  int unchanged = 0;
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
   do {
     const auto reply = client::http_request(host, port, "GET", "/v1/users/" + user, "", token);
     if (reply.status != 200) return std::nullopt;
     const json now = json::parse(reply.body, nullptr, false);
     if (!now.is_object()) return std::nullopt;
-    const bool settled = status && *status == now;
+    unchanged = status && *status == now ? unchanged + 1 : 0;
     status = now;
-    if (settled || now.value("next_seq", std::uint64_t{0}) >= expected_next_seq) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (unchanged >= kQuietPolls || now.value("next_seq", std::uint64_t{0}) >= expected_next_seq) break;
+    std::this_thread::sleep_for(kPoll);
   } while (Clock::now() < deadline);
   return status;
 }
