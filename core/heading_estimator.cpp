@@ -191,14 +191,16 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     // As axes: PCA's direction was resolved towards PCA-GA, not towards the swing axis.
     const bool agree = std::abs(wrap_angle(2 * (pca - walking))) / 2 < settings_.offset_reference_agreement_rad;
     std::optional<double> reference = agree ? std::optional<double>(walking) : std::nullopt;
-    if (reference && pose != Pose::Calling && std::isfinite(variance_rad2_) &&
-        variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
-      const double predicted = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
-      if (std::abs(wrap_angle(*reference - predicted)) > std::numbers::pi / 2) {
-        reference = wrap_angle(*reference + std::numbers::pi);
-      }
+    // The gyro-carried heading, where the robust heading is known well enough to check a
+    // reference against it or to seed a new pose's offset with it.
+    std::optional<double> carried;
+    if (std::isfinite(variance_rad2_) && variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
+      carried = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
     }
-    if (const auto h = offset_.update(pose, *axes, reference)) offset = *h;
+    if (reference && pose != Pose::Calling && carried && std::abs(wrap_angle(*reference - *carried)) > std::numbers::pi / 2) {
+      reference = wrap_angle(*reference + std::numbers::pi);
+    }
+    if (const auto h = offset_.update(pose, *axes, reference, carried)) offset = *h;
   }
   // The offset method in every pose once it has learnt: on tyrex-attitude a device direction
   // with a constant offset follows the walk within 5-14 degrees (median, every pose but

@@ -83,7 +83,8 @@ struct HeadingEstimatorSettings {
   // (NoDist Texting, the pipeline's p75: 13.8 -> 12.2 degrees with the check). At the ear the sign
   // is a coin toss (53 % right) and, once fixed, the references sit farther from the walk than
   // the prior (-y): unchecked they cancel out and the prior stays, checked they take over
-  // (NoDist Phoning p75 12.2 -> 14.0), so Calling is left unchecked.
+  // (NoDist Phoning p75 12.2 -> 14.0), so Calling is left unchecked. Known as well, it also seeds
+  // a new Swinging or Pocket pose's offset (HeadingOffset::update's carried heading).
   double reference_flip_max_sigma_rad = 0.3;
   // The undisturbed field. field_ut = 0: learnt from the walk's own strides (the pipeline's
   // case: it knows nothing about the place).

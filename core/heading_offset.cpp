@@ -14,9 +14,12 @@ Eigen::Vector3d horizontal_direction(const EarthAxes& axes, double heading_rad) 
   return std::cos(heading_rad) * axes.north + std::sin(heading_rad) * axes.east;
 }
 
-// The pose's prior forward direction, device axes, horizontal; nullopt for none.
-std::optional<Eigen::Vector3d> prior_forward(Pose pose, const EarthAxes& axes) {
-  if (pose != Pose::Holding && pose != Pose::Calling) return std::nullopt;
+// The pose's prior forward direction, device axes, horizontal; nullopt for none (see the header).
+std::optional<Eigen::Vector3d> prior_forward(Pose pose, const EarthAxes& axes, std::optional<double> carried_heading_rad) {
+  if (pose != Pose::Holding && pose != Pose::Calling) {
+    if (!carried_heading_rad || !std::isfinite(*carried_heading_rad)) return std::nullopt;
+    return horizontal_direction(axes, *carried_heading_rad);
+  }
   const Eigen::Vector3d axis(0, pose == Pose::Holding ? 1 : -1, 0);
   const auto heading = heading_of(axes, axis);
   if (!heading) return std::nullopt;
@@ -37,11 +40,12 @@ void HeadingOffset::reset() {
 }
 
 std::optional<double> HeadingOffset::update(Pose pose, const EarthAxes& axes,
-                                            std::optional<double> walking_reference_rad) {
+                                            std::optional<double> walking_reference_rad,
+                                            std::optional<double> carried_heading_rad) {
   if (pose_ != pose) {
     reset();
     pose_ = pose;
-    if (const auto prior = prior_forward(pose, axes); prior && settings_.prior_strides > 0) {
+    if (const auto prior = prior_forward(pose, axes, carried_heading_rad); prior && settings_.prior_strides > 0) {
       forward_sum_ = *prior;
       strides_learnt_ = settings_.prior_strides;
     }

@@ -17,7 +17,12 @@
 // Prior: Holding, the top of the screen (+y) points forward; Calling, the bottom of the
 // phone (-y, at the mouth) points forward and down: its horizontal part when the pose
 // starts. Each is worth prior_strides strides (on tyrex-attitude Texting, +y alone is within
-// 9 degrees of the walking direction at the median). Swinging and Pocket: no prior.
+// 9 degrees of the walking direction at the median). Swinging and Pocket have no prior of
+// their own: when the walker's heading is known as the pose starts (carried across the change
+// by the gyroscope), their forward vector starts as that heading's direction, worth
+// prior_strides strides. Otherwise the first reference stride would set it alone, and a
+// single stride's PCA-GA is tens of degrees off: a pose read wrongly for a few windows (a
+// pocket walk's first windows read as Calling) then turned the whole walk.
 
 #include <Eigen/Core>
 #include <optional>
@@ -40,11 +45,14 @@ class HeadingOffset {
   void reset();
 
   /// One stride: `axes` are the stride's earth axes, `walking_reference_rad` an independent
-  /// walking heading for this stride (clockwise from the axes' north) or nullopt. Returns the
+  /// walking heading for this stride (clockwise from the axes' north) or nullopt,
+  /// `carried_heading_rad` the walker's heading as known before this stride (same axes) or
+  /// nullopt: it seeds a Swinging or Pocket pose that starts with this stride. Returns the
   /// heading of the learnt forward vector, radians clockwise from the axes' north, or nullopt
   /// while nothing has been learnt in this pose or the forward vector is vertical.
   std::optional<double> update(Pose pose, const EarthAxes& axes,
-                               std::optional<double> walking_reference_rad);
+                               std::optional<double> walking_reference_rad,
+                               std::optional<double> carried_heading_rad = std::nullopt);
 
   struct State {
     std::optional<Eigen::Vector3d> forward_device;  // unit, device axes; nullopt: nothing learnt

@@ -89,24 +89,32 @@ std::string_view to_string(ModeMethod method) {
 }
 
 std::vector<MotionMode> train_and_predict(ModeMethod method, std::span<const LabelledWindow> train,
-                                          std::span<const LabelledWindow> test, const ModeMethodSettings& settings) {
+                                          std::span<const LabelledWindow> test, const ModeMethodSettings& settings,
+                                          std::vector<double>* pose_probabilities) {
   std::vector<LabelledWindow> posed;
   for (const auto& w : train) {
     if (w.pose) posed.push_back(w);
   }
   if (posed.empty()) throw std::invalid_argument("mode evaluation: no training window has a pose");
+  const auto sure = [&](std::vector<MotionMode> modes) {
+    if (pose_probabilities) pose_probabilities->insert(pose_probabilities->end(), modes.size(), 1.0);
+    return modes;
+  };
   switch (method) {
     case ModeMethod::SvmTrees: {
       const ModeModel model = train_mode_model(posed, settings.proposed);
       std::vector<MotionMode> out;
       for (const auto& w : test) {
-        if (w.pose && !w.augmented) out.push_back(classify_mode_window(model, w.features, w.has_gyro).mode);
+        if (!w.pose || w.augmented) continue;
+        const ModeClassification c = classify_mode_window(model, w.features, w.has_gyro);
+        out.push_back(c.mode);
+        if (pose_probabilities) pose_probabilities->push_back(c.pose_prob);
       }
       return out;
     }
-    case ModeMethod::FlatSvm: return train_and_predict_baseline<SvmClassifier>(posed, test, settings.flat_svm);
-    case ModeMethod::Knn: return train_and_predict_baseline<KnnClassifier>(posed, test, settings.knn);
-    case ModeMethod::Mlp: return train_and_predict_baseline<MlpClassifier>(posed, test, settings.mlp);
+    case ModeMethod::FlatSvm: return sure(train_and_predict_baseline<SvmClassifier>(posed, test, settings.flat_svm));
+    case ModeMethod::Knn: return sure(train_and_predict_baseline<KnnClassifier>(posed, test, settings.knn));
+    case ModeMethod::Mlp: return sure(train_and_predict_baseline<MlpClassifier>(posed, test, settings.mlp));
   }
   return {};
 }
@@ -188,10 +196,12 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
 }
 
 std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
+                                              std::span<const double> pose_probabilities,
                                               std::span<const std::string> recordings,
-                                              std::span<const double> t_s, int vote_windows, double max_gap_s) {
-  if (predicted.size() != recordings.size() || predicted.size() != t_s.size()) {
-    throw std::invalid_argument("smoothed_by_recording: predictions, recordings and times differ in length");
+                                              std::span<const double> t_s, const ModeSmoothing& smoothing) {
+  if (predicted.size() != recordings.size() || predicted.size() != t_s.size() ||
+      (!pose_probabilities.empty() && pose_probabilities.size() != predicted.size())) {
+    throw std::invalid_argument("smoothed_by_recording: predictions, probabilities, recordings and times differ in length");
   }
   std::vector<std::size_t> order(predicted.size());
   std::iota(order.begin(), order.end(), 0);
@@ -199,14 +209,14 @@ std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predic
     return recordings[a] != recordings[b] ? recordings[a] < recordings[b] : t_s[a] < t_s[b];
   });
   std::vector<MotionMode> smoothed(predicted.size());
-  ModeVote vote(vote_windows);
+  ModeVote vote(smoothing.vote_windows, smoothing.min_pose_prob);
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t i = order[k];
     if (k > 0) {
       const std::size_t previous = order[k - 1];
-      if (recordings[previous] != recordings[i] || !(t_s[i] - t_s[previous] <= max_gap_s)) vote.reset();
+      if (recordings[previous] != recordings[i] || !(t_s[i] - t_s[previous] <= smoothing.max_gap_s)) vote.reset();
     }
-    smoothed[i] = vote.add(predicted[i]);
+    smoothed[i] = vote.add(predicted[i], pose_probabilities.empty() ? 1.0 : pose_probabilities[i]);
   }
   return smoothed;
 }

@@ -31,9 +31,12 @@ struct ModeMethodSettings {
 /// with the accelerometer's alone otherwise. Baselines see the time-domain and spectrum
 /// features together and predict the combined mode directly.
 /// Windows without a pose are dropped from training and test alike; augmented (rotated) test
-/// windows are skipped, so the result has one mode per real posed test window.
+/// windows are skipped, so the result has one mode per real posed test window. With
+/// `pose_probabilities`, each mode's pose probability is appended to it (SVM + trees: the leaf's
+/// purity; the baselines give none and append 1).
 std::vector<MotionMode> train_and_predict(ModeMethod method, std::span<const LabelledWindow> train,
-                                          std::span<const LabelledWindow> test, const ModeMethodSettings& settings);
+                                          std::span<const LabelledWindow> test, const ModeMethodSettings& settings,
+                                          std::vector<double>* pose_probabilities = nullptr);
 
 struct ConfusionMatrix {
   std::vector<std::string> labels;      // row = truth, column = prediction, same order
@@ -70,13 +73,21 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
                                                                 std::span<const MotionMode> predicted,
                                                                 std::span<const std::string> recordings);
 
-/// Decisions smoothed the way ModeRecognizer smooths them (ModeVote over `vote_windows`), for
-/// held-out windows that are whole recordings: each recording's windows in time order, a new
-/// vote where consecutive ones are more than `max_gap_s` apart (a stretch without labels).
+struct ModeSmoothing {
+  int vote_windows = 3;      // ModeRecognizerSettings::vote_windows
+  double min_pose_prob = 0;  // ModeRecognizerSettings::min_pose_prob
+  double max_gap_s = 1.92;   // consecutive windows further apart start a new vote
+};
+
+/// Decisions smoothed the way ModeRecognizer smooths them (ModeVote), for held-out windows
+/// that are whole recordings: each recording's windows in time order, a new vote where
+/// consecutive ones are more than `max_gap_s` apart (a stretch without labels). Each decision
+/// votes with its pose probability (`pose_probabilities`, one per prediction, or empty: all 1).
 /// Returned in the order given. Throws std::invalid_argument when the lists differ in length
 /// or vote_windows is out of ModeVote's range (core/mode_vote).
 std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
+                                              std::span<const double> pose_probabilities,
                                               std::span<const std::string> recordings,
-                                              std::span<const double> t_s, int vote_windows, double max_gap_s);
+                                              std::span<const double> t_s, const ModeSmoothing& smoothing);
 
 }  // namespace pdr

@@ -143,7 +143,8 @@ struct FeatureTable {
         {"gravity_y_abs_cos", true, false},  {"gravity_z_abs_cos", true, false}, {"gravity_log_spread", true, false},
         {"acc_vertical_share", true, false}, {"gyro_vertical_share", true, true}, {"gyro_x_share", true, true},
         {"gyro_y_share", true, true},        {"gyro_z_share", true, true},        {"gyro_stride_ratio", false, true},
-        {"swing_radius_m", true, true},      {"swing_explained_share", true, true}};
+        {"swing_radius_m", true, true},      {"swing_explained_share", true, true},
+        {"gyro_tilt_log_power", true, true}};
     static_assert(std::size(geometry) == kModeGeometryFeatureCount);
     for (const ModeFeatureInfo& g : geometry) {
       names[i] = g.name;
@@ -332,6 +333,7 @@ ModeFeatureVector compute_mode_features(std::span<const ImuFrame> window) {
   const SwingFit swing = swing_fit(window);
   out[i++] = swing.radius_m;
   out[i++] = swing.explained_share;
+  out[i++] = log_power(std::max(0.0, gyro_sq - gyro_vertical_sq) / double(kN));
   return out;
 }
 

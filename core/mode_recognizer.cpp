@@ -12,7 +12,7 @@ bool finite(const ImuFrame& f) {
 }  // namespace
 
 ModeRecognizer::ModeRecognizer(std::shared_ptr<const ModeModel> model, const ModeRecognizerSettings& settings)
-    : model_(std::move(model)), settings_(settings), vote_(settings.vote_windows) {
+    : model_(std::move(model)), settings_(settings), vote_(settings.vote_windows, settings.min_pose_prob) {
   if (!model_) throw std::invalid_argument("mode recognizer: no model");
   reset();
 }
@@ -61,7 +61,7 @@ std::optional<ModeDecision> ModeRecognizer::update(const ImuFrame& frame) {
   }
   const auto c = classify_mode_window(*model_, features, has_gyro);
   ++counters_.windows;
-  const MotionMode smoothed = vote_.add(c.mode);
+  const MotionMode smoothed = vote_.add(c.mode, c.pose_prob);
   return ModeDecision{frame.t_s, c.mode, smoothed, c.state_prob, c.pose_prob, has_gyro && model_->with_gyro.has_value()};
 }
 

@@ -183,6 +183,7 @@ std::vector<std::size_t> pose_feature_indices(PoseFeatureSet set, bool uses_gyro
       case PoseFeatureSet::GeometryAndCadence:
         wanted = (is_pose_geometry(f.name) && !is_gyro_axis_share(f.name)) || f.name == "gravity_x_abs_cos" ||
                  (is_magnitude(f.name) && (!f.time_domain || is_variance(f.name)));
+        wanted = wanted && !f.name.ends_with("_log_band_4_10");
         break;
     }
     if (wanted && usable(f, uses_gyro)) out.push_back(i);

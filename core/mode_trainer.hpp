@@ -48,14 +48,18 @@ enum class PoseFeatureSet {
   // with |gravity x|, without the per-axis gyro shares) plus the variances and spectra of |acc|
   // and of the gyro total: nothing that changes sign when the phone is upside down or at the
   // other ear, nor with the device axis a limb turns it about, so a tree learnt on one walker's
-  // grip has less of it to memorise.
+  // grip has less of it to memorise. Without the 4-10 Hz band powers: impacts, which depend on
+  // the shoe and the floor more than on the pose. With them, the Walking tree learnt on Jakob
+  // splits Calling from Pocket on the gyro total's 4-10 Hz power, which sits between the two
+  // poses for Guillaume, and never on the tilt-rate power (pdr eval modes leave-one-subject-out
+  // combinations 90.1 %, 93.3 % without them).
   GeometryAndCadence,
 };
 
 struct ModeTrainingSettings {
   // Defaults (pdr train --no-select): what pdr train --shared's selection (leave-one-subject-
   // out, tyrex users and IPIN logs, one-standard-error rule) chose before the swing radius;
-  // the shipped model now has stage 1 all-time-domain+cadence and trees of depth 8.
+  // the shipped model now has stage 1 all-time-domain+cadence (deploy/models/README.md).
   SvmSettings state_svm{.c = 1, .gamma = 0.01, .probability = true, .seed = 1};
   DecisionTreeSettings pose_tree{.max_depth = 4, .min_samples_leaf = 20, .min_samples_split = 40};
   StateFeatureSet state_features = StateFeatureSet::OrientationFreeAndCadence;

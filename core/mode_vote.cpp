@@ -6,7 +6,7 @@
 
 namespace pdr {
 
-ModeVote::ModeVote(int windows) : windows_(windows) {
+ModeVote::ModeVote(int windows, double min_pose_prob) : windows_(windows), min_pose_prob_(min_pose_prob) {
   if (windows < 1 || windows > kMaxWindows) {
     throw std::invalid_argument("mode vote: windows must be 1.." + std::to_string(kMaxWindows));
   }
@@ -14,7 +14,8 @@ ModeVote::ModeVote(int windows) : windows_(windows) {
 
 void ModeVote::reset() { count_ = next_ = 0; }
 
-MotionMode ModeVote::add(MotionMode raw) {
+MotionMode ModeVote::add(MotionMode raw, double pose_prob) {
+  if (count_ > 0 && !(pose_prob >= min_pose_prob_)) raw.pose = smoothed_.pose;
   recent_[std::size_t(next_)] = raw;
   next_ = (next_ + 1) % windows_;
   count_ = std::min(count_ + 1, windows_);

@@ -15,18 +15,22 @@ class ModeVote {
   static constexpr int kMaxWindows = 15;
 
   /// Throws std::invalid_argument for `windows` outside 1..kMaxWindows (1: no smoothing).
-  explicit ModeVote(int windows);
+  /// `min_pose_prob`: a decision whose pose probability is below it cannot change the pose:
+  /// it votes with its own state and the pose in force (0: every decision votes as it is).
+  explicit ModeVote(int windows, double min_pose_prob = 0);
 
-  /// Adds one raw decision; returns the smoothed mode: the most frequent among the last
+  /// Adds one raw decision with the probability of its pose (the tree leaf's purity; 0 when
+  /// its state has no pose tree); returns the smoothed mode: the most frequent among the last
   /// `windows` decisions. A tie keeps the previous smoothed mode if it is among the tied, else
   /// goes to the newest of them.
-  MotionMode add(MotionMode raw);
+  MotionMode add(MotionMode raw, double pose_prob = 1);
 
   /// Forgets the decisions (after a gap: the next one starts a new vote).
   void reset();
 
  private:
   int windows_;
+  double min_pose_prob_;
   std::array<MotionMode, kMaxWindows> recent_{};
   int count_ = 0;
   int next_ = 0;

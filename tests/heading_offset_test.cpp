@@ -84,6 +84,26 @@ TEST(HeadingOffsetTest, LearnsAConstantOffsetAndForgetsItOnAPoseChange) {
   EXPECT_NEAR(rad_to_deg(*first), -50, 1e-9);
 }
 
+TEST(HeadingOffsetTest, APocketPoseStartsFromTheCarriedHeadingNotFromOneReference) {
+  HeadingOffset offset;
+  // The gyro carried the walker's heading (30 degrees) into the pocket; the first reference
+  // stride is 60 degrees off. Seeded with 10 strides' weight, the learnt heading moves a
+  // 11th of the way: atan of sin(60) / (10 + cos(60)) = 4.7 degrees, not 60.
+  const auto h = offset.update(Pose::Pocket, flat_axes(0), deg_to_rad(90), deg_to_rad(30));
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(rad_to_deg(*h), 30 + rad_to_deg(std::atan2(std::sin(deg_to_rad(60)), 10 + std::cos(deg_to_rad(60)))), 1e-6);
+  EXPECT_EQ(offset.state().strides_learnt, kDefaultHeadingOffsetSettings.prior_strides + 1);
+  // The carried heading seeds only a pose that starts: the pocket's own strides go on learning.
+  const auto next = offset.update(Pose::Pocket, flat_axes(0), std::nullopt, deg_to_rad(-100));
+  ASSERT_TRUE(next);
+  EXPECT_NEAR(*next, *h, 1e-9);
+  // Held in front the screen's prior wins over the carried heading: +y is the walking
+  // direction there whatever the previous pose did.
+  const auto held = offset.update(Pose::Holding, flat_axes(deg_to_rad(45)), std::nullopt, deg_to_rad(-100));
+  ASSERT_TRUE(held);
+  EXPECT_NEAR(rad_to_deg(*held), 45, 1e-6);
+}
+
 TEST(HeadingOffsetTest, IgnoresNonFiniteReferences) {
   HeadingOffset offset;
   const auto h = offset.update(Pose::Calling, flat_axes(0), std::nan(""));

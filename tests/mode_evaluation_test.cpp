@@ -115,9 +115,26 @@ TEST(ModeEvaluationTest, SmoothsEachRecordingInTimeOrderAndStartsAgainAfterAGap)
   const std::vector<MotionMode> predicted{h, p, h, h, p, p, p, h};
   const std::vector<std::string> recordings{"a", "a", "a", "a", "b", "b", "a", "a"};
   const std::vector<double> t_s{2.56, 3.84, 5.12, 6.40, 3.84, 5.12, 20.0, 21.28};
-  const auto smoothed = smoothed_by_recording(predicted, recordings, t_s, 3, 1.92);
+  const ModeSmoothing vote3{.vote_windows = 3, .max_gap_s = 1.92};
+  const auto smoothed = smoothed_by_recording(predicted, {}, recordings, t_s, vote3);
   EXPECT_EQ(smoothed, (std::vector<MotionMode>{h, h, h, h, p, p, p, p}));
-  // The same decisions unsmoothed, and a mismatch of lengths.
-  EXPECT_EQ(smoothed_by_recording(predicted, recordings, t_s, 1, 1.92), predicted);
-  EXPECT_THROW(smoothed_by_recording(predicted, recordings, std::vector<double>{1.0}, 3, 1.92), std::invalid_argument);
+  // The same decisions unsmoothed, and mismatches of lengths.
+  EXPECT_EQ(smoothed_by_recording(predicted, {}, recordings, t_s, {.vote_windows = 1, .max_gap_s = 1.92}), predicted);
+  EXPECT_THROW(smoothed_by_recording(predicted, {}, recordings, std::vector<double>{1.0}, vote3), std::invalid_argument);
+  EXPECT_THROW(smoothed_by_recording(predicted, std::vector<double>{1.0}, recordings, t_s, vote3), std::invalid_argument);
+}
+
+TEST(ModeEvaluationTest, SmoothingLetsOnlySurePosesChangeThePoseLikeTheRecogniser) {
+  const MotionMode h{MovementState::Walking, Pose::Holding}, p{MovementState::Walking, Pose::Pocket};
+  const std::vector<MotionMode> predicted{h, p, p, p};
+  const std::vector<double> pose_probabilities{1.0, 0.6, 0.6, 1.0};
+  const std::vector<std::string> recordings(4, "a");
+  const std::vector<double> t_s{2.56, 3.84, 5.12, 6.40};
+  // Votes as they are: Pocket from the third window. With the gate, the two unsure Pockets
+  // vote for Holding and the sure one is outvoted.
+  EXPECT_EQ(smoothed_by_recording(predicted, pose_probabilities, recordings, t_s, {.vote_windows = 3, .max_gap_s = 1.92}),
+            (std::vector<MotionMode>{h, h, p, p}));
+  EXPECT_EQ(smoothed_by_recording(predicted, pose_probabilities, recordings, t_s,
+                                  {.vote_windows = 3, .min_pose_prob = 0.7, .max_gap_s = 1.92}),
+            (std::vector<MotionMode>{h, h, h, h}));
 }

@@ -63,6 +63,19 @@ TEST(ModeFeaturesTest, PoseGeometryOfAKnownMotion) {
   EXPECT_NEAR(feature(f, "gyro_stride_ratio"), 0.5, 0.05);
 }
 
+TEST(ModeFeaturesTest, TiltRatePowerCountsRotationAboutTheHorizontalNotAboutTheVertical) {
+  // Flat phone (gravity on z): 0.5 rad/s about x is all tilt; the mean of its square over the
+  // window is 0.5^2 / 2 up to the 2.56 periods the window holds, as for gyro_total_log_var.
+  auto w = sine_window(2.0, 1.0);
+  const auto tilting = compute_mode_features(w);
+  EXPECT_NEAR(feature(tilting, "gyro_tilt_log_power"), std::log10(0.125), 0.04);
+  // The same rotation about z (the vertical: the walker turning) is no tilt at all: the floor.
+  for (auto& frame : w) frame.gyro = {0, 0, frame.gyro.x()};
+  const auto turning = compute_mode_features(w);
+  EXPECT_NEAR(feature(turning, "gyro_tilt_log_power"), -6, 0.01);
+  EXPECT_NEAR(feature(turning, "gyro_total_log_var"), feature(tilting, "gyro_total_log_var"), 1e-9);
+}
+
 TEST(ModeFeaturesTest, PoseGeometryIgnoresWhichWayUpThePhoneIs) {
   // Turned 180 degrees about y (upside down in the pocket, or the other ear): x and z flip sign.
   auto w = sine_window(2.0, 1.0);

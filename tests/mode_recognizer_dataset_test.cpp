@@ -71,11 +71,11 @@ TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
   }
   const auto c = confusion(truth, predicted);
   // Measured with the built-in settings (orientation-free+cadence, C = 1, depth 4), every
-  // window classified with its gyroscope: state 0.978, combined 0.892, pose 0.904 (0.856 and
-  // 0.862 while the pose set held the per-axis gyro shares: the running pocket tree learnt
-  // Guillaume's axis; 0.802 and 0.813 while one gyro-less window sent every window to the
-  // accelerometer-only set).
-  EXPECT_GT(c.state.accuracy(), 0.95);
-  EXPECT_GT(c.combined.accuracy(), 0.87);
-  EXPECT_GT(c.pose.accuracy(), 0.88);
+  // window classified with its gyroscope: state 0.984, combined 0.929, pose 0.936 (0.892 and
+  // 0.904 with the 4-10 Hz bands in the pose set and no tilt-rate power; 0.856 and 0.862 while
+  // it held the per-axis gyro shares: the running pocket tree learnt Guillaume's axis; 0.802
+  // and 0.813 while one gyro-less window sent every window to the accelerometer-only set).
+  EXPECT_GT(c.state.accuracy(), 0.96);
+  EXPECT_GT(c.combined.accuracy(), 0.91);
+  EXPECT_GT(c.pose.accuracy(), 0.92);
 }

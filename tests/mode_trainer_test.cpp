@@ -113,6 +113,22 @@ TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurn
   EXPECT_GT(b[z_share], 0.9);
 }
 
+TEST(ModeTrainerTest, GeometryPoseFeaturesHoldTheTiltRateAndNoImpactBand) {
+  const auto table = mode_feature_table();
+  std::vector<std::string_view> names;
+  for (const std::size_t i : pose_feature_indices(PoseFeatureSet::GeometryAndCadence, true)) names.push_back(table[i].name);
+  auto has = [&](std::string_view name) { return std::find(names.begin(), names.end(), name) != names.end(); };
+  EXPECT_TRUE(has("gyro_tilt_log_power"));
+  EXPECT_TRUE(has("gyro_total_log_band_0.3_1.5"));
+  EXPECT_TRUE(has("acc_norm_log_band_2.5_4"));
+  EXPECT_FALSE(has("gyro_total_log_band_4_10"));
+  EXPECT_FALSE(has("acc_norm_log_band_4_10"));
+  // Without the gyroscope the tilt rate is meaningless and left out.
+  for (const std::size_t i : pose_feature_indices(PoseFeatureSet::GeometryAndCadence, false)) {
+    EXPECT_NE(table[i].name, "gyro_tilt_log_power");
+  }
+}
+
 TEST(ModeTrainerTest, StateFeaturesTellHowFastTheLimbCarryingThePhoneTurns) {
   // The same steps and the same gyro amplitude (so the same gyro variance), the phone turning
   // at an arm swing's walking rate (2 cycles per window, 0.78 Hz) or its running rate (4

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 using namespace pdr;
@@ -40,4 +41,24 @@ TEST(ModeVoteTest, OneWindowIsNoSmoothingAndTheRangeIsChecked) {
   EXPECT_EQ(none.add(kPocket), kPocket);
   EXPECT_THROW(ModeVote(0), std::invalid_argument);
   EXPECT_THROW(ModeVote(ModeVote::kMaxWindows + 1), std::invalid_argument);
+}
+
+TEST(ModeVoteTest, AnUnsureWindowCannotChangeThePoseOnlyTheState) {
+  ModeVote vote(3, 0.7);
+  EXPECT_EQ(vote.add(kPocket, 0.64), kPocket);  // the first decision of a vote is taken as it is
+  // A run of Holding decisions from a 64 %-pure leaf (Pocket read as Holding on tyrex-attitude)
+  // votes for the pocket: the pose stays.
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(vote.add(kHolding, 0.64), kPocket) << i;
+  // Its state still counts: two unsure Still windows make it Still, in the pocket.
+  const MotionMode still_holding{MovementState::Still, Pose::Holding};
+  vote.add(still_holding, 0.5);
+  EXPECT_EQ(vote.add(still_holding, 0.5), (MotionMode{MovementState::Still, Pose::Pocket}));
+  // Sure decisions change the pose as before: two of the last three.
+  vote.reset();
+  vote.add(kPocket, 1.0);
+  EXPECT_EQ(vote.add(kHolding, 0.9), kPocket);
+  EXPECT_EQ(vote.add(kHolding, 0.9), kHolding);
+  // NaN says nothing about the pose.
+  EXPECT_EQ(vote.add(kCalling, std::nan("")), kHolding);
+  EXPECT_EQ(vote.add(kCalling, std::nan("")), kHolding);
 }

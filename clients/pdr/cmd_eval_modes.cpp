@@ -104,15 +104,15 @@ void select_for(Fold& fold, const std::vector<LabelledWindow>& windows) {
   fold.selection["settings"] = to_json(s.chosen);
 }
 
-// Pooled truth, predictions, recordings and window times of `method` over `folds`.
+// Pooled truth, predictions, their pose probabilities, recordings and window times of `method` over `folds`.
 void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<Fold>& folds,
                ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted,
-               std::vector<std::string>& recordings, std::vector<double>& t_s) {
+               std::vector<double>& pose_probabilities, std::vector<std::string>& recordings, std::vector<double>& t_s) {
   for (const Fold& fold : folds) {
     std::vector<LabelledWindow> train, test;
     for (std::size_t i = 0; i < windows.size(); ++i) (fold.in_test[i] ? test : train).push_back(windows[i]);
     settings.proposed = fold.proposed;
-    const auto p = train_and_predict(method, train, test, settings);
+    const auto p = train_and_predict(method, train, test, settings, &pose_probabilities);
     predicted.insert(predicted.end(), p.begin(), p.end());
     for (const auto& w : test) {
       if (!w.pose || w.augmented) continue;
@@ -173,13 +173,16 @@ int eval_modes(const Words& words) {
     for (const std::string split : {"random-60/40", "leave-one-subject-out"}) {
       std::vector<MotionMode> truth, predicted;
       std::vector<std::string> recordings;
-      std::vector<double> t_s;
-      run_folds(method, windows, splits[split], {}, truth, predicted, recordings, t_s);
+      std::vector<double> pose_probabilities, t_s;
+      run_folds(method, windows, splits[split], {}, truth, predicted, pose_probabilities, recordings, t_s);
       results.push_back({split, method, confusion(truth, predicted),
                          walking_running_scores_by_recording(truth, predicted, recordings)});
       // What pdrd goes by: the recogniser's majority vote over each held-out recording.
       if (method != ModeMethod::SvmTrees || split != "leave-one-subject-out") continue;
-      const auto smoothed = smoothed_by_recording(predicted, recordings, t_s, vote_windows, 1.5 * hop_s);
+      const ModeSmoothing smoothing{.vote_windows = vote_windows,
+                                    .min_pose_prob = kDefaultModeRecognizerSettings.min_pose_prob,
+                                    .max_gap_s = 1.5 * hop_s};
+      const auto smoothed = smoothed_by_recording(predicted, pose_probabilities, recordings, t_s, smoothing);
       results.push_back({split + ", vote of " + std::to_string(vote_windows), method, confusion(truth, smoothed),
                          walking_running_scores_by_recording(truth, smoothed, recordings)});
     }
