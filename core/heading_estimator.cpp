@@ -23,6 +23,7 @@ HeadingEstimator::HeadingEstimator(const HeadingEstimatorSettings& settings)
       swing_vote_(settings.ambiguity_vote),
       disturbance_(settings.magnetic_reference, settings.disturbance),
       reference_tracker_(settings.reference_tracker),
+      compass_(settings.compass),
       buffer_(kBufferFrames) {
   horizontal_.reserve(kBufferFrames);
 }
@@ -33,6 +34,7 @@ void HeadingEstimator::reset() {
   vote_.reset();
   swing_vote_.reset();
   reference_tracker_.reset();
+  compass_.reset();
   buffer_.clear();
   last_vertical_rotation_rad_ = 0;
   last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
@@ -115,6 +117,14 @@ std::optional<FieldGeometry> HeadingEstimator::stride_field(std::span<const ImuF
   return FieldGeometry{sum.field_ut / n, sum.dip_rad / n};
 }
 
+double HeadingEstimator::stride_north_in_gyro_frame(std::span<const ImuFrame> stride) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for_each_buffered(stride.front().t_s, stride.back().t_s, [&](const Buffered& b) {
+    if (b.has_mag) sum += b.mag_world;
+  });
+  return sum.head<2>().norm() > 0 ? std::atan2(sum.x(), sum.y()) : HeadingEstimate::kNone;
+}
+
 std::optional<double> HeadingEstimator::stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes,
                                                    double reference_rad) {
   horizontal_.clear();
@@ -166,6 +176,10 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
       e.magnetically_disturbed = e.disturbance.disturbed;
     }
   }
+  if (attitude_.initialised() && !e.magnetically_disturbed) {
+    compass_.add(e.t_s, last_vertical_rotation_rad_, stride_north_in_gyro_frame(stride));
+  }
+  e.compass_trusted = !settings_.check_compass || !attitude_.initialised() || compass_.trusted();
 
   // Per-method headings, magnetic north.
   double offset = HeadingEstimate::kNone, pca = HeadingEstimate::kNone, pca_ga = HeadingEstimate::kNone;
@@ -239,6 +253,7 @@ void HeadingEstimator::fuse(const HeadingEstimate& e, double magnetic_rad, Pose 
     variance_rad2_ = e.magnetically_disturbed ? square(std::numbers::pi / 2) : noise2;
     return;
   }
+  if (!e.compass_trusted) return;
   // Disturbed: severity > 1, a departure from the reference beyond what a clean field shows;
   // a NaN one says nothing about the field, and the stride corrects nothing.
   if (e.magnetically_disturbed && !std::isfinite(e.disturbance.severity)) return;

@@ -12,7 +12,10 @@
 // from the undisturbed one (its variance grows with the square of the departure: a stray field
 // of d microtesla turns a horizontal field H by up to d / H radians), so the
 // gyroscope carries the heading past magnets, and once the field is clean again the
-// correction pulls the heading back to magnetic.
+// correction pulls the heading back to magnetic. A compass whose north does not stay put while
+// the gyroscope turns (core/compass_check: a wrong or missing hard iron) corrects nothing: the
+// gyroscope alone carries the heading, and its uncertainty grows, until the compass turns with
+// the gyroscope again.
 
 #include <Eigen/Core>
 #include <array>
@@ -23,6 +26,7 @@
 #include <vector>
 
 #include "core/attitude.hpp"
+#include "core/compass_check.hpp"
 #include "core/heading_offset.hpp"
 #include "core/imu_frame.hpp"
 #include "core/magnetic_disturbance.hpp"
@@ -49,6 +53,10 @@ struct HeadingEstimate {
   double heading_rad = kNone;   // robust heading, clockwise from true north, (-pi, pi]
   double uncertainty_rad = kNone;  // one standard deviation of heading_rad
   bool magnetically_disturbed = false;
+  // The compass turns with the gyroscope, or nothing has shown otherwise (CompassCheck), and
+  // so corrects the heading; false: the heading is carried by the gyroscope alone from where it
+  // was. True on an estimate with nothing computed, which has no say about the compass.
+  bool compass_trusted = true;
 
   // Each method's heading for this stride alone, clockwise from true north; NaN when it
   // had none (e.g. the offset is not learnt yet, the right vector was vertical).
@@ -91,6 +99,10 @@ struct HeadingEstimatorSettings {
   MagneticReference magnetic_reference{};
   MagneticReferenceTrackerSettings reference_tracker = kDefaultMagneticReferenceTrackerSettings;
   MagneticDisturbanceSettings disturbance = kDefaultMagneticDisturbanceSettings;
+  // A compass corrects the heading only once its north has stayed put while the gyroscope
+  // turned (core/compass_check); off: every undisturbed stride corrects it.
+  bool check_compass = true;
+  CompassCheckSettings compass = kDefaultCompassCheckSettings;
   // Heading random walk of the gyro integration, radians per sqrt(second), and its error as a
   // fraction of each stride's heading change. Not the bare gyroscope's noise: the integral of
   // gyro . up takes its up from the attitude filter, which tilts by several degrees while the
@@ -127,9 +139,13 @@ class HeadingEstimator {
   /// gyroscope without gaps: frames between two strides' spans (a missed step, a pause) would
   /// otherwise restart it and lose the turn they hold. Frames update() sees again are skipped.
   void feed(const ImuFrame& frame);
-  /// Learns the undisturbed field anew (when no reference is given): after a change of the
-  /// magnetometer's calibration, the strides' field strength and dip are not comparable.
-  void forget_magnetic_reference() { reference_tracker_.reset(); }
+  /// Learns the undisturbed field anew (when no reference is given) and judges the compass
+  /// anew: after a change of the magnetometer's calibration, the strides' field strength, dip
+  /// and north are not comparable.
+  void forget_magnetic_reference() {
+    reference_tracker_.reset();
+    compass_.reset();
+  }
 
  private:
   struct Buffered {  // one frame as the attitude filter saw it, world-level axes (z up)
@@ -146,6 +162,8 @@ class HeadingEstimator {
   void for_each_buffered(double t0_s, double t1_s, F&& f) const;
   std::optional<EarthAxes> stride_axes(std::span<const ImuFrame> stride) const;
   std::optional<FieldGeometry> stride_field(std::span<const ImuFrame> stride) const;
+  // Direction of the stride's mean horizontal field in the attitude filter's frame, radians.
+  double stride_north_in_gyro_frame(std::span<const ImuFrame> stride) const;
   std::optional<double> stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes,
                                    double reference_rad);
   // Kalman predict with the gyro, correct with the magnetic heading (magnetic north).
@@ -158,6 +176,7 @@ class HeadingEstimator {
   RightVectorVote swing_vote_;  // the swing axis's
   MagneticDisturbance disturbance_;
   MagneticReferenceTracker reference_tracker_;  // used when no reference is given
+  CompassCheck compass_;
   RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames
   std::vector<Eigen::Vector2d> horizontal_;  // scratch for PCA, capacity kBufferFrames
   // The filter's vertical rotation averaged over the previous stride: the magnetic headings

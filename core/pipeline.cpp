@@ -71,6 +71,7 @@ nlohmann::json to_json(const UserCalibration& c) {
 Pipeline::Pipeline(const PipelineSettings& settings)
     : settings_(settings),
       conditioner_(settings.conditioning),
+      gyro_iron_(settings.gyro_iron),
       hard_iron_(settings.hard_iron),
       step_detector_(settings.steps),
       step_sway_(settings.step_sway),
@@ -82,6 +83,8 @@ Pipeline::Pipeline(const PipelineSettings& settings)
 void Pipeline::restart_stages() {
   conditioner_.reset();
   online_mag_.reset();
+  gyro_iron_.reset();
+  gyro_iron_in_use_ = gyro_iron_announced_ = false;
   hard_iron_.reset(calibration_.magnetometer ? calibration_.magnetometer->field_ut : 0);
   recognizer_.reset();
   if (settings_.mode_model && !settings_.forced_mode) recognizer_.emplace(settings_.mode_model);
@@ -94,6 +97,7 @@ void Pipeline::restart_stages() {
   newest_t_s_.reset();
   last_step_t_s_.reset();
   disturbed_ = false;
+  compass_trusted_ = true;
   gyro_missing_since_s_.reset();
   mag_missing_since_s_.reset();
   gyro_notice_sent_ = mag_notice_sent_ = false;
@@ -186,7 +190,22 @@ void Pipeline::on_frame(ImuFrame frame) {
         hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
         heading_.forget_magnetic_reference();  // the field's strength and dip change with the fit
       }
-      frame.mag = apply(online_mag_.calibration(), raw);
+      const bool fitted = online_mag_.calibration().model != MagModel::None;
+      if (settings_.gyro_hard_iron && !fitted) {
+        gyro_iron_.update(frame);
+        if (gyro_iron_.converged() != gyro_iron_in_use_) {
+          gyro_iron_in_use_ = gyro_iron_.converged();
+          heading_.forget_magnetic_reference();
+        }
+        if (gyro_iron_in_use_ && !gyro_iron_announced_) {
+          gyro_iron_announced_ = true;
+          const auto& s = gyro_iron_.state();
+          notice(frame.t_s, "mag_calibrated",
+                 "hard iron from the gyroscope's turns: offset " + std::to_string(s.offset_ut.norm()) +
+                     " uT after " + std::to_string(s.rotation_seen_deg) + " degrees of rotation");
+        }
+      }
+      frame.mag = fitted ? apply(online_mag_.calibration(), raw) : gyro_iron_in_use_ ? gyro_iron_.apply(raw) : raw;
     }
     const bool calibrated = calibration_.magnetometer || online_mag_.calibration().model != MagModel::None;
     if (settings_.refine_hard_iron && calibrated) {
@@ -241,6 +260,13 @@ void Pipeline::on_step(const StepEvent& step) {
                       : "magnetic field clean again: heading pulled back to magnetic");
   }
 
+  if (h.compass_trusted != compass_trusted_) {
+    compass_trusted_ = h.compass_trusted;
+    notice(step.t_s, compass_trusted_ ? "compass_trusted" : "compass_untrusted",
+           compass_trusted_ ? "the compass turns with the gyroscope again: heading pulled back to magnetic"
+                            : "the compass does not turn with the gyroscope: heading carried by the gyroscope alone");
+  }
+
   const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
   PositionEvent e;
   e.t_s = step.t_s;
@@ -291,7 +317,7 @@ void Pipeline::apply_calibration(const nlohmann::json& calibration) {
 }
 
 void Pipeline::restart_heading() {
-  HeadingEstimator::Settings heading_settings;
+  HeadingEstimator::Settings heading_settings = settings_.heading;
   heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
   heading_ = HeadingEstimator(heading_settings);
 }
@@ -324,6 +350,12 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
   d.mode = mode_;
   d.mag_model = calibration_.magnetometer ? calibration_.magnetometer->model : online_mag_.calibration().model;
   d.mag_refinement_ut = hard_iron_.offset_ut().norm();
+  d.mag_source = calibration_.magnetometer                                ? "uploaded"
+                 : online_mag_.calibration().model != MagModel::None ? "online fit"
+                 : gyro_iron_in_use_                                 ? "gyroscope"
+                                                                     : "none";
+  d.gyro_iron = gyro_iron_.state();
+  d.compass_trusted = compass_trusted_;
   return d;
 }
 

@@ -3,11 +3,14 @@
 // own timestamps), events out. The offline tool and the daemon run exactly this.
 //
 //   raw samples -> Conditioner (100 Hz grid, 15 Hz low-pass, smoothing)
-//               -> magnetometer calibration (the user's, else learnt online), then the hard
-//                  iron it leaves over, followed from the walk's turns (HardIronRefiner)
+//               -> magnetometer calibration (the user's; else learnt online: the ellipsoid fit
+//                  once the phone has turned through enough directions, before that the hard
+//                  iron from the gyroscope's turns, GyroHardIron), then the hard iron a
+//                  calibration leaves over, followed from the walk's turns (HardIronRefiner)
 //               -> ModeRecognizer (state x pose; or a forced mode)
 //               -> StepDetector (steps, or strides of two in Swinging/Pocket)
-//               -> stride length (L = a f + b var + c per pose) and HeadingEstimator
+//               -> stride length (L = a f + b var + c per pose) and HeadingEstimator (whose
+//                  compass corrects the heading only while it turns with the gyroscope)
 //               -> position: east += L sin(psi), north += L cos(psi)
 //
 // Memory is bounded: every stage keeps fixed-size buffers, whatever the length of the walk.
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "core/conditioning.hpp"
+#include "core/gyro_hard_iron.hpp"
 #include "core/hard_iron_refiner.hpp"
 #include "core/heading_estimator.hpp"
 #include "core/lever_arm.hpp"
@@ -108,6 +112,13 @@ struct PipelineSettings {
   // the hard iron it leaves over (core/hard_iron_refiner); off: the calibration is applied as it is.
   bool refine_hard_iron = true;
   HardIronRefinerSettings hard_iron = kDefaultHardIronRefinerSettings;
+  // Without a calibration of the user's and before the online ellipsoid fit has one, the hard
+  // iron comes from how the field turns against the gyroscope (core/gyro_hard_iron); off: the
+  // raw field until the ellipsoid fit.
+  bool gyro_hard_iron = true;
+  GyroHardIronSettings gyro_iron = kDefaultGyroHardIronSettings;
+  // The per-stride heading (core/heading_estimator); its declination is the calibration's.
+  HeadingEstimatorSettings heading = kDefaultHeadingEstimatorSettings;
   // Each position is headed where the phone moves: in a turn a phone held in front leads the
   // direction it points (core/lever_arm).
   LeverArmSettings lever_arm = kDefaultLeverArmSettings;
@@ -161,6 +172,12 @@ class Pipeline {
     bool has_mag = false;
     MagModel mag_model = MagModel::None;
     double mag_refinement_ut = 0;  // |offset| the hard-iron refiner removes after the calibration
+    // Where the hard iron applied now comes from: "uploaded" (the user's calibration), "online
+    // fit" (the ellipsoid or sphere fit of the stream), "gyroscope" (core/gyro_hard_iron), or
+    // "none" (the field as streamed).
+    std::string mag_source = "none";
+    GyroHardIron::State gyro_iron;  // the gyroscope's estimate, whether applied or not
+    bool compass_trusted = true;    // the compass turns with the gyroscope (core/compass_check)
   };
   Diagnostics diagnostics() const;
 
@@ -179,6 +196,9 @@ class Pipeline {
 
   Conditioner conditioner_;
   OnlineMagCalibrator online_mag_;
+  GyroHardIron gyro_iron_;
+  bool gyro_iron_in_use_ = false;     // its offset is applied now
+  bool gyro_iron_announced_ = false;  // a notice said so
   HardIronRefiner hard_iron_;
   std::optional<ModeRecognizer> recognizer_;
   StepDetector step_detector_;
@@ -196,6 +216,7 @@ class Pipeline {
   std::optional<double> newest_t_s_;  // newest sample time seen, any sensor
   std::optional<double> last_step_t_s_;
   bool disturbed_ = false;
+  bool compass_trusted_ = true;
   std::optional<double> reference_pressure_hpa_;
   double height_m_ = 0;
   std::optional<double> gyro_missing_since_s_, mag_missing_since_s_;

@@ -1,6 +1,9 @@
 // oxford-steps trace folders (Oxford Step Counter dataset): accelerometer.csv
-// "t_ns,type,ax,ay,az" (ns since boot, type always 3), stepcounter.csv "t_ns,foot1,foot2"
+// "t_ns,accuracy,ax,ay,az" (ns since boot; the reading's accuracy as Android reports it,
+// SensorManager.SENSOR_STATUS_ACCURACY_*: 0 unreliable .. 3 high), stepcounter.csv "t_ns,foot1,foot2"
 // from foot switches, and metadata.txt naming the sensor.
+#include <cmath>
+
 #include "protocol/recording_formats.hpp"
 #include "protocol/text_lines.hpp"
 
@@ -9,13 +12,16 @@ namespace pdr::protocol {
 namespace {
 
 constexpr double kSecondsPerNanosecond = 1e-9;
-constexpr double kAndroidAccelerometerType = 3;  // Sensor.TYPE_ACCELEROMETER
+// SENSOR_STATUS_NO_CONTACT (-1) .. SENSOR_STATUS_ACCURACY_HIGH (3). Every status is a reading:
+// the step counter has no use for the accuracy, which says how the phone rates its calibration.
+constexpr double kMinAccuracy = -1;
+constexpr double kMaxAccuracy = 3;
 
 void read_accelerometer(const SourceFile& file, Recording& r) {
   SkipCounter counter(file.name);
   for_each_number_row(file.content, ',', 5, false, counter,
                       [&](const TextLine& line, const std::vector<double>& v) {
-                        if (v[1] != kAndroidAccelerometerType) {
+                        if (!(v[1] >= kMinAccuracy && v[1] <= kMaxAccuracy) || v[1] != std::floor(v[1])) {
                           counter.skip(line, skip_reason::kOutOfRange, line.text);
                           return;
                         }

@@ -53,6 +53,20 @@ json status_json(const SessionStatus& s) {
               {"last_seen_unix_s", s.last_seen_unix_s}};
   out["last_position"] = s.last_position ? json::parse(*s.last_position) : json(nullptr);
   out["mode"] = s.mode ? json{{"state", to_string(s.mode->state)}, {"pose", to_string(s.mode->pose)}} : json(nullptr);
+  if (s.pipeline) {
+    const auto& g = s.pipeline->gyro_iron;
+    out["magnetometer"] = {{"source", s.pipeline->mag_source},
+                           {"compass_trusted", s.pipeline->compass_trusted},
+                           {"gyro_hard_iron",
+                            {{"converged", g.converged},
+                             {"offset_ut", {g.offset_ut.x(), g.offset_ut.y(), g.offset_ut.z()}},
+                             {"pinned_directions", g.pinned_directions},
+                             {"rotation_seen_deg", g.rotation_seen_deg},
+                             {"residual_ut", g.residual_ut},
+                             {"variance_ratio", g.variance_ratio}}}};
+  } else {
+    out["magnetometer"] = nullptr;
+  }
   return out;
 }
 

@@ -234,6 +234,7 @@ void UserSession::publish_status() {
     const auto d = pipeline_->diagnostics();
     s->samples_in = d.samples_in;
     s->samples_dropped = d.samples_dropped;
+    s->pipeline = d;
   } else if (auto previous = status_.load()) {
     s->samples_in = previous->samples_in;
     s->samples_dropped = previous->samples_dropped;

@@ -53,6 +53,9 @@ struct SessionStatus {
   std::optional<MotionMode> mode;
   std::int64_t calibration_revision = 0;     // applied to the live pipeline; 0 = none
   double last_seen_unix_s = 0;
+  // The magnetometer's calibration as the live pipeline has it (core/pipeline.hpp's
+  // Diagnostics); unset while the session is idle.
+  std::optional<Pipeline::Diagnostics> pipeline;
 };
 
 class UserSession : public std::enable_shared_from_this<UserSession> {

@@ -26,13 +26,15 @@ HeadingEstimatorSettings with_reference(const synthetic::SyntheticWalk& walk) {
 }
 
 // pdr eval heading over the tyrex-attitude recordings whose names contain `only` (every one for
-// ""); nullopt without the shared datasets.
-std::optional<nlohmann::json> heading_eval(const std::string& only) {
+// ""), with the phone's calibration sessions unless told otherwise; nullopt without the shared
+// datasets.
+std::optional<nlohmann::json> heading_eval(const std::string& only, bool phone_calibration = true) {
   const auto datasets = io::datasets_dir();
   if (!datasets) return std::nullopt;
   cli::EvalHeadingOptions options;
   options.dataset_dir = *datasets / "tyrex-attitude";
   options.only = only;
+  options.phone_calibration = phone_calibration;
   return cli::run_heading_eval(options);
 }
 
@@ -247,6 +249,24 @@ TEST(HeadingDatasetTest, PipelineChecksAHeldPhonesReferencesAgainstTheGyroscope)
   const auto& pooled = evaluated->at("pooled").at(0);
   ASSERT_EQ(pooled.at("name"), "NoDist walking");
   EXPECT_LT(pooled.at("methods").at("pipeline").at("p75_deg").get<double>(), 13);
+}
+
+// What a new phone gets: no calibration, the raw field of the tyrex phone (hundreds of
+// microtesla off), every NoDist walk pooled. Before the gyroscope's hard iron and the compass
+// check the walks held in front came out as straight lines; the bar is 8 / 13 degrees
+// (the README's accuracy table has the figures measured).
+TEST(HeadingDatasetTest, PipelineHeadsAPhoneWithoutCalibrationNearlyAsWellAsWithIt) {
+  const auto uncalibrated = heading_eval("NoDist", false);
+  if (!uncalibrated) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS)";
+  const auto calibrated = heading_eval("NoDist", true);
+  const auto pipeline = [](const nlohmann::json& e, const char* quantile) {
+    const auto& pooled = e.at("pooled").at(0);
+    EXPECT_EQ(pooled.at("name"), "NoDist walking");
+    return pooled.at("methods").at("pipeline").at(quantile).get<double>();
+  };
+  EXPECT_LT(pipeline(*uncalibrated, "p50_deg"), 8);
+  EXPECT_LT(pipeline(*uncalibrated, "p75_deg"), 14);
+  EXPECT_LT(pipeline(*uncalibrated, "p75_deg"), pipeline(*calibrated, "p75_deg") + 1.5);
 }
 
 TEST(HeadingDatasetTest, BackPocketAmbiguityFollowsTheArmCueReversed) {

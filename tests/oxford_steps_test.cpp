@@ -48,10 +48,13 @@ TEST(OxfordStepsTest, EachZeroToOneChangeOfEitherFootIsOneStep) {
   EXPECT_EQ(r.true_step_times_s, (std::vector<double>{3, 5, 7, 7}));
 }
 
-TEST(OxfordStepsTest, RejectsOtherSensorTypesAndBadSwitchValues) {
+TEST(OxfordStepsTest, TakesReadingsOfEveryAccuracyAndRejectsBadAccuraciesAndSwitchValues) {
   std::string acc = kAccelerometer;
-  for (int i = 0; i < 10; ++i) acc += std::to_string(590886300000000 + i * 5000000) + ",3,0,0,9.8\n";
-  acc += "590886400000000,4,0,0,9.8\n";  // line 14: not the accelerometer
+  // The second column is Android's accuracy status, 0 (unreliable) .. 3 (high): all readings.
+  for (int i = 0; i < 10; ++i) {
+    acc += std::to_string(590886300000000 + i * 5000000) + "," + std::to_string(i % 4) + ",0,0,9.8\n";
+  }
+  acc += "590886400000000,4,0,0,9.8\n";  // line 14: no accuracy status
   std::string steps;
   for (int i = 0; i < 10; ++i) steps += std::to_string(1000000000 + i * 100000000) + ",0,0\n";
   steps += "3000000000,2,0\n";  // line 11: a switch is 0 or 1

@@ -254,18 +254,21 @@ TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
 
 // Jakob circles the tyrex capture room (6 x 5 m) texting, with the calibration of session d4,
 // whose hard iron is 19 microtesla off the one of his recording day: a magnetic heading that
-// only swings back and forth, and without refinement the track runs off 38 m in a straight
-// line. With it the track stays near the room (8.6 m at the farthest, measured).
+// only swings back and forth, and without refinement the track runs off in a straight line.
+// With it the track stays near the room; and so it does without it, as long as the compass is
+// checked against the gyroscope (core/compass_check): a north that swings while the phone turns
+// is not believed, and the gyroscope carries the loops.
 TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
   const auto datasets = io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
   const MagCalibration calibration = tyrex_session_d4(*datasets);
   ASSERT_NE(calibration.model, MagModel::None);
   const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Jakob_Nexus5_NoDist_Texting");
-  const auto farthest_m = [&](bool refine) {
+  const auto farthest_m = [&](bool refine, bool check_compass) {
     PipelineSettings settings;
     settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
     settings.refine_hard_iron = refine;
+    settings.heading.check_compass = check_compass;
     Pipeline p(settings);
     p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
     double farthest = 0;
@@ -282,8 +285,9 @@ TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
     }
     return farthest;
   };
-  EXPECT_LT(farthest_m(true), 12);
-  EXPECT_GT(farthest_m(false), 25);
+  EXPECT_LT(farthest_m(true, true), 12);
+  EXPECT_LT(farthest_m(false, true), 12);
+  EXPECT_GT(farthest_m(false, false), 25);
 }
 
 // An IPIN walk (museum, phone held in front), the magnetometer learnt online: the refiner

@@ -42,6 +42,7 @@
 #include "core/angle.hpp"
 #include "core/conditioning.hpp"
 #include "core/error_stats.hpp"
+#include "core/gyro_hard_iron.hpp"
 #include "core/magnetometer_calibration.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/step_detector.hpp"
@@ -288,7 +289,7 @@ struct RecordingResult {
 
 RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyrex,
                                    const HeadingEstimatorSettings& base_settings,
-                                   const std::vector<MagCalibration>& sessions) {
+                                   const std::vector<MagCalibration>& sessions, bool phone_calibration) {
   const Recording recording = io::load_recording(dir);
   RecordingResult r;
   r.name = dir.filename().string();
@@ -296,16 +297,26 @@ RecordingResult evaluate_recording(const fs::path& dir, const io::TyrexName& tyr
   const Pose pose = tyrex.mode ? tyrex.mode->pose : Pose::Holding;  // AR: held in front
 
   std::vector<ImuFrame> frames = condition_recording(recording);
-  r.calibration = choose_calibration(recording, sessions);
-  for (auto& f : frames) f.mag = apply(r.calibration, f.mag);
+  nlohmann::json pipeline_calibration;
+  if (phone_calibration) {
+    r.calibration = choose_calibration(recording, sessions);
+    for (auto& f : frames) f.mag = apply(r.calibration, f.mag);
+    pipeline_calibration["magnetometer"] = r.calibration;
+  } else {
+    GyroHardIron gyro_iron;
+    for (auto& f : frames) {
+      gyro_iron.update(f);
+      if (gyro_iron.converged()) f.mag = gyro_iron.apply(f.mag);
+    }
+    r.calibration.offset_ut = gyro_iron.state().offset_ut;  // for the report; model None
+  }
 
   HeadingEstimatorSettings settings = base_settings;
   r.room_north_rad = fit_room_north(frames, recording.mocap);
 
   PipelineSettings pipeline_settings;
   pipeline_settings.forced_mode = MotionMode{MovementState::Walking, pose};
-  nlohmann::json pipeline_calibration;
-  pipeline_calibration["magnetometer"] = r.calibration;
+  pipeline_settings.heading.check_compass = base_settings.check_compass;
   const std::vector<PositionEvent> positions = pipeline_positions(recording, pipeline_settings, pipeline_calibration);
   r.pipeline_positions = positions.size();
   r.pipeline_step_interval_s = median_step_interval_s(positions);
@@ -467,14 +478,15 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     if (entry.is_directory()) dirs.push_back(entry.path());
   }
   std::sort(dirs.begin(), dirs.end());
-  const std::vector<MagCalibration> sessions = session_calibrations(options.dataset_dir);
+  const std::vector<MagCalibration> sessions =
+      options.phone_calibration ? session_calibrations(options.dataset_dir) : std::vector<MagCalibration>{};
   std::vector<RecordingResult> results;
   for (const auto& dir : dirs) {
     const std::string name = dir.filename().string();
     const auto tyrex = io::parse_tyrex_name(name);
     if (!tyrex || name.find(options.only) == std::string::npos) continue;
     if (!(is_walking_target(*tyrex) || tyrex->motion == "AR")) continue;
-    results.push_back(evaluate_recording(dir, *tyrex, options.settings, sessions));
+    results.push_back(evaluate_recording(dir, *tyrex, options.settings, sessions, options.phone_calibration));
   }
   if (results.empty()) throw std::runtime_error("no walking recordings in " + options.dataset_dir.string());
 
@@ -492,8 +504,11 @@ json run_heading_eval(const EvalHeadingOptions& options) {
       "error); methods_field_north: one rotation per recording from the calibrated field's direction in the "
       "room frame, the same for every method";
   out["magnetometer_calibration"] =
-      "core MagnetometerCalibration: of the dataset's calibration sessions and the recording's own fit, the one "
-      "that makes the recording's field strength the most constant";
+      options.phone_calibration
+          ? "core MagnetometerCalibration: of the dataset's calibration sessions and the recording's own fit, the "
+            "one that makes the recording's field strength the most constant"
+          : "none given: what the stream teaches (the pipeline's online learning; the methods' frames get "
+            "core/gyro_hard_iron's offset once it has converged)";
   out["gravity"] = gravity_name(options.settings.gravity);
   std::map<std::string, std::vector<const StrideResult*>> groups;
   for (const auto& r : results) {
@@ -623,12 +638,16 @@ void print_backwards(const json& recordings) {
 
 int eval_heading(const Words& words) {
   Args args(words, {"plot", "only", "gravity"});
-  args.expect_positionals(0, 0, "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--plot OUT.svg] [--json]");
+  args.expect_positionals(
+      0, 0, "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--phone-calibration] [--no-compass-check] [--plot OUT.svg] "
+      "[--json]");
   const auto datasets = io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set PDR_DATASETS)");
   EvalHeadingOptions options;
   options.dataset_dir = *datasets / "tyrex-attitude";
   options.only = args.option_or("only", "");
+  options.phone_calibration = args.flag("phone-calibration");
+  options.settings.check_compass = !args.flag("no-compass-check");
   if (const auto gravity = args.option("gravity")) {
     if (*gravity == "gyro") options.settings.gravity = GravitySource::GyroStabilisedMean;
     else if (*gravity == "mean") options.settings.gravity = GravitySource::StrideMean;

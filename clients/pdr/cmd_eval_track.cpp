@@ -1,5 +1,7 @@
 // `pdr eval track`: trajectory accuracy on the shared recordings with ground truth, like the
-// paper's Table 7: tyrex-attitude (motion capture) and ipin2023-track3 (surveyed landmarks).
+// paper's Table 7: tyrex-attitude (motion capture), ipin2023-track3 (a museum) and
+// ms-indoor-site1 (a mall, another phone; surveyed landmarks), the last two also as the phone's
+// own orientation heads a textbook PDR.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include "clients/io/files.hpp"
 #include "clients/io/load_recording.hpp"
 #include "clients/io/svg_plot.hpp"
+#include "clients/pdr/ahrs_baseline.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/pipeline_options.hpp"
@@ -88,7 +91,8 @@ TrackResult evaluate_tyrex(const Recording& recording, const std::vector<TimedPo
 }
 
 // Landmarks: start on the first one; errors at the others, with the absolute heading or one fitted rotation.
-std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::vector<TimedPoint>& est) {
+std::vector<TrackResult> evaluate_landmarks(const Recording& recording, const std::vector<TimedPoint>& est,
+                                            const std::string& dataset, const std::string& group) {
   std::vector<TrackResult> results;
   const auto& marks = recording.landmarks;
   if (marks.size() < 2) return results;
@@ -97,8 +101,7 @@ std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::ve
   const auto& d_true = c.truth;
   const Eigen::Vector2d est0 = c.estimated_start, true0 = c.truth_start;
   for (bool fitted : {false, true}) {
-    TrackResult r{recording.name, "ipin", fitted ? "fitted rotation" : "absolute heading", "Walking/Holding",
-                  c.distance_m, {}, {}, {}};
+    TrackResult r{recording.name, dataset, fitted ? "fitted rotation" : "absolute heading", group, c.distance_m, {}, {}, {}};
     const double angle = fitted ? fit_rotation(d_est, d_true) : 0.0;
     r.errors_m = aligned_errors_m(c, angle);
     for (const auto& p : est) r.estimated.push_back(rotate(p.xy - est0, angle) + true0);
@@ -112,6 +115,27 @@ std::vector<TrackResult> evaluate_ipin(const Recording& recording, const std::ve
 double mean_percent(const TrackResult& r) {
   const ErrorStats s = error_stats(r.errors_m);
   return r.distance_m > 0 ? 100.0 * s.mean / r.distance_m : 0.0;
+}
+
+// One landmark dataset's figures (a group, or all of it with group ""): the median over walks of
+// the mean error / distance, with the absolute heading and with one fitted rotation, and the
+// 75 % error pooled over every landmark, absolute.
+nlohmann::json landmark_summary(const std::vector<TrackResult>& results, const std::string& dataset,
+                                const std::string& group) {
+  std::vector<double> absolute_pct, fitted_pct, absolute_errors;
+  for (const auto& r : results) {
+    if (r.dataset != dataset || (!group.empty() && r.group != group) || r.errors_m.empty()) continue;
+    if (r.alignment == "fitted rotation") {
+      fitted_pct.push_back(mean_percent(r));
+    } else {
+      absolute_pct.push_back(mean_percent(r));
+      absolute_errors.insert(absolute_errors.end(), r.errors_m.begin(), r.errors_m.end());
+    }
+  }
+  return {{"walks", absolute_pct.size()},
+          {"median_mean_pct_absolute", percentile(absolute_pct, 50)},
+          {"median_mean_pct_fitted", percentile(fitted_pct, 50)},
+          {"p75_m_absolute", percentile(absolute_errors, 75)}};
 }
 
 void print_row(const std::string& label, const std::string& alignment, double distance, const ErrorStats& s,
@@ -136,20 +160,22 @@ void write_plot(const fs::path& dir, const TrackResult& r) {
 
 int eval_track(const Words& words) {
   Args args(words, {"datasets", "plot-dir", "calibration", "model", "mode"});
-  args.expect_positionals(0, 0, std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE] ") +
+  args.expect_positionals(0, 0, std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE | --phone-calibration] ") +
                                     kPipelineOptionsUsage + "|truth [--json]");
   // --mode truth forces each recording's labelled mode: the track error without recognition errors.
   const bool true_modes = args.option("mode") == "truth";
   const PipelineSettings settings = true_modes ? PipelineSettings{} : pipeline_settings(args);
   const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
-  // A given calibration applies to every recording; by default tyrex uses its phone's own
-  // calibration sessions and IPIN (other phones) learns it online from the stream.
+  // By default every recording runs as a new phone would: no calibration, everything learnt
+  // online from the stream. A given calibration applies to every recording; --phone-calibration
+  // gives tyrex the one its user would make from the phone's calibration sessions.
   const nlohmann::json given = args.option("calibration")
                                    ? nlohmann::json::parse(io::read_file(*args.option("calibration")))
                                    : nlohmann::json();
   const nlohmann::json tyrex_calibration =
-      given.is_null() ? tyrex_phone_calibration(*datasets / "tyrex-attitude") : given;
+      given.is_null() && args.flag("phone-calibration") ? tyrex_phone_calibration(*datasets / "tyrex-attitude")
+                                                        : given;
 
   std::vector<TrackResult> results;
   std::vector<fs::path> tyrex;
@@ -164,14 +190,30 @@ int eval_track(const Words& words) {
     if (true_modes) recording_settings.forced_mode = name->mode;
     results.push_back(evaluate_tyrex(rec, estimated_track(rec, recording_settings, tyrex_calibration), group));
   }
-  std::vector<fs::path> ipin;
-  for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) ipin.push_back(entry.path());
-  std::sort(ipin.begin(), ipin.end());
-  for (const auto& path : ipin) {
+  // The IPIN-format logs: the museum, and the mall floor by floor (absent: skipped). Each also as
+  // the textbook PDR headed by the phone's own orientation gives it (dataset "...-ahrs").
+  std::vector<std::pair<fs::path, std::string>> logs;  // path, dataset
+  for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) logs.emplace_back(entry.path(), "ipin");
+  if (fs::is_directory(*datasets / "ms-indoor-site1")) {
+    for (const auto& floor : fs::directory_iterator(*datasets / "ms-indoor-site1")) {
+      if (!floor.is_directory()) continue;
+      for (const auto& entry : fs::directory_iterator(floor.path())) {
+        if (entry.path().extension() == ".txt") logs.emplace_back(entry.path(), "ms");
+      }
+    }
+  }
+  std::sort(logs.begin(), logs.end());
+  for (const auto& [path, dataset] : logs) {
     const Recording rec = io::load_recording(path);
     PipelineSettings recording_settings = settings;
     if (true_modes) recording_settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
-    for (auto& r : evaluate_ipin(rec, estimated_track(rec, recording_settings, given))) results.push_back(std::move(r));
+    const std::string group = dataset == "ms" ? "floor " + path.parent_path().filename().string() : "Walking/Holding";
+    for (auto& r : evaluate_landmarks(rec, estimated_track(rec, recording_settings, given), dataset, group)) {
+      results.push_back(std::move(r));
+    }
+    for (auto& r : evaluate_landmarks(rec, ahrs_baseline_track(rec), dataset + "-ahrs", group)) {
+      results.push_back(std::move(r));
+    }
   }
 
   if (auto dir = args.option("plot-dir")) {
@@ -182,17 +224,24 @@ int eval_track(const Words& words) {
   // Pooled per group (pose and state) and the summary figures the targets name.
   std::map<std::string, std::vector<const TrackResult*>> groups;
   for (const auto& r : results) groups[r.dataset + " " + r.group + " / " + r.alignment].push_back(&r);
-  std::vector<double> ipin_fitted_pct, ipin_absolute_errors, tyrex_walking_pct;
+  std::vector<double> tyrex_walking_pct;
   for (const auto& r : results) {
-    if (r.dataset == "ipin" && r.alignment == "fitted rotation") ipin_fitted_pct.push_back(mean_percent(r));
-    if (r.dataset == "ipin" && r.alignment == "absolute heading") {
-      ipin_absolute_errors.insert(ipin_absolute_errors.end(), r.errors_m.begin(), r.errors_m.end());
-    }
     if (r.dataset == "tyrex" && r.group.rfind("Walking", 0) == 0) tyrex_walking_pct.push_back(mean_percent(r));
   }
-  const double ipin_median_pct = percentile(ipin_fitted_pct, 50);
-  const double ipin_abs_p75 = percentile(ipin_absolute_errors, 75);
   const double tyrex_mean_pct = error_stats(tyrex_walking_pct).mean;
+  const nlohmann::json summaries = {{"ipin", landmark_summary(results, "ipin", "")},
+                                    {"ipin-ahrs", landmark_summary(results, "ipin-ahrs", "")},
+                                    {"ms", landmark_summary(results, "ms", "")},
+                                    {"ms-ahrs", landmark_summary(results, "ms-ahrs", "")}};
+  nlohmann::json ms_floors;
+  for (const auto& r : results) {
+    if (r.dataset == "ms" && !ms_floors.contains(r.group)) {
+      ms_floors[r.group] = {{"pipeline", landmark_summary(results, "ms", r.group)},
+                            {"ahrs", landmark_summary(results, "ms-ahrs", r.group)}};
+    }
+  }
+  const double ipin_median_pct = summaries["ipin"]["median_mean_pct_fitted"].get<double>();
+  const double ipin_abs_p75 = summaries["ipin"]["p75_m_absolute"].get<double>();
 
   if (args.flag("json")) {
     nlohmann::json rows = nlohmann::json::array();
@@ -205,7 +254,9 @@ int eval_track(const Words& words) {
     std::cout << nlohmann::json{{"recordings", rows},
                                 {"ipin_median_mean_pct_fitted", ipin_median_pct},
                                 {"ipin_p75_m_absolute", ipin_abs_p75},
-                                {"tyrex_walking_mean_pct", tyrex_mean_pct}}
+                                {"tyrex_walking_mean_pct", tyrex_mean_pct},
+                                {"landmarks", summaries},
+                                {"ms_floors", ms_floors}}
                      .dump(2)
               << "\n";
     return 0;
@@ -232,6 +283,14 @@ int eval_track(const Words& words) {
               ipin_median_pct);
   std::printf("ipin2023-track3, absolute heading: 75%% landmark error = %.1f m\n", ipin_abs_p75);
   std::printf("tyrex-attitude walking: mean of (mean error / distance) = %.2f%%\n", tyrex_mean_pct);
+  std::printf("\nlandmarks, median over walks of mean error / distance (absolute heading, fitted rotation), "
+              "75%% error absolute:\n");
+  for (const auto& [name, sum] : summaries.items()) {
+    if (sum["walks"].get<std::size_t>() == 0) continue;
+    std::printf("  %-10s %3zu walks  %6.2f%%  %6.2f%%  %6.1f m\n", name.c_str(), sum["walks"].get<std::size_t>(),
+                sum["median_mean_pct_absolute"].get<double>(), sum["median_mean_pct_fitted"].get<double>(),
+                sum["p75_m_absolute"].get<double>());
+  }
   return 0;
 }
 

@@ -14,6 +14,11 @@ struct EvalHeadingOptions {
   std::filesystem::path dataset_dir;  // the tyrex-attitude folder
   std::string only;                   // evaluate only recordings whose name contains this
   HeadingEstimatorSettings settings;  // magnetic_reference unset: learnt from each walk, as the pipeline does
+  // false: every recording as a new phone streams it, the magnetometer calibrated by nothing but
+  // what the stream teaches (the pipeline's own online learning; the per-method columns get the
+  // gyroscope's hard iron, core/gyro_hard_iron, once it has converged). true: the dataset's own
+  // calibration sessions, the one that makes each recording's field the steadiest.
+  bool phone_calibration = false;
 };
 
 /// Every walking recording of the folder (Texting, AR, Phoning, Swinging, FrontPocket,

@@ -10,6 +10,8 @@ namespace pdr::cli {
 PipelineSettings pipeline_settings(const Args& args) {
   PipelineSettings settings;
   settings.refine_hard_iron = !args.flag("no-hard-iron-refinement");
+  settings.gyro_hard_iron = !args.flag("no-gyro-hard-iron");
+  settings.heading.check_compass = !args.flag("no-compass-check");
   if (auto mode = args.option("mode")) {
     const auto slash = mode->find('/');
     const auto state = parse_movement_state(mode->substr(0, slash));

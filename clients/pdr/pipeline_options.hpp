@@ -10,7 +10,7 @@
 namespace pdr::cli {
 
 inline constexpr const char* kPipelineOptionsUsage =
-    "[--model FILE|none] [--mode STATE/POSE] [--no-hard-iron-refinement]";
+    "[--model FILE|none] [--mode STATE/POSE] [--no-hard-iron-refinement] [--no-gyro-hard-iron] [--no-compass-check]";
 
 /// --model FILE (default: the shipped deploy/models/modes-default.json; "none": no
 /// recognition) and --mode STATE/POSE (e.g. Walking/Pocket: forced, no recognition);
