@@ -128,6 +128,19 @@ double GyroHardIron::squared_strength_variance(const Eigen::Vector3d& b) const {
   return std::max(0.0, mean_square - mean * mean);
 }
 
+void GyroHardIron::seed(const Eigen::Vector3d& offset_ut) {
+  if (!offset_ut.allFinite()) return;
+  // As much as a minute of turning in a walk gives: a standard error well under
+  // converged_sigma_ut in every direction, which fades with the memory like any pair.
+  constexpr double kSeedInformation = 1000;
+  normal_ = kSeedInformation * Eigen::Matrix3d::Identity();
+  rhs_ = normal_ * offset_ut;
+  y_squares_ = offset_ut.dot(rhs_);
+  weight_ = 1;
+  gating_ = true;
+  solve();
+}
+
 // Consecutive pairs share most of their rotation: about one pair in lag_frames_ is independent.
 double GyroHardIron::frames_per_independent_pair() const {
   return static_cast<double>(std::max<std::size_t>(lag_frames_, 1));

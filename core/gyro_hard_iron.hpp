@@ -77,6 +77,10 @@ class GyroHardIron {
   /// and an offset fitted to them would only add an error.
   bool converged() const { return state_.converged; }
   const State& state() const { return state_; }
+  /// Starts from an offset learnt before (an earlier session of the same phone), as if turns
+  /// had pinned it: new pairs move it as they come, and the field-strength test (converged())
+  /// still waits for the stream's own readings. Non-finite offsets are ignored.
+  void seed(const Eigen::Vector3d& offset_ut);
   Eigen::Vector3d apply(const Eigen::Vector3d& raw_ut) const { return raw_ut - state_.offset_ut; }
   void reset();
 

@@ -19,6 +19,9 @@ constexpr double kLengthSigmaFraction = 0.05;  // 1-sigma stride length error, f
 // A sample this far behind the newest one is not a late packet but a clock that jumped back
 // (a phone reboot, a new sensor clock): the signal stages restart, the walk goes on.
 constexpr double kClockJumpBack_s = 2.0;
+// Phone magnetometers measure up to about 5,000 microtesla: a larger hard iron in a snapshot is
+// not one a phone could have.
+constexpr double kMaxLearntHardIron_ut = 5000;
 
 double wrap_deg(double deg) {
   deg = std::fmod(deg, 360.0);
@@ -49,6 +52,9 @@ UserCalibration parse_user_calibration(const nlohmann::json& j) {
         throw std::invalid_argument("declination_deg: must be a number of degrees in [-180, 180]");
       }
       c.declination_deg = value.get<double>();
+    } else if (key == "fitted_from") {
+      if (!value.is_object() && !value.is_null()) throw std::invalid_argument("fitted_from: must be an object");
+      c.fitted_from = value;
     } else if (key == "height_m") {
       if (!value.is_number() || !(value.get<double>() > 0.5 && value.get<double>() < 2.5)) {
         throw std::invalid_argument("height_m: must be a number of metres between 0.5 and 2.5");
@@ -65,6 +71,7 @@ nlohmann::json to_json(const UserCalibration& c) {
   nlohmann::json j = {{"stride", c.stride.to_json()}, {"declination_deg", c.declination_deg}};
   if (c.magnetometer) j["magnetometer"] = *c.magnetometer;
   if (c.height_m) j["height_m"] = *c.height_m;
+  if (!c.fitted_from.is_null()) j["fitted_from"] = c.fitted_from;
   return j;
 }
 
@@ -360,6 +367,7 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
 }
 
 nlohmann::json Pipeline::snapshot() const {
+  const Eigen::Vector3d& o = gyro_iron_.state().offset_ut;
   return {{"version", 1},
           {"start", {{"east_m", start_.east_m}, {"north_m", start_.north_m}, {"heading_deg", start_.heading_deg},
                      {"heading_known", start_.heading_known}}},
@@ -370,7 +378,16 @@ nlohmann::json Pipeline::snapshot() const {
           {"mode", {{"state", to_string(mode_.state)}, {"pose", to_string(mode_.pose)}}},
           {"counters", {{"positions", counters_.positions_out}, {"steps", counters_.steps},
                         {"distance_m", counters_.distance_m}}},
-          {"calibration", to_json(calibration_)}};
+          {"calibration", to_json(calibration_)},
+          {"learnt_hard_iron_ut", gyro_iron_.state().pinned_directions >= 2
+                                      ? nlohmann::json{o.x(), o.y(), o.z()}
+                                      : nlohmann::json(nullptr)}};
+}
+
+void Pipeline::forget_learnt_hard_iron() {
+  gyro_iron_.reset();
+  if (gyro_iron_in_use_) heading_.forget_magnetic_reference();
+  gyro_iron_in_use_ = false;
 }
 
 void Pipeline::restore(const nlohmann::json& snapshot) {
@@ -386,6 +403,15 @@ void Pipeline::restore(const nlohmann::json& snapshot) {
     if (!state || !pose) throw std::invalid_argument("snapshot: mode: unknown state or pose");
     StartState start{s.at("east_m").get<double>(), s.at("north_m").get<double>(), s.at("heading_deg").get<double>(),
                      s.at("heading_known").get<bool>()};
+    // Absent in snapshots from before it was kept.
+    std::optional<Eigen::Vector3d> learnt_hard_iron;
+    if (const auto learnt = snapshot.find("learnt_hard_iron_ut"); learnt != snapshot.end() && !learnt->is_null()) {
+      learnt_hard_iron = Eigen::Vector3d(learnt->at(0).get<double>(), learnt->at(1).get<double>(),
+                                         learnt->at(2).get<double>());
+      if (learnt->size() != 3 || !(learnt_hard_iron->norm() <= kMaxLearntHardIron_ut)) {
+        throw std::invalid_argument("snapshot: learnt_hard_iron_ut: three microtesla values within a magnetometer's range");
+      }
+    }
     calibration_ = std::move(calibration);
     reset(start);
     east_m_ = p.at("east_m").get<double>();
@@ -400,6 +426,7 @@ void Pipeline::restore(const nlohmann::json& snapshot) {
     counters_.distance_m = c.at("distance_m").get<double>();
     if (!settings_.forced_mode) mode_ = {*state, *pose};
     step_detector_.set_mode(mode_);
+    if (learnt_hard_iron) gyro_iron_.seed(*learnt_hard_iron);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("snapshot: ") + e.what());
   }

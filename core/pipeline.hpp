@@ -88,11 +88,14 @@ struct StartState {
 ///   {"stride": {"Holding": {"a":..,"b":..,"c":..}, ...},   (any subset of poses)
 ///    "magnetometer": { see core/magnetometer_calibration_json.hpp },
 ///    "declination_deg": 2.5,
-///    "height_m": 1.75}
-/// Every key is optional; absent ones keep their defaults.
+///    "height_m": 1.75,
+///    "fitted_from": {...}}   (what the magnetometer part was fitted from: pdr magcal --json
+///                            prints its recording's name, format, readings and field CVs)
+/// Every key is optional; absent ones keep their defaults. `pdr magcal --json` prints one.
 struct UserCalibration {
   StrideModel stride;
   std::optional<MagCalibration> magnetometer;  // nullopt: learnt online from the stream
+  nlohmann::json fitted_from;                  // null or an object, kept as given
   double declination_deg = 0;                  // true minus magnetic north, east positive
   std::optional<double> height_m;              // the walker's height, for the stride defaults
 };
@@ -152,9 +155,12 @@ class Pipeline {
   /// Starts over from `start`, keeping the calibration.
   void reset(const StartState& start);
 
-  /// The walk's state (position, heading, counts, mode, calibration), bounded in size, to
-  /// persist and restore a session. The signal filters are not part of it: after a restore
-  /// they warm up again for about a second.
+  /// Forgets the hard iron learnt from the gyroscope (a different phone streams now).
+  void forget_learnt_hard_iron();
+
+  /// The walk's state (position, heading, counts, mode, calibration, the hard iron learnt from
+  /// the gyroscope), bounded in size, to persist and restore a session. The signal filters are
+  /// not part of it: after a restore they warm up again for about a second.
   nlohmann::json snapshot() const;
   /// Throws std::invalid_argument for a snapshot that does not fit.
   void restore(const nlohmann::json& snapshot);

@@ -65,6 +65,8 @@ void UserSession::on_ingest(Batch batch) {
     phone_session_ = b.session;
     sequencer_ = Sequencer<Batch>(state_.config().reorder_window);
   }
+  // The hard iron learnt from the gyroscope is the phone's own: another phone learns its own.
+  if (!device_.empty() && b.device != device_) pipeline_->forget_learnt_hard_iron();
   device_ = b.device;
   transport_ = batch->transport;
   const auto lost_before = sequencer_.counters().lost;

@@ -114,6 +114,20 @@ TEST(GyroHardIronTest, HostileFramesAreSkippedAndRestartTheIntegration) {
   EXPECT_EQ(g.state().pairs, 0u);
 }
 
+TEST(GyroHardIronTest, ASeededOffsetIsUsedOnceTheStreamShowsItSteadiesTheField) {
+  const Eigen::Vector3d offset(60, -55, 410);
+  GyroHardIron g;
+  g.seed(offset);
+  EXPECT_EQ(g.state().pinned_directions, 3);
+  EXPECT_LT((g.state().offset_ut - offset).norm(), 1e-3);  // the zero prior pulls it by nothing more
+  EXPECT_FALSE(g.converged());  // no reading of this stream yet
+  for (const auto& f : walk(5, offset, 0.6, 0.05)) g.update(f);
+  ASSERT_TRUE(g.converged());
+  EXPECT_LT((g.state().offset_ut - offset).norm(), 1.0);
+  g.seed(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0));  // ignored
+  EXPECT_TRUE(g.state().offset_ut.allFinite());
+}
+
 TEST(GyroHardIronTest, RefusesSettingsThatAreNotPositive) {
   GyroHardIronSettings s;
   s.lag_s = 0;

@@ -347,6 +347,40 @@ TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
   EXPECT_LT(percent, 14);
 }
 
+// The tyrex phone's raw field, 410 microtesla off on z, and no calibration: the pipeline learns
+// the hard iron from the gyroscope, within a few microtesla of Android's own estimate, and a
+// snapshot keeps it, so that the phone's next session starts from it; another phone does not.
+TEST(PipelineDatasetTest, LearnsTheHardIronFromTheGyroscopeAndKeepsItInTheSnapshot) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Guillaume_Nexus5_NoDist_Texting");
+  ASSERT_FALSE(walk.magnetometer_bias.empty());
+  const Eigen::Vector3d android = walk.magnetometer_bias.back().value;
+  Pipeline first(holding());
+  const auto events = run_recording(first, walk);
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const PipelineEvent& e) {
+    const auto* n = std::get_if<NoticeEvent>(&e);
+    return n && n->code == "mag_calibrated" && n->text.find("gyroscope") != std::string::npos;
+  }));
+  const auto d = first.diagnostics();
+  EXPECT_EQ(d.mag_source, "gyroscope");
+  EXPECT_TRUE(d.gyro_iron.converged);
+  EXPECT_LT((d.gyro_iron.offset_ut - android).norm(), 5.0) << d.gyro_iron.offset_ut.transpose();
+
+  const nlohmann::json snap = nlohmann::json::parse(first.snapshot().dump());
+  Pipeline second(holding());
+  second.restore(snap);
+  EXPECT_LT((second.diagnostics().gyro_iron.offset_ut - d.gyro_iron.offset_ut).norm(), 1e-6);
+  second.forget_learnt_hard_iron();
+  EXPECT_EQ(second.diagnostics().gyro_iron.offset_ut, Eigen::Vector3d::Zero());
+
+  nlohmann::json bad = snap;
+  bad["learnt_hard_iron_ut"] = {1e6, 0, 0};
+  EXPECT_THROW(second.restore(bad), std::invalid_argument);
+  bad["learnt_hard_iron_ut"] = {1, 2};
+  EXPECT_THROW(second.restore(bad), std::invalid_argument);
+}
+
 // IPIN Trial01 rep 1 starts from standing at its first landmark: the recognizer's window says
 // Walking about three seconds into the walk. The steps before that are not lost: the pipeline,
 // with the shipped model, covers the 4.9 m to the second landmark (measured 4.2 m; 2.7 m when

@@ -81,11 +81,13 @@ int cmd_magcal(const Words& words) {
   if (args.flag("json")) {
     nlohmann::json cv = {{"raw", cv_raw}, {"calibrated", cv_calibrated}, {"android", nullptr}};
     if (cv_android) cv["android"] = *cv_android;
-    const nlohmann::json out = {{"name", r.name},
-                                {"format", r.format},
-                                {"readings", r.magnetometer.size()},
-                                {"calibration", c},
-                                {"magnitude_cv", cv}};
+    // A user calibration as PUT /v1/users/{id}/calibration and pdr run --calibration take it.
+    const nlohmann::json out = {{"magnetometer", c},
+                                {"fitted_from",
+                                 {{"name", r.name},
+                                  {"format", r.format},
+                                  {"readings", r.magnetometer.size()},
+                                  {"magnitude_cv", cv}}}};
     std::cout << out.dump(2) << "\n";
   } else {
     print_table(r, c, cv_raw, cv_android, cv_calibrated);
