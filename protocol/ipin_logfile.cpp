@@ -50,6 +50,22 @@ void read_header_line(std::string_view line, Recording& r, std::string& manufact
   if (key == "Manufacturer") manufacturer = value;
   if (key == "Model") model = value;
   if (key == "API Android version") r.metadata["android_api"] = value;
+  // Writers other than the GetSensorData app put the phone on one line:
+  // "% Phone: Brand:OPPO Model:PBCM10 AndroidName:8.1.0 APILevel:27".
+  if (key == "Phone") {
+    for (std::size_t begin = 0; begin < value.size();) {
+      const std::size_t end = std::min(value.find(' ', begin), value.size());
+      const std::string_view item = std::string_view(value).substr(begin, end - begin);
+      const auto separator = item.find(':');
+      if (separator != std::string_view::npos) {
+        const std::string_view name = item.substr(0, separator), text = item.substr(separator + 1);
+        if (name == "Brand") manufacturer = text;
+        if (name == "Model") model = text;
+        if (name == "APILevel") r.metadata["android_api"] = text;
+      }
+      begin = end + 1;
+    }
+  }
 }
 
 void to_landmarks(const std::vector<Posi>& points, Recording& r) {

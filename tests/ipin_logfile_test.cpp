@@ -117,3 +117,14 @@ TEST(IpinLogfileTest, RejectsImpossibleValues) {
   EXPECT_NE(r.problems[0].find("AHRS: 1 of 11 lines skipped (1 value out of range"), std::string::npos);
   EXPECT_NE(r.problems[1].find("POSI: 1 of 1 lines skipped (1 value out of range"), std::string::npos);
 }
+
+// The mall's logs (rewritten from the Indoor Location Competition 2.0) name the phone on one line.
+TEST(IpinLogfileTest, ReadsThePhoneFromAOneLineHeader) {
+  const pdr::Recording r = parse_recording(Source{"walk.txt", false, {SourceFile{"walk.txt",
+      "% LogFile in the format of the 'GetSensorData' App (LOPSI research group, CAR-CSIC),\n"
+      "% Phone: Brand:OPPO Model:PBCM10 AndroidName:8.1.0 APILevel:27\n"
+      "ACCE;0.118;0.118;-1.6558838;0.5003662;16.734985;2\n"}}});
+  EXPECT_EQ(r.device, "OPPO PBCM10");
+  EXPECT_EQ(r.metadata.at("android_api"), "27");
+  EXPECT_EQ(r.accelerometer.size(), 1u);
+}
