@@ -1,15 +1,15 @@
 #include "core/magnetometer_calibration_json.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
 namespace pdr {
 
 namespace {
-
-constexpr double kMaxAbsOffset_ut = 1e4;
 
 [[noreturn]] void fail(const std::string& field, const std::string& why) {
   throw std::invalid_argument("magnetometer calibration: " + field + " " + why);
@@ -25,6 +25,22 @@ double number(const nlohmann::json& j, const std::string& field) {
 Eigen::Vector3d vector3(const nlohmann::json& j, const std::string& field) {
   if (!j.is_array() || j.size() != 3) fail(field, "must be an array of 3 numbers");
   return {number(j[0], field), number(j[1], field), number(j[2], field)};
+}
+
+// Physical bounds on an uploaded calibration. A phone's hard iron is hundreds of microtesla
+// at most; its soft iron scales and shears the field by tens of percent, so an entry of 5 or a
+// matrix that squashes space (determinant near 0) is an error, as is a field no fit gives.
+constexpr double kMaxAbsOffset_ut = 1e4;
+constexpr double kMaxAbsSoftIron = 5;
+constexpr double kMinSoftIronDeterminant = 0.01;
+constexpr double kMaxField_ut = 1000;
+constexpr const char* kFields[] = {"model",    "offset_ut", "soft_iron",       "field_ut",    "residual",
+                                   "coverage", "samples",   "ellipsoid_issue", "sphere_issue"};
+
+double number_within(const nlohmann::json& j, const std::string& field, double lo, double hi) {
+  const double x = number(j, field);
+  if (!(x >= lo && x <= hi)) fail(field, "must be within " + std::to_string(std::lround(lo)) + " and " + std::to_string(std::lround(hi)));
+  return x;
 }
 
 template <class Enum, std::size_t N>
@@ -62,6 +78,9 @@ void to_json(nlohmann::json& j, const MagCalibration& c) {
 
 void from_json(const nlohmann::json& j, MagCalibration& out) {
   if (!j.is_object()) fail("calibration", "must be a JSON object");
+  for (const auto& [key, unused] : j.items()) {
+    if (std::find(std::begin(kFields), std::end(kFields), key) == std::end(kFields)) fail(key, "is an unknown field");
+  }
   for (const char* field : {"model", "offset_ut", "soft_iron"}) {
     if (!j.contains(field)) fail(field, "is missing");
   }
@@ -72,10 +91,13 @@ void from_json(const nlohmann::json& j, MagCalibration& out) {
   const nlohmann::json& rows = j.at("soft_iron");
   if (!rows.is_array() || rows.size() != 3) fail("soft_iron", "must be 3 rows of 3 numbers");
   for (int r = 0; r < 3; ++r) c.soft_iron.row(r) = vector3(rows[static_cast<std::size_t>(r)], "soft_iron").transpose();
-  if (!(c.soft_iron.determinant() > 0)) fail("soft_iron", "must have a positive determinant");
-  if (j.contains("field_ut")) c.field_ut = number(j.at("field_ut"), "field_ut");
-  if (j.contains("residual")) c.residual = number(j.at("residual"), "residual");
-  if (j.contains("coverage")) c.coverage = number(j.at("coverage"), "coverage");
+  if (c.soft_iron.cwiseAbs().maxCoeff() > kMaxAbsSoftIron) fail("soft_iron", "has an entry beyond +-5");
+  if (!(c.soft_iron.determinant() >= kMinSoftIronDeterminant)) {
+    fail("soft_iron", "must have a determinant of at least 0.01");
+  }
+  if (j.contains("field_ut")) c.field_ut = number_within(j.at("field_ut"), "field_ut", 0, kMaxField_ut);
+  if (j.contains("residual")) c.residual = number_within(j.at("residual"), "residual", 0, kMaxAbsOffset_ut);
+  if (j.contains("coverage")) c.coverage = number_within(j.at("coverage"), "coverage", 0, 1);
   if (j.contains("samples")) {
     if (!j.at("samples").is_number_unsigned()) fail("samples", "must be a count");
     c.samples = j.at("samples").get<std::size_t>();

@@ -24,9 +24,10 @@ struct GridSample {
 
 class Resampler {
  public:
-  /// Sensor times beyond this many seconds (31 years) are rejected: they are corrupt, and
-  /// their grid index would not fit in 64 bits at any sensible rate.
-  static constexpr double kMaxAbsTime_s = 1e9;
+  /// Sensor times beyond this many seconds are rejected: they are corrupt, and their grid
+  /// index would not fit in 64 bits at any sensible rate. Unix-epoch seconds (a phone that
+  /// stamps its samples with the wall clock) are well inside it.
+  static constexpr double kMaxAbsTime_s = 1e10;
 
   static constexpr double kMaxRate_hz = 1e6;
 

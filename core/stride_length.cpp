@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 namespace pdr {
 
@@ -52,11 +53,18 @@ void StrideModel::apply_json(const nlohmann::json& json) {
     const auto pose = parse_pose(name);
     if (!pose) throw std::invalid_argument("stride parameters: unknown pose '" + name + "'");
     if (!value.is_object()) throw std::invalid_argument("stride parameters: " + name + " is not an object");
+    for (const auto& [key, unused] : value.items()) {
+      if (key != "a" && key != "b" && key != "c") {
+        throw std::invalid_argument("stride parameters: " + name + "." + key + ": unknown field (a, b, c)");
+      }
+    }
     StrideParams p;
-    for (auto [key, field] : {std::pair{"a", &p.a}, std::pair{"b", &p.b}, std::pair{"c", &p.c}}) {
+    for (auto [key, field, bound] : {std::tuple{"a", &p.a, kMaxAbsA}, std::tuple{"b", &p.b, kMaxAbsB},
+                                     std::tuple{"c", &p.c, kMaxAbsC}}) {
       const auto it = value.find(key);
-      if (it == value.end() || !it->is_number() || !std::isfinite(it->get<double>())) {
-        throw std::invalid_argument("stride parameters: " + name + "." + key + " must be a finite number");
+      if (it == value.end() || !it->is_number() || !(std::abs(it->get<double>()) <= bound)) {
+        throw std::invalid_argument("stride parameters: " + name + "." + key + " must be a number within +-" +
+                                    std::to_string(static_cast<int>(bound)));
       }
       *field = it->get<double>();
     }

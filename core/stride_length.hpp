@@ -52,9 +52,15 @@ class StrideModel {
   /// {"Holding": {"a": .., "b": .., "c": ..}, ...} with every pose.
   nlohmann::json to_json() const;
   /// Reads what to_json() writes; poses left out keep their current parameters. Throws
-  /// std::invalid_argument naming the offending field (unknown pose, missing or non-finite
-  /// a/b/c); on a throw nothing is changed.
+  /// std::invalid_argument naming the offending field (unknown pose or field, a/b/c missing
+  /// or beyond the bounds below); on a throw nothing is changed.
   void apply_json(const nlohmann::json& json);
+
+  // Bounds an uploaded model must keep to. A stride is 0.3 to 2 m at 0.5 to 4 steps per
+  // second: no fit of a real walker comes near these, and a model beyond them is an error.
+  static constexpr double kMaxAbsA = 2;  // metres per Hz
+  static constexpr double kMaxAbsB = 1;  // metres per (m/s^2)^2
+  static constexpr double kMaxAbsC = 3;  // metres
 
  private:
   std::array<StrideParams, 4> params_;  // indexed by Pose

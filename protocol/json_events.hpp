@@ -7,6 +7,7 @@
 // string is decoded once into a buffer that is reused: nlohmann's lexer spent most of the
 // time of a batch copying number characters and calling strtod.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -27,6 +28,14 @@ class JsonHandler {
   virtual void start_container(bool object) = 0;
   virtual void end_container() = 0;
 };
+
+/// Nesting deeper than this is refused before any JSON tree is built from untrusted text:
+/// a tree that deep is never a real message, and serializing it would recurse that deep.
+inline constexpr std::size_t kMaxJsonDepth = 32;
+
+/// True when no array or object in `text` nests deeper than `max_depth` (strings skipped,
+/// escapes included). Says nothing else about validity: a quick scan run before parsing.
+bool json_depth_at_most(std::string_view text, std::size_t max_depth = kMaxJsonDepth);
 
 /// False for anything that is not one JSON value (the handler has then seen a prefix of it).
 /// Nesting has no limit but memory (one bit per level: no recursion).

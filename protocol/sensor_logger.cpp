@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "protocol/json_events.hpp"
 #include "protocol/text_lines.hpp"
 
 namespace pdr::protocol {
@@ -140,6 +141,7 @@ Parsed<SensorLoggerPush> parse_sensor_logger(std::string_view body) {
   if (body.size() > kMaxSensorLoggerBodyBytes) {
     return failure(WireError::too_large, "body: more than " + std::to_string(kMaxSensorLoggerBodyBytes) + " bytes");
   }
+  if (!json_depth_at_most(body)) return failure(WireError::malformed_json, "body: nested too deep");
   const json doc = json::parse(body, nullptr, false);
   if (doc.is_discarded()) return failure(WireError::malformed_json, "body: not valid JSON");
   if (!doc.is_object()) return failure(WireError::wrong_type, "body: must be an object");

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "protocol/json_events.hpp"
+
 namespace pdr::protocol {
 
 namespace {
@@ -58,6 +60,7 @@ std::string sensor_server_target(const std::vector<std::string>& types) {
 
 Parsed<std::optional<AppReading>> parse_sensor_server_message(std::string_view text) {
   if (text.size() > kMaxSensorServerMessageBytes) return failure(WireError::too_large, "message: too long");
+  if (!json_depth_at_most(text)) return failure(WireError::malformed_json, "message: nested too deep");
   const json doc = json::parse(text, nullptr, false);
   if (doc.is_discarded()) return failure(WireError::malformed_json, "message: not valid JSON");
   if (!doc.is_object()) return failure(WireError::wrong_type, "message: must be an object");

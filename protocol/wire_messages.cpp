@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -116,6 +117,7 @@ class BatchReader : public JsonHandler {
     }
     if (!seq_seen_) return fail(WireError::missing_field, "seq: required");
     if (!seq_ok_) return fail(WireError::wrong_type, "seq: must be a non-negative integer");
+    if (seq_ > kMaxSeq) return fail(WireError::out_of_range, "seq: above 2^53 - 1");
     if (!samples_seen_) return fail(WireError::missing_field, "samples: required");
     if (!samples_is_object_) return fail(WireError::wrong_type, "samples: must be an object");
     std::size_t total = 0;
@@ -325,6 +327,8 @@ class BatchReader : public JsonHandler {
       row_error(where(row) + row_shape());
     } else if (bad_column_) {
       row_error(where(row) + "[" + std::to_string(*bad_column_) + "]: must be a number");
+    } else if (!(std::abs(row_values_[0]) <= kMaxSampleTime_s)) {
+      if (!s.error) s.error = ParseError{WireError::out_of_range, where(row) + "[0]: t_s beyond 1e10 s"};
     } else if (!s.error && s.rows <= kMaxSamplesPerBatch) {
       s.samples.push_back({name.sensor, row_values_[0], {row_values_[1], name.values == 3 ? row_values_[2] : 0,
                                                         name.values == 3 ? row_values_[3] : 0}});
@@ -378,7 +382,9 @@ std::optional<MotionMode> parse_mode(const json* v) {
   return MotionMode{*s, *p};
 }
 
+// A document nested too deep is discarded, as one that is not JSON.
 json parse_object(std::string_view text) {
+  if (!json_depth_at_most(text)) return json(json::value_t::discarded);
   return json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
 }
 
@@ -396,6 +402,7 @@ std::string_view error_name(WireError error) {
     case WireError::datagram_too_short: return "datagram_too_short";
     case WireError::bad_magic: return "bad_magic";
     case WireError::bad_checksum: return "bad_checksum";
+    case WireError::out_of_range: return "out_of_range";
   }
   return "unknown";
 }
@@ -496,6 +503,10 @@ std::string serialize_error(std::string_view code, std::string_view detail, std:
   json doc = {{"type", "error"}, {"code", std::string(code)}, {"detail", std::string(detail)}};
   if (seq) doc["seq"] = *seq;
   return doc.dump();
+}
+
+std::string serialize_reply(const Reply& reply) {
+  return reply.ack ? serialize_ack(*reply.ack) : serialize_error(reply.error_code, reply.detail, reply.seq);
 }
 
 Parsed<Reply> parse_reply(std::string_view text) {

@@ -23,6 +23,12 @@ inline constexpr std::size_t kMaxIdBytes = 64;               // user, device, se
 inline constexpr std::size_t kDatagramHeaderBytes = 8;       // magic + CRC-32
 inline constexpr char kDatagramMagic[4] = {'P', 'D', 'R', '1'};
 inline constexpr int kProtocolVersion = 1;
+// The largest seq: the largest integer a JSON number carries exactly in every language
+// (2^53 - 1, JavaScript's Number.MAX_SAFE_INTEGER), so a phone never sends one it cannot count.
+inline constexpr std::uint64_t kMaxSeq = (std::uint64_t{1} << 53) - 1;
+// The largest |t_s| in seconds: covers an uptime clock and Unix-epoch seconds (until the
+// year 2286), and keeps sub-microsecond resolution in a double.
+inline constexpr double kMaxSampleTime_s = 1e10;
 
 /// Why a message was rejected. The snake_case name (error_name) is what the wire carries.
 enum class WireError {
@@ -36,6 +42,7 @@ enum class WireError {
   datagram_too_short,   // fewer bytes than the datagram header
   bad_magic,            // the datagram does not start with "PDR1"
   bad_checksum,         // the CRC-32 does not match the payload
+  out_of_range,         // seq above kMaxSeq, or a sample time beyond kMaxSampleTime_s
 };
 std::string_view error_name(WireError error);
 
@@ -100,6 +107,8 @@ struct Reply {
   std::optional<std::uint64_t> seq;  // of the rejected batch, when known
 };
 Parsed<Reply> parse_reply(std::string_view json);
+/// serialize_ack or serialize_error, as the reply holds.
+std::string serialize_reply(const Reply& reply);
 
 /// One event pushed to dashboards: the pipeline's event and whose it is.
 struct PushEvent {

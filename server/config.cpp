@@ -118,16 +118,33 @@ const std::vector<Setting>& settings() {
       {"dashboard-tokens", "comma-separated tokens for subscribing and REST reads (empty: anyone)",
        PDR_LIST(dashboard_tokens)},
       {"admin-token", "token for REST writes: calibration, reset (empty: anyone)", PDR_STRING(admin_token)},
+      {"phone-token-users",
+       "comma-separated TOKEN=USER: that phone token may stream only for the users listed with it (others: any user)",
+       PDR_LIST(phone_token_users)},
       {"data-dir", "directory of the SQLite database (created if missing)", PDR_STRING(data_dir)},
       {"commit-interval-ms", "group commit period: acks wait at most this long for the disk",
        PDR_UINT(commit_interval_ms, 10000)},
-      {"snapshot-interval-s", "how often a walking session's pipeline state is saved, seconds",
+      {"snapshot-interval-s",
+       "a walking session's pipeline state is saved with every batch that gives a position, and at least this often, "
+       "seconds",
        PDR_SECONDS(snapshot_interval_s)},
+      {"store-synchronous",
+       "normal: a commit survives pdrd being killed; full: also an OS crash or power cut (slower commits)",
+       PDR_STRING(store_synchronous)},
       {"session-idle-timeout-s", "seconds without samples before a session is saved and freed",
        PDR_SECONDS(session_idle_timeout_s)},
       {"reorder-window", "UDP batches held while waiting for a missing one before it counts as lost",
        PDR_UINT(reorder_window, 4096)},
-      {"max-users", "distinct users with a live session, at most", PDR_UINT(max_users, 10000000)},
+      {"max-seq-jump",
+       "batches a phone session's seq may jump ahead of the next expected one; further ahead: refused",
+       PDR_UINT(max_seq_jump, 1000000000)},
+      {"phone-takeover-s",
+       "seconds a user's phone session must be quiet before another phone's session may take the user over",
+       PDR_SECONDS(phone_takeover_s)},
+      {"max-users", "users with a live pipeline (about 0.5 MB each), at most; more are refused until one idles",
+       PDR_UINT(max_users, 10000000)},
+      {"max-known-users", "distinct users pdrd keeps a session for since it started, at most",
+       PDR_UINT(max_known_users, 100000000)},
       {"read-timeout-s", "HTTP request read timeout and WebSocket idle timeout, seconds",
        PDR_SECONDS(read_timeout_s)},
       {"http-body-limit-bytes", "largest REST request body", PDR_UINT(http_body_limit_bytes, 16u << 20)},
@@ -355,6 +372,15 @@ void validate(const Config& config) {
     throw ConfigError("log-level: '" + config.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
   }
   if (config.data_dir.empty()) throw ConfigError("data-dir: must not be empty");
+  for (const auto& entry : config.phone_token_users) {
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || !protocol::valid_id(entry.substr(eq + 1))) {
+      throw ConfigError("phone-token-users: '" + entry + "' is not TOKEN=USER (ids: 1 to 64 of A-Z a-z 0-9 . _ -)");
+    }
+  }
+  if (config.store_synchronous != "normal" && config.store_synchronous != "full") {
+    throw ConfigError("store-synchronous: '" + config.store_synchronous + "' is not normal or full");
+  }
   for (const auto& entry : config.device_users) {
     const auto eq = entry.find('=');
     if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || !protocol::valid_id(entry.substr(eq + 1))) {

@@ -24,16 +24,31 @@ struct Config {
   std::vector<std::string> phone_tokens;      // may send samples
   std::vector<std::string> dashboard_tokens;  // may subscribe and read the REST API
   std::string admin_token;                    // may write through the REST API (and read)
+  // TOKEN=USER entries: that phone token may stream only for the users listed with it (one
+  // entry per user); a phone token with no entry may stream for any user.
+  std::vector<std::string> phone_token_users;
 
   // Storage.
   std::string data_dir = "pdrd-data";  // SQLite database pdrd.sqlite3 lives here
   unsigned commit_interval_ms = 20;    // group commit: acks wait at most this long for the disk
-  double snapshot_interval_s = 10;     // a walking session's state is saved this often
+  double snapshot_interval_s = 10;     // a walking session's state is saved at least this often
+  // What a commit survives: "normal" a kill of pdrd, "full" also an OS crash or power cut.
+  std::string store_synchronous = "normal";
 
   // Sessions.
   double session_idle_timeout_s = 300;  // no samples for this long: snapshot, free the pipeline
   unsigned reorder_window = 16;         // UDP batches held while waiting for a missing one
-  unsigned max_users = 100000;          // more distinct users are refused (counted drop)
+  // A phone session's seq may jump at most this far ahead of the next expected one; a batch
+  // further ahead is refused (seq_out_of_window), so one absurd seq cannot void the session.
+  unsigned max_seq_jump = 10000;
+  // One phone session streams for a user at a time. Another takes over at once when it comes
+  // from the same device (the app restarted), else once the current one has sent nothing for
+  // this long; until then its batches are refused (user_busy).
+  double phone_takeover_s = 10;
+  // Users whose pipeline is in memory (each holds about half a megabyte); a batch that would
+  // make one more live is refused (too_many_users) until an idle one is freed.
+  unsigned max_users = 2000;
+  unsigned max_known_users = 100000;    // users pdrd keeps a (small) session for since it started
 
   // Limits on every connection.
   double read_timeout_s = 30;               // HTTP request read; WebSocket handshake and idle ping

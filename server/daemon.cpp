@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 #include <fstream>
 #include <thread>
 
@@ -40,12 +42,16 @@ void wait_for_closes(SharedState& state, std::shared_ptr<net::steady_timer> time
 }
 
 // Once a second: what the phone apps left held reaches its sessions (AppIngest::flush_idle).
-void flush_idle_apps(SharedState& state, std::shared_ptr<net::steady_timer> timer) {
+// And once pipelines were freed, the heap they held goes back to the system: glibc keeps
+// freed memory for reuse, so a burst of users would otherwise hold pdrd at its peak for good.
+void once_a_second(SharedState& state, std::shared_ptr<net::steady_timer> timer, std::int64_t live_before) {
   timer->expires_after(std::chrono::seconds(1));
-  timer->async_wait([&state, timer](beast::error_code ec) {
+  timer->async_wait([&state, timer, live_before](beast::error_code ec) {
     if (ec) return;  // cancelled: shutting down
     state.app_ingest().flush_idle(std::chrono::steady_clock::now());
-    flush_idle_apps(state, timer);
+    const std::int64_t live = state.metrics().sessions_live.load(std::memory_order_relaxed);
+    if (live < live_before) malloc_trim(0);
+    once_a_second(state, timer, live);
   });
 }
 
@@ -56,7 +62,8 @@ int run_daemon(const Config& config) {
   spdlog::set_level(spdlog::level::from_str(config.log_level));
   const unsigned threads = config.threads ? config.threads : std::max(1u, std::thread::hardware_concurrency());
 
-  Store store(config.data_dir, std::chrono::milliseconds(config.commit_interval_ms));
+  Store store(config.data_dir, std::chrono::milliseconds(config.commit_interval_ms),
+              config.store_synchronous == "full" ? Durability::power_loss : Durability::process_crash);
   // Destroyed before `state`: pending handlers own connections that refer to it.
   auto io_owner = std::make_unique<IoContexts>(threads);
   auto& io = *io_owner;
@@ -81,7 +88,7 @@ int run_daemon(const Config& config) {
   if (hyperimu_listener) hyperimu_listener->run();
   for (const auto& phone : sensor_server_phones) phone->run();
   auto idle_flush = std::make_shared<net::steady_timer>(io.control());
-  flush_idle_apps(state, idle_flush);
+  once_a_second(state, idle_flush, 0);
   const auto http_port = listener->local_endpoint().port();
   const auto udp_port = udp_listener->local_endpoint().port();
   const unsigned short hyperimu_port = hyperimu_listener ? hyperimu_listener->local_endpoint().port() : 0;

@@ -58,9 +58,12 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   if (ec == http::error::end_of_stream) return do_close();
   if (ec == http::error::body_limit || ec == http::error::header_limit) {
     state_.metrics().drop(DropReason::too_large);
-    response_ = std::make_shared<http::response<http::string_body>>(http::status::payload_too_large, 11);
+    const bool header = ec == http::error::header_limit;
+    response_ = std::make_shared<http::response<http::string_body>>(
+        header ? http::status::request_header_fields_too_large : http::status::payload_too_large, 11);
     response_->set(http::field::content_type, "application/json");
-    response_->body() = R"({"error":"too_large","detail":"request larger than the configured limit"})";
+    response_->body() = header ? R"({"error":"too_large","detail":"request header fields larger than 16 KiB"})"
+                               : R"({"error":"too_large","detail":"request body larger than the configured limit"})";
     response_->prepare_payload();
     return http::async_write(stream_, *response_,
                              beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
@@ -80,6 +83,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
                       std::string(req[http::field::authorization])};
   const bool push = request.target.substr(0, request.target.find('?')) == kSensorLoggerPath;
   HttpResponse answer = push ? handle_sensor_logger_push(state_, request) : handle_request(state_, request);
+  if (!push && answer.status == 400) state_.metrics().drop(DropReason::bad_request);  // pushes count their own
   response_ = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(answer.status),
                                                                   req.version());
   response_->set(http::field::server, "pdrd");
@@ -95,10 +99,10 @@ void HttpSession::upgrade() {
   auto req = parser_->release();
   const std::string target(req.target());
   const std::string path = target.substr(0, target.find('?'));
-  const std::string token = request_token(std::string(req[http::field::authorization]), target);
+  const auto tokens = request_tokens(std::string(req[http::field::authorization]), target);
   const bool phone = path == "/v1/ingest";
   if ((!phone && path != "/v1/subscribe") ||
-      !state_.authorized(phone ? Role::phone : Role::dashboard, token)) {
+      !state_.authorized(phone ? Role::phone : Role::dashboard, tokens)) {
     // Refuse before the handshake: an HTTP error the client can read.
     const bool found = phone || path == "/v1/subscribe";
     if (found) state_.metrics().drop(DropReason::unauthorized);
@@ -113,7 +117,7 @@ void HttpSession::upgrade() {
   }
   stream_.expires_never();  // the websocket stream sets its own timeouts
   std::make_shared<WebSocketSession>(state_, stream_.release_socket(),
-                                     phone ? WebSocketSession::Role::phone : WebSocketSession::Role::dashboard)
+                                     phone ? WebSocketSession::Role::phone : WebSocketSession::Role::dashboard, tokens)
       ->run(std::move(req));
 }
 

@@ -40,6 +40,10 @@ std::string_view drop_name(DropReason reason) {
     case DropReason::subscriber_overflow: return "subscriber_overflow";
     case DropReason::ack_not_sent: return "ack_not_sent";
     case DropReason::bad_reading: return "bad_reading";
+    case DropReason::seq_jump: return "seq_jump";
+    case DropReason::phone_conflict: return "phone_conflict";
+    case DropReason::bad_utf8: return "bad_utf8";
+    case DropReason::bad_request: return "bad_request";
     default: return "unknown";
   }
 }

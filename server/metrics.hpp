@@ -24,6 +24,7 @@ enum class DropReason {
   datagram_too_short,
   bad_magic,
   bad_checksum,
+  out_of_range,
   unauthorized,        // missing or wrong token
   too_many_users,      // max-users reached
   duplicate,           // batch already received
@@ -33,6 +34,10 @@ enum class DropReason {
   subscriber_overflow, // a slow dashboard's oldest queued mode/notice event dropped
   ack_not_sent,        // a UDP ack not sent: too many in flight, or the send failed
   bad_reading,         // a phone app's reading or CSV line that could not be used (fields, numbers)
+  seq_jump,            // a batch whose seq jumps further ahead than max-seq-jump: refused
+  phone_conflict,      // a batch from a second phone session while another streams for the user
+  bad_utf8,            // a WebSocket text frame that is not UTF-8 (closed with 1007)
+  bad_request,         // a REST request refused as malformed (400, 413, 431)
   count_
 };
 std::string_view drop_name(DropReason reason);

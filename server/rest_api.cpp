@@ -1,10 +1,13 @@
 #include "server/rest_api.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/pipeline.hpp"
+#include "protocol/json_events.hpp"
 #include "protocol/track_formats.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/shared_state.hpp"
@@ -71,6 +74,7 @@ json status_json(const SessionStatus& s) {
 }
 
 HttpResponse put_calibration(SharedState& state, const std::string& user, const std::string& body) {
+  if (!protocol::json_depth_at_most(body)) return error(400, "malformed_json", "body: nested too deep");
   const json calibration = json::parse(body, nullptr, false);
   if (calibration.is_discarded()) return error(400, "malformed_json", "body: not valid JSON");
   try {
@@ -93,7 +97,7 @@ HttpResponse get_calibration(SharedState& state, const std::string& user) {
 HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {
   StartState start;
   if (!body.empty()) {
-    const json doc = json::parse(body, nullptr, false);
+    const json doc = protocol::json_depth_at_most(body) ? json::parse(body, nullptr, false) : json(json::value_t::discarded);
     if (doc.is_discarded() || !doc.is_object()) return error(400, "malformed_json", "body: must be a JSON object");
     for (auto [key, field] : {std::pair{"east_m", &start.east_m}, std::pair{"north_m", &start.north_m},
                               std::pair{"heading_deg", &start.heading_deg}}) {
@@ -107,7 +111,7 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
     start.heading_known = doc.contains("heading_deg");
   }
   auto session = state.session(user, true);
-  if (!session) return error(503, "too_many_users", "max-users reached");
+  if (!session) return error(503, "too_many_users", "max-known-users reached");
   session->reset(start);
   return ok({{"user", user},
              {"start", {{"east_m", start.east_m}, {"north_m", start.north_m},
@@ -160,7 +164,7 @@ HttpResponse get_track(SharedState& state, const std::string& user, const std::s
 
 HttpResponse route(SharedState& state, const HttpRequest& request) {
   const std::string path = path_of(request.target);
-  const std::string token = request_token(request.authorization, request.target);
+  const auto tokens = request_tokens(request.authorization, request.target);
   const bool is_get = request.method == "GET";
   if (path == "/healthz") {
     if (!is_get) return error(405, "method_not_allowed", "GET only");
@@ -170,9 +174,13 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
                {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started()).count()},
                {"users_known", m.users_known.load()},
                {"sessions_live", m.sessions_live.load()},
-               {"store", {{"commits", store.commits}, {"queued", store.queued}, {"failures", store.failures}}}});
+               {"store",
+                {{"commits", store.commits},
+                 {"queued", store.queued},
+                 {"failures", store.failures},
+                 {"failing", state.store().failing()}}}});
   }
-  const bool can_read = state.authorized(Role::dashboard, token);
+  const bool can_read = state.authorized(Role::dashboard, tokens);
   if (path == "/metrics") {
     if (!is_get) return error(405, "method_not_allowed", "GET only");
     if (!can_read) return error(401, "unauthorized", "dashboard or admin token required");
@@ -201,7 +209,7 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (!protocol::valid_id(user)) return error(400, "bad_id", "user: 1 to 64 characters from A-Z a-z 0-9 . _ -");
   const std::string leaf = parts.size() == 4 ? parts[3] : "";
   const bool is_write = request.method == "PUT" || request.method == "POST";
-  if (is_write ? !state.authorized(Role::admin, token) : !can_read) {
+  if (is_write ? !state.authorized(Role::admin, tokens) : !can_read) {
     return error(401, "unauthorized", is_write ? "admin token required" : "dashboard or admin token required");
   }
   if (leaf.empty() && is_get) {
@@ -238,10 +246,18 @@ std::string query_parameter(const std::string& target, const std::string& name) 
   return "";
 }
 
-std::string request_token(const std::string& authorization, const std::string& target) {
-  constexpr std::string_view bearer = "Bearer ";
-  if (authorization.rfind(bearer, 0) == 0) return authorization.substr(bearer.size());
-  return query_parameter(target, "token");
+std::vector<std::string> request_tokens(const std::string& authorization, const std::string& target) {
+  std::vector<std::string> tokens;
+  // RFC 7235: the auth scheme is case-insensitive ("bearer", "BEARER"), one space after it.
+  constexpr std::string_view bearer = "bearer ";
+  if (authorization.size() > bearer.size() &&
+      std::equal(bearer.begin(), bearer.end(), authorization.begin(),
+                 [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); })) {
+    tokens.push_back(authorization.substr(bearer.size()));
+  }
+  if (target.find("token=") != std::string::npos) tokens.push_back(query_parameter(target, "token"));
+  if (tokens.empty()) tokens.emplace_back();
+  return tokens;
 }
 
 HttpResponse handle_request(SharedState& state, const HttpRequest& request) {

@@ -3,6 +3,7 @@
 // http_session converts Beast messages to and from these.
 
 #include <string>
+#include <vector>
 
 namespace pdr::server {
 
@@ -24,8 +25,10 @@ struct HttpResponse {
 /// Routes and answers one request. Errors are JSON {"error": code, "detail": text}.
 HttpResponse handle_request(SharedState& state, const HttpRequest& request);
 
-/// The token of a request: "Authorization: Bearer TOKEN", else the `token` query parameter.
-std::string request_token(const std::string& authorization, const std::string& target);
+/// The tokens a request presents: "Authorization: Bearer TOKEN" (any case of the scheme)
+/// and the `token` query parameter, either or both; one empty token when it has none.
+/// The request is authorized when any of them grants the role.
+std::vector<std::string> request_tokens(const std::string& authorization, const std::string& target);
 /// The value of query parameter `name` in `target` (percent-decoding not needed: ids and
 /// tokens are [A-Za-z0-9._-]); empty when absent.
 std::string query_parameter(const std::string& target, const std::string& name);

@@ -18,7 +18,7 @@ HttpResponse error(int status, std::string_view code, std::string_view detail) {
 
 HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& request) {
   if (request.method != "POST") return error(405, "method_not_allowed", "POST only");
-  if (!state.authorized(Role::phone, request_token(request.authorization, request.target))) {
+  if (!state.authorized(Role::phone, request_tokens(request.authorization, request.target))) {
     state.metrics().drop(DropReason::unauthorized);
     return error(401, "unauthorized", "phone token required (?token= or Authorization: Bearer)");
   }
@@ -36,6 +36,10 @@ HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& re
   if (!protocol::valid_id(user)) {
     state.metrics().drop(DropReason::bad_id);
     return error(400, "bad_id", "user: 1 to 64 characters from A-Z a-z 0-9 . _ -");
+  }
+  if (!state.may_stream_for(request_tokens(request.authorization, request.target), user)) {
+    state.metrics().drop(DropReason::unauthorized);
+    return error(403, "unauthorized", "this token may not stream for " + user);
   }
   const auto outcome = state.app_ingest().ingest({Transport::sensor_logger, user, device,
                                                   protocol::sanitize_id(push.session_id), push.readings,

@@ -2,7 +2,8 @@
 // Puts one phone session's batches back in sequence order. The phone numbers its batches
 // (seq); UDP may lose, duplicate or reorder them, WebSocket only repeats them after a
 // reconnect. Batches are released strictly in seq order; a gap is waited for while fewer
-// than `window` later batches are held, then counted as lost and skipped.
+// than `window` later batches are held, then counted as lost and skipped. A seq further
+// ahead than `max_jump` is refused: one absurd number must not make every later batch old.
 
 #include <cstddef>
 #include <cstdint>
@@ -17,7 +18,9 @@ class Sequencer {
   enum class Verdict {
     released,   // this batch (and maybe held ones after it) is in `ready`
     held,       // arrived early; kept until the gap before it fills or is given up
-    duplicate,  // already released or held, or older than a gap already given up
+    duplicate,  // already released, or older than a gap already given up
+    held_again, // a copy of a batch held: the held one is answered when it is released
+    refused,    // more than max_jump ahead of the next expected seq: not taken
   };
 
   struct Counters {
@@ -27,7 +30,8 @@ class Sequencer {
     std::uint64_t reordered = 0;  // released after being held
   };
 
-  explicit Sequencer(std::size_t window) : window_(window == 0 ? 1 : window) {}
+  Sequencer(std::size_t window, std::uint64_t max_jump)
+      : window_(window == 0 ? 1 : window), max_jump_(max_jump) {}
 
   /// Offers batch `seq`; appends whatever can now be processed, in order, to `ready`.
   /// `reliable` (WebSocket): nothing is in flight behind it, so a gap is lost at once.
@@ -36,10 +40,12 @@ class Sequencer {
       started_ = true;
       next_ = seq;  // a phone may start anywhere (e.g. continuing after a daemon restart)
     }
-    if (seq < next_ || held_.count(seq)) {
+    if (seq < next_) {
       ++counters_.duplicates;
       return Verdict::duplicate;
     }
+    if (seq - next_ > max_jump_) return Verdict::refused;
+    if (held_.count(seq)) return Verdict::held_again;
     if (seq == next_ || reliable) {
       skip_to(seq, ready);
       ready.push_back(std::move(batch));
@@ -57,9 +63,10 @@ class Sequencer {
   }
 
   /// Continues a sequence saved earlier: batches below `next` are duplicates.
-  void resume_at(std::uint64_t next) {
+  void resume_at(std::uint64_t next, const Counters& counters) {
     started_ = true;
     next_ = next;
+    counters_ = counters;
   }
 
   /// Gives every gap up and releases all held batches (idle session, shutdown).
@@ -103,6 +110,7 @@ class Sequencer {
   }
 
   std::size_t window_;
+  std::uint64_t max_jump_;
   bool started_ = false;
   std::uint64_t next_ = 0;
   std::map<std::uint64_t, Batch> held_;

@@ -42,7 +42,7 @@ std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool 
   std::lock_guard lock(sessions_mutex_);
   if (auto it = sessions_.find(user); it != sessions_.end()) return it->second;
   if (!create) return nullptr;
-  if (sessions_.size() >= config_.max_users) {
+  if (sessions_.size() >= config_.max_known_users) {
     metrics_.drop(DropReason::too_many_users);
     return nullptr;
   }
@@ -60,6 +60,19 @@ std::vector<std::shared_ptr<UserSession>> SharedState::sessions() {
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a->user() < b->user(); });
   return out;
 }
+
+bool SharedState::admit_live(bool force) {
+  auto& live = metrics_.sessions_live;
+  for (auto n = live.load(std::memory_order_relaxed);;) {
+    if (!force && n >= static_cast<std::int64_t>(config_.max_users)) {
+      metrics_.drop(DropReason::too_many_users);
+      return false;
+    }
+    if (live.compare_exchange_weak(n, n + 1, std::memory_order_relaxed)) return true;
+  }
+}
+
+void SharedState::release_live() { metrics_.sessions_live.fetch_sub(1, std::memory_order_relaxed); }
 
 void SharedState::subscribe(const std::shared_ptr<Subscriber>& subscriber) {
   auto current = subscribers_.load();
@@ -105,6 +118,26 @@ bool SharedState::authorized(Role role, std::string_view token) const {
     case Role::admin: return config_.admin_token.empty();
   }
   return false;
+}
+
+bool SharedState::authorized(Role role, const std::vector<std::string>& tokens) const {
+  return std::any_of(tokens.begin(), tokens.end(), [&](const std::string& t) { return authorized(role, t); });
+}
+
+bool SharedState::may_stream_for(const std::vector<std::string>& tokens, const std::string& user) const {
+  const auto& bound = config_.phone_token_users;
+  return std::any_of(tokens.begin(), tokens.end(), [&](const std::string& token) {
+    if (!authorized(Role::phone, token)) return false;
+    if (!config_.admin_token.empty() && token == config_.admin_token) return true;
+    bool listed = false;
+    for (const auto& entry : bound) {
+      const auto eq = entry.find('=');
+      if (entry.compare(0, eq, token) != 0) continue;
+      listed = true;
+      if (entry.compare(eq + 1, std::string::npos, user) == 0) return true;
+    }
+    return !listed;
+  });
 }
 
 void SharedState::park_all(std::function<void()> done) {

@@ -59,12 +59,17 @@ class SharedState {
   AppIngest& app_ingest() { return *app_ingest_; }
 
   /// The user's session, created on first use; null when `create` is false and there is
-  /// none, or when max-users is reached (counted as a drop). A session created runs on
+  /// none, or when max-known-users is reached (counted as a drop). A session created runs on
   /// `home` (the asking connection's io_context: its batches stay on one thread), or on the
   /// next io_context when there is none.
   std::shared_ptr<UserSession> session(const std::string& user, bool create,
                                        boost::asio::io_context* home = nullptr);
   std::vector<std::shared_ptr<UserSession>> sessions();
+  /// Any thread. Counts one more user with a pipeline in memory, unless max-users are live
+  /// already and `force` is false (then counted as a too_many_users drop); release_live()
+  /// when it is freed.
+  bool admit_live(bool force);
+  void release_live();
 
   void subscribe(const std::shared_ptr<Subscriber>& subscriber);
   void unsubscribe(const Subscriber* subscriber);
@@ -73,6 +78,12 @@ class SharedState {
 
   /// True when `token` grants `role` (admin grants everything, as do empty token lists).
   bool authorized(Role role, std::string_view token) const;
+  /// True when any of the request's tokens (rest_api.hpp's request_tokens) grants `role`.
+  bool authorized(Role role, const std::vector<std::string>& tokens) const;
+  /// True when one of the phone `tokens` may stream for `user`: phone-token-users binds a
+  /// token to the users listed with it; a token not listed there (or the admin's) may
+  /// stream for anyone.
+  bool may_stream_for(const std::vector<std::string>& tokens, const std::string& user) const;
 
   /// Parks every session (snapshots into the store) and calls `done` when all are saved.
   void park_all(std::function<void()> done);

@@ -1,5 +1,7 @@
 #include "server/store.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
@@ -15,6 +17,10 @@ CREATE TABLE IF NOT EXISTS tracks(
 CREATE INDEX IF NOT EXISTS tracks_by_user ON tracks(user, id);
 CREATE TABLE IF NOT EXISTS snapshots(
   user TEXT PRIMARY KEY, json TEXT NOT NULL, updated_unix_s REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS cursors(
+  user TEXT PRIMARY KEY, phone_session TEXT NOT NULL, device TEXT NOT NULL, next_seq INTEGER NOT NULL,
+  released INTEGER NOT NULL, duplicates INTEGER NOT NULL, lost INTEGER NOT NULL, reordered INTEGER NOT NULL,
+  positions INTEGER NOT NULL);
 )sql";
 
 void check(sqlite3* db, int rc, const char* what) {
@@ -77,7 +83,7 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
-sqlite3* open_db(const std::filesystem::path& file, int extra_flags) {
+sqlite3* open_db(const std::filesystem::path& file, int extra_flags, Durability durability) {
   sqlite3* db = nullptr;
   const int rc = sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | extra_flags, nullptr);
   if (rc != SQLITE_OK) {
@@ -89,7 +95,9 @@ sqlite3* open_db(const std::filesystem::path& file, int extra_flags) {
   sqlite3_busy_timeout(db, 5000);
   // WAL: readers never block the writer. NORMAL: a commit survives the process being killed
   // (it is in the OS's cache once COMMIT returns); only a power cut can lose the last ones.
-  exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+  // FULL syncs the WAL at every commit, so a power cut loses nothing acknowledged.
+  exec(db, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;");
+  exec(db, durability == Durability::power_loss ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
   return db;
 }
 
@@ -99,16 +107,17 @@ double unix_now_s() {
 
 }  // namespace
 
-Store::Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval)
+Store::Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval,
+             Durability durability)
     : commit_interval_(commit_interval) {
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);
   if (ec) throw StoreError("cannot create data directory " + data_dir.string() + ": " + ec.message());
   const auto file = data_dir / "pdrd.sqlite3";
-  writer_db_ = open_db(file, SQLITE_OPEN_NOMUTEX);
+  writer_db_ = open_db(file, SQLITE_OPEN_NOMUTEX, durability);
   try {
     exec(writer_db_, kSchema);
-    reader_db_ = open_db(file, SQLITE_OPEN_FULLMUTEX);
+    reader_db_ = open_db(file, SQLITE_OPEN_FULLMUTEX, durability);
   } catch (...) {
     sqlite3_close(writer_db_);
     throw;
@@ -143,29 +152,51 @@ void Store::submit(Write write) {
 void Store::flush() {
   std::unique_lock lock(mutex_);
   const std::uint64_t target = submitted_;
+  // The attempt under way may have started before the call: the one after it holds its writes.
+  const std::uint64_t attempts = attempts_;
   wake_.notify_one();
-  committed_.wait(lock, [&] { return done_ >= target; });
+  committed_.wait(lock, [&] { return done_ >= target || attempts_ >= attempts + 2; });
 }
 
 void Store::writer_loop() {
-  std::vector<Write> batch;
+  std::vector<Write> batch;  // what the next transaction holds: a failed one's writes first
+  auto retry_delay = commit_interval_;
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-    if (queue_.empty()) return;  // stopping and nothing left
-    // Group commit: gather what arrives within one interval into one transaction.
-    if (!stopping_) wake_.wait_for(lock, commit_interval_, [&] { return stopping_; });
-    batch.swap(queue_);
+    wake_.wait(lock, [&] { return stopping_ || !queue_.empty() || !batch.empty(); });
+    if (queue_.empty() && batch.empty()) return;  // stopping and nothing left
+    // Group commit: gather what arrives within one interval into one transaction. After a
+    // failure, wait longer each time (up to a second): the disk needs someone to free it.
+    const auto wait = batch.empty() ? commit_interval_ : retry_delay;
+    if (!stopping_) wake_.wait_for(lock, wait, [&] { return stopping_; });
+    const bool last_try = stopping_;
+    std::move(queue_.begin(), queue_.end(), std::back_inserter(batch));
+    queue_.clear();
     lock.unlock();
-    commit(batch);
+    const bool ok = commit(batch);
+    failing_.store(!ok, std::memory_order_relaxed);
+    if (ok || last_try) run_callbacks(batch, ok);
     lock.lock();
-    done_ += batch.size();
-    batch.clear();
+    ++attempts_;
+    if (ok || last_try) {
+      done_ += batch.size();
+      batch.clear();
+      retry_delay = commit_interval_;
+    } else {
+      retry_delay = std::min<std::chrono::milliseconds>(std::max(retry_delay * 2, std::chrono::milliseconds(10)),
+                                                        std::chrono::seconds(1));
+    }
     committed_.notify_all();
   }
 }
 
-void Store::commit(std::vector<Write>& writes) {
+void Store::run_callbacks(std::vector<Write>& writes, bool committed) {
+  for (Write& w : writes) {
+    if (w.on_commit) w.on_commit(committed);
+  }
+}
+
+bool Store::commit(const std::vector<Write>& writes) {
   bool ok = true;
   std::size_t rows = 0;
   try {
@@ -175,6 +206,13 @@ void Store::commit(std::vector<Write>& writes) {
       Statement snapshot(writer_db_,
                          "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
                          "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
+      Statement cursor(writer_db_,
+                       "INSERT INTO cursors(user, phone_session, device, next_seq, released, duplicates, lost, "
+                       "reordered, positions) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) ON CONFLICT(user) DO UPDATE "
+                       "SET phone_session = excluded.phone_session, device = excluded.device, "
+                       "next_seq = excluded.next_seq, released = excluded.released, "
+                       "duplicates = excluded.duplicates, lost = excluded.lost, reordered = excluded.reordered, "
+                       "positions = excluded.positions");
       const double now = unix_now_s();
       for (const Write& w : writes) {
         for (const TrackPoint& p : w.track) {
@@ -187,6 +225,15 @@ void Store::commit(std::vector<Write>& writes) {
           snapshot.reset();
           ++rows;
         }
+        if (const auto& c = w.cursor) {
+          // seq is at most 2^53 - 1 (protocol::kMaxSeq) and counters stay below it: int64 holds them.
+          auto i = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+          cursor.bind(1, w.user).bind(2, c->phone_session).bind(3, c->device).bind(4, i(c->next_seq))
+              .bind(5, i(c->released)).bind(6, i(c->duplicates)).bind(7, i(c->lost)).bind(8, i(c->reordered))
+              .bind(9, i(c->positions)).step();
+          cursor.reset();
+          ++rows;
+        }
       }
       exec(writer_db_, "COMMIT");
     } catch (...) {
@@ -197,18 +244,14 @@ void Store::commit(std::vector<Write>& writes) {
     ok = false;
     spdlog::error("store: commit of {} writes failed: {}", writes.size(), e.what());
   }
-  {
-    std::lock_guard lock(mutex_);
-    if (ok) {
-      ++stats_.commits;
-      stats_.rows += rows;
-    } else {
-      ++stats_.failures;
-    }
+  std::lock_guard lock(mutex_);
+  if (ok) {
+    ++stats_.commits;
+    stats_.rows += rows;
+  } else {
+    ++stats_.failures;
   }
-  for (Write& w : writes) {
-    if (w.on_commit) w.on_commit(ok);
-  }
+  return ok;
 }
 
 std::int64_t Store::put_calibration(const std::string& user, const std::string& json) {
@@ -236,6 +279,16 @@ std::optional<std::string> Store::snapshot(const std::string& user) {
   q.bind(1, user);
   if (!q.step()) return std::nullopt;
   return q.text(0);
+}
+
+std::optional<PhoneCursor> Store::cursor(const std::string& user) {
+  Statement q(reader_db_,
+              "SELECT phone_session, device, next_seq, released, duplicates, lost, reordered, positions "
+              "FROM cursors WHERE user = ?1");
+  q.bind(1, user);
+  if (!q.step()) return std::nullopt;
+  auto u = [&](int col) { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, q.integer(col))); };
+  return PhoneCursor{q.text(0), q.text(1), u(2), u(3), u(4), u(5), u(6), u(7)};
 }
 
 std::vector<TrackPoint> Store::track(const std::string& user, std::int64_t since_id, std::size_t limit) {

@@ -5,9 +5,12 @@
 // Two connections. Hot path: tracks and snapshots go through submit() to a writer thread that
 // commits everything submitted within one commit interval in one transaction (group commit)
 // and only then runs the callbacks, so an ack sent from a callback means "on disk": a
-// killed daemon loses nothing it acknowledged. Cold path (REST, session start): synchronous
+// killed daemon loses nothing it acknowledged. A transaction that fails (a full disk) is kept
+// and tried again, in order, until it commits; meanwhile failing() is true, so that the
+// sessions refuse new batches rather than pile them up. Cold path (REST, session start): synchronous
 // reads and calibration writes on a second connection, serialized by SQLite itself.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -37,6 +40,27 @@ struct StoredCalibration {
   std::int64_t revision = 0; // 1 for the first upload of a user, +1 each time
 };
 
+/// Where a user's phone session stands after a batch. Stored in the same transaction as the
+/// batch's positions, so that after a crash the next expected seq is the one the phone was
+/// acknowledged up to: a batch it re-sends is known as a duplicate, not processed twice.
+struct PhoneCursor {
+  std::string phone_session;
+  std::string device;
+  std::uint64_t next_seq = 0;
+  std::uint64_t released = 0;    // the sequencer's counters of this phone session
+  std::uint64_t duplicates = 0;
+  std::uint64_t lost = 0;
+  std::uint64_t reordered = 0;
+  std::uint64_t positions = 0;   // positions stored for the user
+};
+
+/// What a commit survives (SQLite's `synchronous`, in WAL mode).
+enum class Durability {
+  process_crash,  // NORMAL: a kill -9 of pdrd loses nothing acknowledged; an OS crash or
+                  // power cut may lose the last commits
+  power_loss,     // FULL: every commit is synced to the disk before its ack; slower
+};
+
 /// Thrown for a database that cannot be opened or written.
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -45,7 +69,8 @@ struct StoreError : std::runtime_error {
 class Store {
  public:
   /// Opens (creating if needed) `data_dir`/pdrd.sqlite3 and starts the writer thread.
-  Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval);
+  Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval,
+        Durability durability = Durability::process_crash);
   /// Commits everything submitted, then closes.
   ~Store();
   Store(const Store&) = delete;
@@ -56,16 +81,22 @@ class Store {
     std::string user;
     std::vector<TrackPoint> track;
     std::optional<std::string> snapshot_json;  // replaces the user's snapshot when set
-    /// Runs on the writer thread after the transaction: true when it committed.
+    std::optional<PhoneCursor> cursor;         // replaces the user's cursor when set
+    /// Runs on the writer thread once the transaction committed (true), or at shutdown
+    /// with the store still failing (false).
     std::function<void(bool committed)> on_commit;
   };
   void submit(Write write);
-  /// Blocks until everything submitted before the call is committed.
+  /// Blocks until everything submitted before the call is committed (or, while the store
+  /// is failing, tried once more).
   void flush();
+  /// True from a failed commit until the next one that succeeds. Any thread.
+  bool failing() const { return failing_.load(std::memory_order_relaxed); }
 
   std::int64_t put_calibration(const std::string& user, const std::string& json);
   std::optional<StoredCalibration> calibration(const std::string& user);
   std::optional<std::string> snapshot(const std::string& user);
+  std::optional<PhoneCursor> cursor(const std::string& user);
   /// The user's points with id > since_id, in the order they were stored, at most `limit`.
   std::vector<TrackPoint> track(const std::string& user, std::int64_t since_id, std::size_t limit);
 
@@ -79,7 +110,9 @@ class Store {
 
  private:
   void writer_loop();
-  void commit(std::vector<Write>& writes);
+  /// True when `writes` committed; on failure nothing of them is in the database.
+  bool commit(const std::vector<Write>& writes);
+  static void run_callbacks(std::vector<Write>& writes, bool committed);
 
   std::chrono::milliseconds commit_interval_;
   sqlite3* writer_db_ = nullptr;  // writer thread only
@@ -90,8 +123,10 @@ class Store {
   std::condition_variable committed_;
   std::vector<Write> queue_;
   std::uint64_t submitted_ = 0;  // writes ever submitted
-  std::uint64_t done_ = 0;       // writes ever committed (or failed)
+  std::uint64_t done_ = 0;       // writes ever committed (or given up at shutdown)
+  std::uint64_t attempts_ = 0;   // transactions tried
   bool stopping_ = false;
+  std::atomic<bool> failing_{false};
   Stats stats_;
   std::thread writer_;
 };

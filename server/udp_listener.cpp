@@ -42,7 +42,7 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
     return do_receive();
   }
   auto& batch = *parsed.value;
-  if (!state_.authorized(Role::phone, batch.token)) {
+  if (!state_.may_stream_for({batch.token}, batch.user)) {  // a phone token, and one that may stream for the user
     state_.metrics().drop(DropReason::unauthorized);
     return do_receive();
   }
@@ -55,11 +55,10 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
   // The ack comes from the store's thread: hop onto this socket's strand to send it.
   std::weak_ptr<UdpListener> weak = shared_from_this();
   it->second->ingest({std::move(batch), Transport::udp, read_at,
-                      [weak, to = sender_](const protocol::Ack& ack, bool committed) {
+                      [weak, to = sender_](const protocol::Reply& reply) {
                         auto self = weak.lock();
                         if (!self) return;
-                        std::string text = committed ? protocol::serialize_ack(ack)
-                                                     : protocol::serialize_error("store_failed", "not stored; send it again", ack.seq);
+                        std::string text = protocol::serialize_reply(reply);
                         net::post(self->socket_.get_executor(),
                                   [self, to, text = std::move(text)]() mutable { self->send_reply(to, std::move(text)); });
                       }});

@@ -40,7 +40,7 @@ UserSession::UserSession(SharedState& state, std::string user, net::io_context& 
       user_(std::move(user)),
       strand_(net::make_strand(io)),
       idle_timer_(strand_),
-      sequencer_(state.config().reorder_window) {
+      sequencer_(state.config().reorder_window, state.config().max_seq_jump) {
   auto initial = std::make_shared<SessionStatus>();
   initial->user = user_;
   status_.store(std::move(initial));
@@ -52,18 +52,46 @@ void UserSession::ingest(ReceivedBatch batch) {
   });
 }
 
-void UserSession::on_ingest(Batch batch) {
-  last_activity_ = Clock::now();
-  last_seen_unix_s_ = unix_now_s();
-  if (!pipeline_) activate();
+void UserSession::ack_duplicate(const Batch& batch) {
+  state_.metrics().drop(DropReason::duplicate);
+  if (!batch->on_reply) return;
+  // Answered once the store has committed what was submitted before: the first copy may
+  // have been processed but not yet committed, and an ack means committed.
+  state_.store().submit(
+      {user_, {}, std::nullopt, std::nullopt, [batch](bool ok) { answer_commit(batch, true, ok); }});
+}
+
+void UserSession::answer_commit(const Batch& batch, bool duplicate, bool committed) {
+  if (!batch->on_reply) return;
   const auto& b = batch->batch;
-  if (b.session != phone_session_) {
-    // A new phone session numbers its batches afresh; the walk (the pipeline) goes on.
-    std::vector<Batch> leftover;
-    sequencer_.flush(leftover);
-    for (const auto& old : leftover) process(old);
-    phone_session_ = b.session;
-    sequencer_ = Sequencer<Batch>(state_.config().reorder_window);
+  if (committed) {
+    batch->on_reply({protocol::Ack{b.session, b.seq, duplicate}, "", "", std::nullopt});
+  } else {
+    batch->on_reply({std::nullopt, "store_failed", "not stored; send it again", b.seq});
+  }
+}
+
+void UserSession::refuse(const Batch& batch, std::string code, std::string detail) {
+  if (batch->on_reply) batch->on_reply({std::nullopt, std::move(code), std::move(detail), batch->batch.seq});
+}
+
+void UserSession::on_ingest(Batch batch) {
+  const auto now = Clock::now();
+  if (!pipeline_) {
+    if (!state_.admit_live(false)) {
+      return refuse(batch, "too_many_users", "max-users users are streaming; try again later");
+    }
+    activate();
+  }
+  last_activity_ = now;
+  last_seen_unix_s_ = unix_now_s();
+  const auto& b = batch->batch;
+  if (b.session != phone_session_ && !admit_phone_session(batch, now)) return publish_status();
+  // While the store cannot commit (a full disk), a new batch is refused before it changes
+  // anything: what is processed must be what gets stored. A duplicate is still answered.
+  if (state_.store().failing() && b.seq >= sequencer_.next_seq()) {
+    state_.metrics().drop(DropReason::store_failed);
+    return refuse(batch, "store_failed", "the server cannot store batches now (disk full?); send it again later");
   }
   // The hard iron learnt from the gyroscope is the phone's own: another phone learns its own.
   if (!device_.empty() && b.device != device_) pipeline_->forget_learnt_hard_iron();
@@ -74,15 +102,54 @@ void UserSession::on_ingest(Batch batch) {
   ready_.clear();
   // Only UDP loses or reorders batches; the adapters number theirs without gaps, in order.
   const bool reliable = batch->transport != Transport::udp;
-  const auto verdict = sequencer_.offer(seq, batch, reliable, ready_);
-  if (verdict == Sequencer<Batch>::Verdict::duplicate) {
-    state_.metrics().drop(DropReason::duplicate);
-    if (batch->on_ack) batch->on_ack({phone_session_, seq, true}, true);
+  switch (sequencer_.offer(seq, batch, reliable, ready_)) {
+    case Sequencer<Batch>::Verdict::released:
+    case Sequencer<Batch>::Verdict::held:
+      last_batch_at_ = now;
+      break;
+    case Sequencer<Batch>::Verdict::held_again: break;  // the copy held is answered once committed
+    case Sequencer<Batch>::Verdict::duplicate: ack_duplicate(batch); break;
+    case Sequencer<Batch>::Verdict::refused:
+      state_.metrics().drop(DropReason::seq_jump);
+      refuse(batch, "seq_out_of_window",
+             "seq " + std::to_string(seq) + " is more than max-seq-jump (" +
+                 std::to_string(state_.config().max_seq_jump) + ") past the next expected, " +
+                 std::to_string(sequencer_.next_seq()) + "; start a new session");
+      break;
   }
   state_.metrics().drop(DropReason::lost, sequencer_.counters().lost - lost_before);
   for (const auto& r : ready_) process(r);
   ready_.clear();
   publish_status();
+}
+
+bool UserSession::admit_phone_session(const Batch& batch, Clock::time_point now) {
+  const auto& b = batch->batch;
+  if (!previous_session_.empty() && b.session == previous_session_ && b.seq < previous_next_seq_) {
+    ack_duplicate(batch);
+    return false;
+  }
+  const bool quiet = phone_session_.empty() || now - last_batch_at_ >= seconds(state_.config().phone_takeover_s);
+  if (!quiet && b.device != device_) {
+    state_.metrics().drop(DropReason::phone_conflict);
+    refuse(batch, "user_busy",
+           "another phone (device " + device_ + ") is streaming for user " + user_ + "; this one may take over " +
+               "once it has been quiet for phone-takeover-s");
+    return false;
+  }
+  // A new phone session numbers its batches afresh; the walk (the pipeline) goes on.
+  std::vector<Batch> leftover;
+  sequencer_.flush(leftover);
+  for (const auto& old : leftover) process(old);
+  if (!phone_session_.empty()) {
+    spdlog::info("session {}: phone session {} (device {}) takes over from {} (device {})", user_, b.session,
+                 b.device, phone_session_, device_);
+    previous_session_ = phone_session_;
+    previous_next_seq_ = sequencer_.next_seq();
+  }
+  phone_session_ = b.session;
+  sequencer_ = Sequencer<Batch>(state_.config().reorder_window, state_.config().max_seq_jump);
+  return true;
 }
 
 void UserSession::process(const Batch& batch) {
@@ -97,7 +164,7 @@ void UserSession::process(const Batch& batch) {
                                               : metrics.batches_app)
       .fetch_add(1, std::memory_order_relaxed);
 
-  Store::Write write{user_, {}, std::nullopt, nullptr};
+  Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr};
   for (const PipelineEvent& e : events_) {
     auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
     const auto* position = std::get_if<PositionEvent>(&e);
@@ -113,46 +180,57 @@ void UserSession::process(const Batch& batch) {
   }
   metrics.ingest_latency.record(Clock::now() - batch->read_at);
 
-  if (Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
+  // The snapshot goes with every new position, so that after a crash the walk resumes from
+  // the last position stored, not from one up to snapshot-interval-s older.
+  if (!write.track.empty() || Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
     write.snapshot_json = snapshot().dump();
     last_snapshot_ = Clock::now();
   }
-  write.on_commit = [&metrics, batch, ack = protocol::Ack{batch->batch.session, batch->batch.seq, false}](bool ok) {
+  write.cursor = cursor();
+  write.on_commit = [&metrics, batch](bool ok) {
     if (!ok) metrics.drop(DropReason::store_failed);
     metrics.commit_latency.record(Clock::now() - batch->read_at);
-    if (batch->on_ack) batch->on_ack(ack, ok);
+    answer_commit(batch, false, ok);
   };
   state_.store().submit(std::move(write));
 }
 
-nlohmann::json UserSession::snapshot() const {
-  return {{"pipeline", pipeline_->snapshot()},
-          {"phone_session", phone_session_},
-          {"next_seq", sequencer_.next_seq()},
-          {"device", device_}};
+PhoneCursor UserSession::cursor() const {
+  const auto& c = sequencer_.counters();
+  return {phone_session_, device_, sequencer_.next_seq(), c.released, c.duplicates, c.lost, c.reordered, positions_};
 }
+
+nlohmann::json UserSession::snapshot() const { return {{"pipeline", pipeline_->snapshot()}}; }
 
 void UserSession::activate() {
   pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
-  state_.metrics().sessions_live.fetch_add(1, std::memory_order_relaxed);
-  // The cold path: what the store knows of this user from earlier sessions or runs.
+  // The cold path: what the store knows of this user from earlier sessions or runs. Each part
+  // on its own, so that one that cannot be used loses nothing of the others.
   try {
-    if (auto saved = state_.store().snapshot(user_)) {
-      const auto doc = nlohmann::json::parse(*saved);
-      pipeline_->restore(doc.at("pipeline"));
-      phone_session_ = doc.at("phone_session").get<std::string>();
-      sequencer_ = Sequencer<Batch>(state_.config().reorder_window);
-      sequencer_.resume_at(doc.at("next_seq").get<std::uint64_t>());
-      device_ = doc.value("device", "");
+    if (auto saved = state_.store().snapshot(user_)) pipeline_->restore(nlohmann::json::parse(*saved).at("pipeline"));
+  } catch (const std::exception& e) {
+    // A snapshot from an incompatible pipeline version must not lock the user out.
+    spdlog::warn("session {}: walk starts afresh, stored pipeline state unusable: {}", user_, e.what());
+    pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+  }
+  try {
+    if (auto c = state_.store().cursor(user_)) {
+      phone_session_ = c->phone_session;
+      device_ = c->device;
+      sequencer_ = Sequencer<Batch>(state_.config().reorder_window, state_.config().max_seq_jump);
+      sequencer_.resume_at(c->next_seq, {c->released, c->duplicates, c->lost, c->reordered});
+      positions_ = c->positions;
     }
+  } catch (const std::exception& e) {
+    spdlog::error("session {}: stored phone session unreadable: {}", user_, e.what());
+  }
+  try {
     if (auto calibration = state_.store().calibration(user_)) {
       pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
       calibration_revision_ = calibration->revision;
     }
   } catch (const std::exception& e) {
-    // A snapshot from an incompatible pipeline version must not lock the user out.
-    spdlog::warn("session {}: starting afresh, stored state unusable: {}", user_, e.what());
-    pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+    spdlog::error("session {}: stored calibration not applied: {}", user_, e.what());
   }
   last_snapshot_ = Clock::now();
   last_activity_ = Clock::now();
@@ -167,12 +245,12 @@ void UserSession::deactivate() {
   save_snapshot();
   pipeline_.reset();
   idle_timer_.cancel();
-  state_.metrics().sessions_live.fetch_sub(1, std::memory_order_relaxed);
+  state_.release_live();
   publish_status();
 }
 
 void UserSession::save_snapshot() {
-  state_.store().submit({user_, {}, snapshot().dump(), nullptr});
+  state_.store().submit({user_, {}, snapshot().dump(), cursor(), nullptr});
   last_snapshot_ = Clock::now();
 }
 
@@ -207,7 +285,10 @@ void UserSession::apply_calibration(nlohmann::json calibration, std::int64_t rev
 void UserSession::reset(const StartState& start) {
   net::post(strand_, [self = shared_from_this(), start] {
     self->last_activity_ = Clock::now();
-    if (!self->pipeline_) self->activate();
+    if (!self->pipeline_) {
+      self->state_.admit_live(true);  // the admin asked: not refused by max-users
+      self->activate();
+    }
     self->pipeline_->reset(start);
     self->last_position_.reset();
     self->save_snapshot();

@@ -18,6 +18,7 @@
 #include "core/pipeline.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/sequencer.hpp"
+#include "server/store.hpp"
 
 namespace pdr::server {
 
@@ -32,9 +33,11 @@ struct ReceivedBatch {
   protocol::IngestBatch batch;
   Transport transport = Transport::websocket;
   std::chrono::steady_clock::time_point read_at;
-  /// Called once the batch is committed (committed == true) or failed to be; may be empty
-  /// (UDP sends no acks). Runs on the store's writer thread or the session's strand.
-  std::function<void(const protocol::Ack&, bool committed)> on_ack;
+  /// Called once with the phone's answer: the ack once the batch is committed (or known as a
+  /// duplicate), else the error that refused it (store_failed, user_busy, ...). Never for a
+  /// copy of a batch still held for reordering: the held one is answered. May be empty (the
+  /// phone-app adapters). Runs on the store's writer thread or the session's strand.
+  std::function<void(const protocol::Reply&)> on_reply;
 };
 
 /// What REST and /v1/sessions show of a session, published after every batch.
@@ -59,6 +62,8 @@ struct SessionStatus {
 };
 
 class UserSession : public std::enable_shared_from_this<UserSession> {
+  using Clock = std::chrono::steady_clock;
+
  public:
   /// Runs on `io` (on a strand of it).
   UserSession(SharedState& state, std::string user, boost::asio::io_context& io);
@@ -82,11 +87,19 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   using Batch = std::shared_ptr<ReceivedBatch>;
 
   void on_ingest(Batch batch);
+  /// Whether the batch's phone session may stream for the user now (section "one phone per
+  /// user" of protocol/WIRE_PROTOCOL.md); answers the batch itself when not.
+  bool admit_phone_session(const Batch& batch, Clock::time_point now);
   void process(const Batch& batch);
+  static void refuse(const Batch& batch, std::string code, std::string detail);
+  void ack_duplicate(const Batch& batch);
+  /// The phone's answer once the store has run the batch's transaction (or given it up).
+  static void answer_commit(const Batch& batch, bool duplicate, bool committed);
   void activate();
   void deactivate();
   void save_snapshot();
   nlohmann::json snapshot() const;
+  PhoneCursor cursor() const;
   void arm_idle_timer();
   void publish_status();
 
@@ -98,15 +111,19 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   std::unique_ptr<Pipeline> pipeline_;  // null while idle
   std::string phone_session_;
   std::string device_;
+  Clock::time_point last_batch_at_;     // of the phone session streaming
+  // The phone session taken over last, and where it ended: its re-sent batches are duplicates.
+  std::string previous_session_;
+  std::uint64_t previous_next_seq_ = 0;
   Transport transport_ = Transport::websocket;
   Sequencer<Batch> sequencer_;
   std::int64_t calibration_revision_ = 0;
   std::optional<std::string> last_position_;
   std::optional<MotionMode> mode_;
   std::uint64_t positions_ = 0;
-  std::chrono::steady_clock::time_point last_activity_;
+  Clock::time_point last_activity_;
   double last_seen_unix_s_ = 0;
-  std::chrono::steady_clock::time_point last_snapshot_;
+  Clock::time_point last_snapshot_;
   std::vector<Batch> ready_;             // scratch, reused
   std::vector<PipelineEvent> events_;    // scratch, reused
 

@@ -16,8 +16,10 @@ constexpr std::size_t kDashboardMessageMax = 4096;  // dashboards send nothing b
 
 }  // namespace
 
-WebSocketSession::WebSocketSession(SharedState& state, tcp::socket&& socket, Role role)
-    : state_(state), ws_(std::move(socket)), home_(state.io().of(ws_.get_executor())), role_(role) {
+WebSocketSession::WebSocketSession(SharedState& state, tcp::socket&& socket, Role role,
+                                   std::vector<std::string> tokens)
+    : state_(state), ws_(std::move(socket)), home_(state.io().of(ws_.get_executor())), role_(role),
+      tokens_(std::move(tokens)) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -73,6 +75,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
     if (subscribed_) state_.unsubscribe(this);
     subscribed_ = false;
     if (ec == websocket::error::message_too_big) state_.metrics().drop(DropReason::too_large);
+    if (ec == websocket::error::bad_frame_payload) state_.metrics().drop(DropReason::bad_utf8);  // closed with 1007
     return fail(ec, role_ == Role::phone ? "ingest read" : "subscriber read");
   }
   if (role_ == Role::phone) {
@@ -93,31 +96,33 @@ void WebSocketSession::on_batch(std::string_view text) {
                      protocol::serialize_error(protocol::error_name(parsed.error.code), parsed.error.detail))}));
   }
   auto& batch = *parsed.value;
+  if (!state_.may_stream_for(tokens_, batch.user)) {
+    state_.metrics().drop(DropReason::unauthorized);
+    return send(std::make_shared<Slot>(Slot{"", std::make_shared<const std::string>(protocol::serialize_error(
+                                                    "unauthorized", "this token may not stream for " + batch.user, batch.seq))}));
+  }
   if (!session_ || session_->user() != batch.user) session_ = state_.session(batch.user, true, &home_);
   if (!session_) {
     return send(std::make_shared<Slot>(Slot{
-        "", std::make_shared<const std::string>(protocol::serialize_error("too_many_users", "max-users reached", batch.seq))}));
+        "", std::make_shared<const std::string>(protocol::serialize_error("too_many_users", "max-known-users reached", batch.seq))}));
   }
   ++unacked_;
   state_.metrics().ack_queue_depth.fetch_add(1, std::memory_order_relaxed);
   // The ack comes from the store's thread: hop back onto this connection's strand.
   std::weak_ptr<WebSocketSession> weak = shared_from_this();
   auto executor = ws_.get_executor();
-  session_->ingest({std::move(batch), Transport::websocket, read_at,
-                    [weak, executor](const protocol::Ack& ack, bool committed) {
-                      net::post(executor, [weak, ack, committed] {
-                        if (auto self = weak.lock()) self->on_ack(ack, committed);
+  session_->ingest({std::move(batch), Transport::websocket, read_at, [weak, executor](const protocol::Reply& reply) {
+                      net::post(executor, [weak, reply] {
+                        if (auto self = weak.lock()) self->on_reply(reply);
                       });
                     }});
 }
 
-void WebSocketSession::on_ack(const protocol::Ack& ack, bool committed) {
+void WebSocketSession::on_reply(const protocol::Reply& reply) {
   --unacked_;
   state_.metrics().ack_queue_depth.fetch_sub(1, std::memory_order_relaxed);
   if (closed_) return;
-  const std::string text = committed ? protocol::serialize_ack(ack)
-                                     : protocol::serialize_error("store_failed", "not stored; send it again", ack.seq);
-  send(std::make_shared<Slot>(Slot{"", std::make_shared<const std::string>(text)}));
+  send(std::make_shared<Slot>(Slot{"", std::make_shared<const std::string>(protocol::serialize_reply(reply))}));
   do_read();  // reading may have paused on the backlog
 }
 

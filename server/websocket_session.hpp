@@ -25,7 +25,8 @@ class WebSocketSession : public Subscriber,
  public:
   enum class Role { phone, dashboard };
 
-  WebSocketSession(SharedState& state, tcp::socket&& socket, Role role);
+  /// `tokens`: what the upgrade request presented (rest_api.hpp's request_tokens).
+  WebSocketSession(SharedState& state, tcp::socket&& socket, Role role, std::vector<std::string> tokens);
   ~WebSocketSession() override;
   /// Completes the handshake of the upgrade request `req`.
   void run(http::request<http::string_body> req);
@@ -46,7 +47,7 @@ class WebSocketSession : public Subscriber,
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
   void on_batch(std::string_view text);
-  void on_ack(const protocol::Ack& ack, bool committed);
+  void on_reply(const protocol::Reply& reply);
   void send(std::shared_ptr<Slot> slot);
   void do_write();
   void on_write(beast::error_code ec, std::size_t bytes);
@@ -58,6 +59,7 @@ class WebSocketSession : public Subscriber,
   websocket::stream<beast::tcp_stream> ws_;
   net::io_context& home_;  // the thread this connection runs on: a session it creates runs there too
   const Role role_;
+  const std::vector<std::string> tokens_;
   beast::flat_buffer buffer_;
   bool reading_ = false;  // a read is in flight
   bool closed_ = false;

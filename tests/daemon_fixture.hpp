@@ -127,6 +127,19 @@ class Daemon {
   pid_t pid_ = -1;
 };
 
+// Every position stored for `user`, as GET /v1/users/{id}/track gives them.
+inline std::vector<nlohmann::json> stored_track(const Daemon& d, const std::string& user) {
+  return d.get_json("/v1/users/" + user + "/track").at("points").get<std::vector<nlohmann::json>>();
+}
+
+// The value of the /metrics line that starts with `line_start` (name and labels).
+inline std::uint64_t metric(const Daemon& d, const std::string& line_start) {
+  const std::string text = d.get("/metrics").body;
+  const auto at = text.find("\n" + line_start + " ");
+  if (at == std::string::npos) throw std::runtime_error("no metric " + line_start);
+  return std::stoull(text.substr(at + line_start.size() + 2));
+}
+
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(std::random_device{}()));
   std::filesystem::create_directories(dir);

@@ -84,3 +84,12 @@ TEST(JsonEventsTest, DeepNestingNeedsNoRecursion) {
   EXPECT_TRUE(read_json(deep, t));
   EXPECT_FALSE(read_json(std::string(depth, '['), t));
 }
+
+TEST(JsonEventsTest, DepthScanCountsContainersOutsideStringsOnly) {
+  EXPECT_TRUE(json_depth_at_most(R"({"a":[1,{"b":2}]})", 3));
+  EXPECT_FALSE(json_depth_at_most(R"({"a":[1,{"b":2}]})", 2));
+  EXPECT_TRUE(json_depth_at_most(R"({"a":"[[[[{{{{"})", 1));  // brackets inside a string
+  EXPECT_TRUE(json_depth_at_most(R"({"a":"\"[[[["})", 1));   // an escaped quote does not end it
+  EXPECT_FALSE(json_depth_at_most(std::string(kMaxJsonDepth + 1, '[')));
+  EXPECT_TRUE(json_depth_at_most(std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']')));
+}

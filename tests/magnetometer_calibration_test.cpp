@@ -200,6 +200,13 @@ TEST(MagCalibrationTest, JsonRoundTripsAndRejectsHostileInput) {
   rejects([](nlohmann::json& b) { b["soft_iron"] = {{1, 0, 0}, {0, 1, 0}}; });
   rejects([](nlohmann::json& b) { b["samples"] = -4; });
   rejects([](nlohmann::json& b) { b = nlohmann::json::array(); });
+  // Beyond physics, or not a member of the format at all.
+  rejects([](nlohmann::json& b) { b["soft_iron"] = {{1e300, 0, 0}, {0, 1, 0}, {0, 0, 1}}; });
+  rejects([](nlohmann::json& b) { b["soft_iron"] = {{1e-3, 0, 0}, {0, 1, 0}, {0, 0, 1}}; });  // squashes space
+  rejects([](nlohmann::json& b) { b["field_ut"] = 1e6; });
+  rejects([](nlohmann::json& b) { b["coverage"] = 2; });
+  rejects([](nlohmann::json& b) { b["residual"] = -1; });
+  rejects([](nlohmann::json& b) { b["offset"] = {0, 0, 0}; });
   // The optional fields may be left out.
   const auto minimal = nlohmann::json{{"model", "sphere"}, {"offset_ut", {1, 2, 3}},
                                       {"soft_iron", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}

@@ -198,6 +198,26 @@ TEST(PipelineTest, RejectsABadCalibrationNamingTheFieldAndKeepsTheOldOne) {
   EXPECT_DOUBLE_EQ(p.calibration().stride.params(Pose::Pocket).c, 0.3);
 }
 
+// A phone that stamps samples with Unix-epoch seconds walks the same track as one that
+// stamps them with its uptime: a double keeps well under a microsecond at 1.7e9 s.
+TEST(PipelineTest, UnixEpochTimestampsGiveTheSameTrack) {
+  const auto samples = synthetic_walk(30, 2.0, 0, deg_to_rad(6));
+  auto shifted = samples;
+  constexpr double kEpoch_s = 1.7e9;
+  for (auto& s : shifted) s.t_s += kEpoch_s;
+  Pipeline uptime(holding()), epoch(holding());
+  const auto want = positions(run(uptime, samples));
+  const auto got = positions(run(epoch, shifted));
+  ASSERT_GT(want.size(), 20u);
+  ASSERT_EQ(got.size(), want.size());
+  EXPECT_EQ(epoch.diagnostics().samples_dropped, 0u);
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_NEAR(got[i].t_s - kEpoch_s, want[i].t_s, 1e-5) << i;
+    EXPECT_NEAR(got[i].east_m, want[i].east_m, 1e-3) << i;
+    EXPECT_NEAR(got[i].north_m, want[i].north_m, 1e-3) << i;
+  }
+}
+
 TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
   Pipeline first(holding());
   first.apply_calibration({{"declination_deg", 1.5}});

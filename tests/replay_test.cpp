@@ -130,7 +130,7 @@ TEST(ReplayDaemonTest, UdpReplayWithLossLosesExactlyTheScheduledBatches) {
   std::size_t lost = 0;
   // The daemon's sequencer on what arrives: the batches after the last gap stay held while
   // fewer than reorder-window (16) of them have come.
-  pdr::server::Sequencer<std::uint64_t> sequencer(16);
+  pdr::server::Sequencer<std::uint64_t> sequencer(16, 10000);
   std::vector<std::uint64_t> released;
   for (const auto& slot : pdr::cli::schedule_sends(ready, 0, 0.1, 0, 3)) {
     if (slot.lost) {

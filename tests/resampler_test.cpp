@@ -79,7 +79,7 @@ TEST(ResamplerTest, OutOfOrderDuplicateAndNonFiniteSamplesAreRejected) {
   EXPECT_EQ(c.push(r, 1.05, {100, 100, 100}), Resampler::Step::Rejected);   // duplicate
   EXPECT_EQ(c.push(r, nan, {0, 0, 0}), Resampler::Step::Rejected);
   EXPECT_EQ(c.push(r, 1.06, {nan, 0, 0}), Resampler::Step::Rejected);
-  EXPECT_EQ(c.push(r, 2e9, {0, 0, 0}), Resampler::Step::Rejected);          // corrupt clock
+  EXPECT_EQ(c.push(r, 2e10, {0, 0, 0}), Resampler::Step::Rejected);         // corrupt clock
   EXPECT_EQ(c.out.size(), before);
   EXPECT_EQ(*r.last_time_s(), 1.05);
   // The stream carries on from the last good sample, untouched by the rejected ones.

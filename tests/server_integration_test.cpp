@@ -98,17 +98,6 @@ json wait_for_seq(const Daemon& d, const std::string& user, std::uint64_t next_s
   return status;
 }
 
-std::vector<json> stored_track(const Daemon& d, const std::string& user) {
-  return d.get_json("/v1/users/" + user + "/track").at("points").get<std::vector<json>>();
-}
-
-std::uint64_t metric(const Daemon& d, const std::string& line_start) {
-  const std::string text = d.get("/metrics").body;
-  const auto at = text.find("\n" + line_start + " ");
-  if (at == std::string::npos) throw std::runtime_error("no metric " + line_start);
-  return std::stoull(text.substr(at + line_start.size() + 2));
-}
-
 pdr::Recording load_or_skip(const std::string& relative) {
   const auto dir = pdr::io::datasets_dir();
   if (!dir) throw std::runtime_error("skip");

@@ -60,7 +60,7 @@ class ServerRestTest : public ::testing::Test {
     std::atomic<bool> acked{false};
     pdr::protocol::IngestBatch b{"alice", "pixel", "walk", seq, "", {{pdr::SensorType::Accelerometer, 0.01 * seq, {0, 0, 9.8}}}};
     state_->session("alice", true)->ingest({std::move(b), Transport::websocket, std::chrono::steady_clock::now(),
-                                            [&](const pdr::protocol::Ack&, bool ok) { acked = ok; }});
+                                            [&](const pdr::protocol::Reply& r) { acked = r.ack.has_value(); }});
     settle();
     store_->flush();
     ASSERT_TRUE(acked.load());
@@ -148,6 +148,26 @@ TEST_F(ServerRestTest, UnknownAndMalformedTargets) {
   EXPECT_EQ(call("GET", "/v1/users/alice/track?format=kml").status, 400);
 }
 
+// The phone cursor is written in the batch's own transaction: the last one of a user wins.
+TEST_F(ServerRestTest, TheStoreKeepsTheLastPhoneCursorOfEachUser) {
+  EXPECT_FALSE(store_->cursor("alice"));
+  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 7, 7, 0, 0, 0, 3}, nullptr});
+  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 8, 8, 1, 2, 3, 4}, nullptr});
+  store_->submit({"bob", {}, std::nullopt, PhoneCursor{"b", "x", 1, 1, 0, 0, 0, 0}, nullptr});
+  store_->flush();
+  const auto c = store_->cursor("alice");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->phone_session, "s1");
+  EXPECT_EQ(c->device, "pixel");
+  EXPECT_EQ(c->next_seq, 8u);
+  EXPECT_EQ(c->released, 8u);
+  EXPECT_EQ(c->duplicates, 1u);
+  EXPECT_EQ(c->lost, 2u);
+  EXPECT_EQ(c->reordered, 3u);
+  EXPECT_EQ(c->positions, 4u);
+  EXPECT_EQ(store_->cursor("bob")->next_seq, 1u);
+}
+
 TEST_F(ServerRestTest, TrackPagesThroughStoredPoints) {
   std::atomic<int> committed{0};
   for (int i = 0; i < 5; ++i) {
@@ -157,6 +177,7 @@ TEST_F(ServerRestTest, TrackPagesThroughStoredPoints) {
     p.north_m = 1.0;
     store_->submit({"alice",
                     {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}},
+                    std::nullopt,
                     std::nullopt,
                     [&](bool ok) { committed += ok; }});
   }
@@ -194,7 +215,7 @@ TEST_F(ServerRestGeoTest, GeoJsonTrackIsInWgs84AroundTheSiteOrigin) {
   p.t_s = 1;
   p.east_m = 100;
   p.north_m = 50;
-  store_->submit({"alice", {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}}, std::nullopt,
+  store_->submit({"alice", {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}}, std::nullopt, std::nullopt,
                   [&](bool ok) { committed += ok; }});
   store_->flush();
   ASSERT_EQ(committed.load(), 1);
@@ -240,4 +261,19 @@ TEST_F(ServerRestAuthTest, ReadsNeedADashboardTokenAndWritesTheAdminToken) {
   EXPECT_EQ(call("GET", "/v1/users/alice/calibration", "", "admin1").status, 200);
   EXPECT_TRUE(state_->authorized(Role::phone, "phone1"));
   EXPECT_FALSE(state_->authorized(Role::phone, "dash1"));
+}
+
+// RFC 7235: the scheme is case-insensitive. A request with two credentials is let in by
+// either: a stale header must not lock out a right ?token=.
+TEST_F(ServerRestAuthTest, AnyCaseOfBearerAndEitherCredentialWill) {
+  auto get = [&](const std::string& target, const std::string& authorization) {
+    return handle_request(*state_, {"GET", target, "", authorization}).status;
+  };
+  EXPECT_EQ(get("/v1/sessions", "bearer dash1"), 200);
+  EXPECT_EQ(get("/v1/sessions", "BEARER dash1"), 200);
+  EXPECT_EQ(get("/v1/sessions?token=dash1", "Bearer wrong"), 200);
+  EXPECT_EQ(get("/v1/sessions?token=wrong", "Bearer dash1"), 200);
+  EXPECT_EQ(get("/v1/sessions?token=wrong", "Bearer wrong"), 401);
+  EXPECT_EQ(get("/v1/sessions", "Basic dash1"), 401);
+  EXPECT_EQ(request_tokens("", "/v1/sessions"), std::vector<std::string>{""});
 }

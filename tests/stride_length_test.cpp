@@ -84,7 +84,9 @@ TEST(StrideLengthTest, JsonRoundTripsAndRejectsBadFieldsWithoutChangingAnything)
 
   for (const char* bad : {R"({"Holding": {"a": 0.2, "b": 0.01, "c": 0.3}, "Purse": {"a": 1, "b": 0, "c": 0}})",
                           R"({"Holding": {"a": 0.2, "b": 0.01}})", R"({"Holding": {"a": "x", "b": 0, "c": 0}})",
-                          R"({"Holding": 3})", R"([1, 2])"}) {
+                          R"({"Holding": 3})", R"([1, 2])", R"({"Holding": {"a": 1e308, "b": 1e308, "c": 1e308}})",
+                          R"({"Holding": {"a": 0.2, "b": 0.01, "c": -3.5}})",
+                          R"({"Holding": {"a": 0.2, "b": 0.01, "c": 0.3, "d": 1}})"}) {
     StrideModel m;
     EXPECT_THROW(m.apply_json(nlohmann::json::parse(bad)), std::invalid_argument) << bad;
     EXPECT_EQ(m.params(Pose::Holding), default_stride_params(Pose::Holding)) << bad;

@@ -79,6 +79,14 @@ TEST(WireMessagesTest, RejectsEachKindOfBadBatchWithItsCodeAndField) {
   EXPECT_EQ(where.error.code, WireError::wrong_type);
   EXPECT_EQ(where.error.detail, "samples.acc[1][2]: must be a number");
 
+  // seq beyond what a JSON number carries exactly; a time beyond the protocol's range.
+  EXPECT_EQ(error_of(R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740992,"samples":{}})"),
+            WireError::out_of_range);
+  EXPECT_TRUE(parse_batch(R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740991,"samples":{}})"));
+  const auto late = parse_batch(batch_json(R"({"acc":[[1.7e9,0,0,9.8],[2e10,0,0,9.8]]})"));
+  EXPECT_EQ(late.error.code, WireError::out_of_range);
+  EXPECT_EQ(late.error.detail, "samples.acc[1][0]: t_s beyond 1e10 s");
+
   const auto type = parse_batch(R"({"type":"batch","v":1,"user":7,"device":"d","session":"s","seq":1,"samples":{}})");
   EXPECT_EQ(type.error.code, WireError::wrong_type);
   EXPECT_EQ(type.error.detail, "user: must be a string");
@@ -153,6 +161,9 @@ TEST(WireMessagesTest, RepliesRoundTrip) {
   EXPECT_EQ(err.value->error_code, "wrong_type");
   EXPECT_EQ(err.value->seq, 4u);
   EXPECT_FALSE(parse_reply("{}"));
+  EXPECT_FALSE(parse_reply(R"({"type":"ack","x":)" + std::string(100, '[') + std::string(100, ']') + "}"));
+  EXPECT_EQ(serialize_reply({pdr::protocol::Ack{"s1", 9, true}, "", "", std::nullopt}), serialize_ack({"s1", 9, true}));
+  EXPECT_EQ(serialize_reply({std::nullopt, "user_busy", "why", 3}), serialize_error("user_busy", "why", 3));
 }
 
 TEST(WireMessagesTest, EventsRoundTrip) {

@@ -97,4 +97,19 @@ void BM_PipelineMemoryPerUser(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelineMemoryPerUser)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// The snapshot pdrd commits with every batch that gives a position (server/user_session.cpp):
+// its cost per stride, against the pipeline's own work for that stride.
+void BM_PipelineSnapshotJson(benchmark::State& state) {
+  pdr::Pipeline pipeline(shipped_settings());
+  for (const auto& s : synthetic_phone(60)) pipeline.push(s);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = pipeline.snapshot().dump();
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_PipelineSnapshotJson);
+
 }  // namespace
