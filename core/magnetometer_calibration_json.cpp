@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pdr {
 
@@ -74,6 +75,18 @@ void to_json(nlohmann::json& j, const MagCalibration& c) {
       {"ellipsoid_issue", to_string(c.ellipsoid_issue)},
       {"sphere_issue", to_string(c.sphere_issue)},
   };
+}
+
+nlohmann::json fitted_calibration_json(const MagCalibration& c, std::span<const Eigen::Vector3d> raw_ut,
+                                       const std::string& name, const std::string& format,
+                                       std::optional<double> android_cv) {
+  std::vector<Eigen::Vector3d> calibrated;
+  calibrated.reserve(raw_ut.size());
+  for (const auto& m : raw_ut) calibrated.push_back(apply(c, m));
+  nlohmann::json cv = {{"raw", magnitude_cv(raw_ut)}, {"calibrated", magnitude_cv(calibrated)}, {"android", nullptr}};
+  if (android_cv) cv["android"] = *android_cv;
+  return {{"magnetometer", c},
+          {"fitted_from", {{"name", name}, {"format", format}, {"readings", raw_ut.size()}, {"magnitude_cv", cv}}}};
 }
 
 void from_json(const nlohmann::json& j, MagCalibration& out) {

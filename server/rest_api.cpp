@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/magnetometer_calibration_json.hpp"
 #include "core/pipeline.hpp"
 #include "protocol/json_events.hpp"
 #include "protocol/track_formats.hpp"
@@ -73,10 +74,8 @@ json status_json(const SessionStatus& s) {
   return out;
 }
 
-HttpResponse put_calibration(SharedState& state, const std::string& user, const std::string& body) {
-  if (!protocol::json_depth_at_most(body)) return error(400, "malformed_json", "body: nested too deep");
-  const json calibration = json::parse(body, nullptr, false);
-  if (calibration.is_discarded()) return error(400, "malformed_json", "body: not valid JSON");
+// Validates, stores and applies a user's calibration; the answer of PUT .../calibration.
+HttpResponse store_calibration(SharedState& state, const std::string& user, const json& calibration) {
   try {
     Pipeline scratch;  // validates without touching the live session
     scratch.apply_calibration(calibration);
@@ -86,6 +85,45 @@ HttpResponse put_calibration(SharedState& state, const std::string& user, const 
   const std::int64_t revision = state.store().put_calibration(user, calibration.dump());
   if (auto session = state.session(user, false)) session->apply_calibration(calibration, revision);
   return ok({{"user", user}, {"revision", revision}, {"calibration", calibration}});
+}
+
+HttpResponse put_calibration(SharedState& state, const std::string& user, const std::string& body) {
+  if (!protocol::json_depth_at_most(body)) return error(400, "malformed_json", "body: nested too deep");
+  const json calibration = json::parse(body, nullptr, false);
+  if (calibration.is_discarded()) return error(400, "malformed_json", "body: not valid JSON");
+  return store_calibration(state, user, calibration);
+}
+
+HttpResponse start_calibration_turn(SharedState& state, const std::string& user) {
+  auto session = state.session(user, true);
+  if (!session) return error(503, "too_many_users", "max-known-users reached");
+  session->start_calibration_turn();
+  return ok({{"user", user},
+             {"collecting", true},
+             {"detail", "turn the phone slowly through every direction, away from metal, then POST "
+                        "/v1/users/" + user + "/calibration/magnetometer:finish"}});
+}
+
+// Fits `pdr magcal`'s model to the readings of the turn; stored with the user's other
+// calibration values, as an upload of the same would be.
+HttpResponse finish_calibration_turn(SharedState& state, const std::string& user) {
+  auto session = state.session(user, false);
+  auto readings = session ? session->finish_calibration_turn() : std::nullopt;
+  if (!readings) return error(409, "no_calibration_turn", "POST .../calibration/magnetometer:start first");
+  const MagCalibration fit = fit_mag_calibration(*readings);
+  if (fit.model == MagModel::None) {
+    return {422, "application/json",
+            json{{"error", "calibration_failed"},
+                 {"detail", "no model fits the turn (sphere: " + std::string(to_string(fit.sphere_issue)) +
+                                "): turn the phone through more directions"},
+                 {"readings", readings->size()},
+                 {"coverage", fit.coverage}}
+                .dump()};
+  }
+  json calibration = json::object();
+  if (const auto stored = state.store().calibration(user)) calibration = json::parse(stored->json);
+  calibration.update(fitted_calibration_json(fit, *readings, "calibration turn", "pdrd stream"));
+  return store_calibration(state, user, calibration);
 }
 
 HttpResponse get_calibration(SharedState& state, const std::string& user) {
@@ -202,12 +240,13 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
     for (const auto& s : state.sessions()) list.push_back(status_json(*s->status()));
     return ok({{"sessions", std::move(list)}});
   }
-  if (parts[1] != "users" || parts.size() < 3 || parts.size() > 4) {
+  const bool turn = parts.size() == 5 && parts[3] == "calibration";
+  if (parts[1] != "users" || parts.size() < 3 || (parts.size() > 4 && !turn)) {
     return error(404, "not_found", "no such resource: " + path);
   }
   const std::string& user = parts[2];
   if (!protocol::valid_id(user)) return error(400, "bad_id", "user: 1 to 64 characters from A-Z a-z 0-9 . _ -");
-  const std::string leaf = parts.size() == 4 ? parts[3] : "";
+  const std::string leaf = turn ? "calibration/" + parts[4] : parts.size() == 4 ? parts[3] : "";
   const bool is_write = request.method == "PUT" || request.method == "POST";
   if (is_write ? !state.authorized(Role::admin, tokens) : !can_read) {
     return error(401, "unauthorized", is_write ? "admin token required" : "dashboard or admin token required");
@@ -223,8 +262,11 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (leaf == "calibration" && request.method == "PUT") return put_calibration(state, user, request.body);
   if (leaf == "calibration" && is_get) return get_calibration(state, user);
   if (leaf == "reset" && request.method == "POST") return post_reset(state, user, request.body);
+  if (leaf == "calibration/magnetometer:start" && request.method == "POST") return start_calibration_turn(state, user);
+  if (leaf == "calibration/magnetometer:finish" && request.method == "POST") return finish_calibration_turn(state, user);
   if (leaf == "track" && is_get) return get_track(state, user, request.target);
-  if (leaf.empty() || leaf == "calibration" || leaf == "reset" || leaf == "track") {
+  if (leaf.empty() || leaf == "calibration" || leaf == "reset" || leaf == "track" ||
+      leaf == "calibration/magnetometer:start" || leaf == "calibration/magnetometer:finish") {
     return error(405, "method_not_allowed", request.method + " not allowed on " + path);
   }
   return error(404, "not_found", "no such resource: " + path);

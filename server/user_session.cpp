@@ -155,6 +155,14 @@ bool UserSession::admit_phone_session(const Batch& batch, Clock::time_point now)
 void UserSession::process(const Batch& batch) {
   events_.clear();
   for (const RawSample& s : batch->batch.samples) pipeline_->push(s);
+  if (turn_active_.load(std::memory_order_relaxed)) {
+    std::lock_guard lock(turn_mutex_);
+    for (const RawSample& s : batch->batch.samples) {
+      if (s.sensor == SensorType::Magnetometer && turn_readings_.size() < kMaxTurnReadings) {
+        turn_readings_.push_back(s.value);
+      }
+    }
+  }
   pipeline_->poll(events_);
   auto& metrics = state_.metrics();
   metrics.samples_in.fetch_add(batch->batch.samples.size(), std::memory_order_relaxed);
@@ -301,6 +309,18 @@ void UserSession::park(std::function<void()> done) {
     self->deactivate();
     done();
   });
+}
+
+void UserSession::start_calibration_turn() {
+  std::lock_guard lock(turn_mutex_);
+  turn_readings_.clear();
+  turn_active_.store(true, std::memory_order_relaxed);
+}
+
+std::optional<std::vector<Eigen::Vector3d>> UserSession::finish_calibration_turn() {
+  std::lock_guard lock(turn_mutex_);
+  if (!turn_active_.exchange(false, std::memory_order_relaxed)) return std::nullopt;
+  return std::exchange(turn_readings_, {});
 }
 
 void UserSession::publish_status() {

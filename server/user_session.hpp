@@ -11,6 +11,8 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -80,6 +82,12 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   void reset(const StartState& start);
   /// Any thread: releases held batches, saves the snapshot, frees the pipeline; then `done`.
   void park(std::function<void()> done);
+  /// Any thread. Starts a calibration turn (protocol/WIRE_PROTOCOL.md): the raw magnetometer
+  /// readings of the batches processed from now on are kept, at most kMaxTurnReadings.
+  void start_calibration_turn();
+  /// Any thread. Ends the turn and gives its readings; nullopt when none was started.
+  std::optional<std::vector<Eigen::Vector3d>> finish_calibration_turn();
+  static constexpr std::size_t kMaxTurnReadings = 60000;  // ten minutes at 100 Hz
 
   std::shared_ptr<const SessionStatus> status() const { return status_.load(); }
 
@@ -128,6 +136,11 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   std::vector<PipelineEvent> events_;    // scratch, reused
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
+
+  // The calibration turn: read on the strand, started and ended by REST on any thread.
+  std::atomic<bool> turn_active_{false};
+  std::mutex turn_mutex_;
+  std::vector<Eigen::Vector3d> turn_readings_;
 };
 
 }  // namespace pdr::server

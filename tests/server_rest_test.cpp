@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -114,6 +115,67 @@ TEST_F(ServerRestTest, CalibrationReachesTheLiveSession) {
   EXPECT_EQ(user.at("live"), true);
   EXPECT_EQ(user.at("samples_in"), 1);
   EXPECT_EQ(user.at("phone_session"), "walk");
+}
+
+// Each part of what the store holds is restored on its own: a snapshot from an incompatible
+// pipeline starts the walk afresh but keeps the calibration and the phone cursor.
+TEST_F(ServerRestTest, AnUnusableSnapshotLosesNeitherTheCalibrationNorTheCursor) {
+  ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":1})").status, 200);
+  store_->submit({"alice", {}, R"({"pipeline":{"version":"from the future"}})", PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0},
+                  nullptr});
+  store_->flush();
+  ingest(4);  // a re-send: known from the cursor
+  ingest(5);
+  const auto user = json::parse(call("GET", "/v1/users/alice").body);
+  EXPECT_EQ(user.at("calibration_revision"), 1);
+  EXPECT_EQ(user.at("next_seq"), 6);
+  EXPECT_EQ(user.at("duplicates"), 1);
+  EXPECT_EQ(user.at("samples_in"), 1);
+}
+
+// A calibration turn from a live phone: the raw field of a phone with 410 uT of hard iron on
+// z, turned through every direction, streamed between :start and :finish.
+TEST_F(ServerRestTest, ACalibrationTurnFitsTheHardIronAndKeepsTheOtherValues) {
+  const std::string turn = "/v1/users/alice/calibration/magnetometer:";
+  EXPECT_EQ(call("POST", turn + "finish").status, 409);  // no turn started
+  ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":2})").status, 200);
+  ASSERT_EQ(call("POST", turn + "start").status, 200);
+  const Eigen::Vector3d offset(30, -20, 410);
+  std::vector<pdr::RawSample> samples;
+  for (int i = 0; i < 2000; ++i) {
+    const double polar = std::acos(1 - 2 * (i + 0.5) / 2000), azimuth = i * 2.399963;  // a spiral over the sphere
+    const Eigen::Vector3d field = 47 * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
+                                                       std::sin(polar) * std::sin(azimuth), std::cos(polar));
+    samples.push_back({pdr::SensorType::Magnetometer, 0.01 * i, field + offset});
+  }
+  std::atomic<int> acked{0};
+  std::uint64_t seq = 0;
+  for (const auto& chunk : pdr::protocol::split_by_time(samples, 1.0)) {
+    state_->session("alice", true)->ingest({{"alice", "pixel", "turn", seq++, "", {chunk.begin(), chunk.end()}},
+                                            Transport::websocket, std::chrono::steady_clock::now(),
+                                            [&](const pdr::protocol::Reply& r) { acked += r.ack.has_value(); }});
+  }
+  settle();
+  store_->flush();
+  ASSERT_EQ(acked.load(), static_cast<int>(seq));
+  const auto r = call("POST", turn + "finish");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto body = json::parse(r.body);
+  EXPECT_EQ(body.at("revision"), 2);
+  const auto& c = body.at("calibration");
+  EXPECT_EQ(c.at("declination_deg"), 2);
+  EXPECT_EQ(c.at("fitted_from").at("name"), "calibration turn");
+  EXPECT_EQ(c.at("fitted_from").at("readings"), 2000);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.at("magnetometer").at("offset_ut")[k].get<double>(), offset[k], 0.5) << k;
+  EXPECT_EQ(json::parse(call("GET", "/v1/users/alice").body).at("calibration_revision"), 2);
+  EXPECT_EQ(call("POST", turn + "finish").status, 409);  // the turn is over
+
+  // A turn with too little of the sphere in it says so and stores nothing.
+  ASSERT_EQ(call("POST", turn + "start").status, 200);
+  const auto failed = call("POST", turn + "finish");
+  EXPECT_EQ(failed.status, 422);
+  EXPECT_EQ(json::parse(failed.body).at("error"), "calibration_failed");
+  EXPECT_EQ(json::parse(call("GET", "/v1/users/alice/calibration").body).at("revision"), 2);
 }
 
 TEST_F(ServerRestTest, SessionsListAndSequenceCounters) {

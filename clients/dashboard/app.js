@@ -509,6 +509,30 @@ $("calibration-form").addEventListener("submit", async (ev) => {
   }
 });
 
+// A calibration turn: pdrd keeps the phone's raw field between start and finish, then fits it.
+async function calibrationTurn(step) {
+  try {
+    const res = await fetch(`${calibrationUrl()}/magnetometer:${step}`, {
+      method: "POST", headers: authHeaders($("cal-token").value),
+    });
+    const body = await res.json().catch(() => ({}));
+    if (!res.ok) {
+      const seen = body.readings === undefined ? "" : ` (${body.readings} readings, ${Math.round(100 * body.coverage)} % of directions)`;
+      return showResult(`${res.status} ${body.error || res.statusText}: ${body.detail || ""}${seen}`, false);
+    }
+    if (step === "start") return showResult(body.detail, true);
+    $("cal-json").value = JSON.stringify(body.calibration, null, 2);
+    const fit = body.calibration.magnetometer, cv = body.calibration.fitted_from.magnitude_cv;
+    showResult(`revision ${body.revision}: ${fit.model} fit of ${fit.samples} readings, ` +
+               `${Math.round(100 * fit.coverage)} % of directions, field CV ${(100 * cv.raw).toFixed(1)} -> ` +
+               `${(100 * cv.calibrated).toFixed(1)} %; applied to the live session`, true);
+  } catch (err) {
+    showResult(err.message, false);
+  }
+}
+$("cal-turn-start").addEventListener("click", () => calibrationTurn("start"));
+$("cal-turn-finish").addEventListener("click", () => calibrationTurn("finish"));
+
 $("cal-load").addEventListener("click", async () => {
   try {
     const body = await getJson(calibrationUrl());

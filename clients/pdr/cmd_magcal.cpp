@@ -69,28 +69,16 @@ int cmd_magcal(const Words& words) {
   raw.reserve(r.magnetometer.size());
   for (const auto& s : r.magnetometer) raw.push_back(s.value);
   const MagCalibration c = fit_mag_calibration(raw);
-  std::vector<Eigen::Vector3d> calibrated;
-  calibrated.reserve(raw.size());
-  for (const auto& m : raw) calibrated.push_back(apply(c, m));
   const auto android = android_calibrated(r);
-
-  const double cv_raw = magnitude_cv(raw);
-  const double cv_calibrated = magnitude_cv(calibrated);
   const std::optional<double> cv_android = android ? std::optional<double>(magnitude_cv(*android)) : std::nullopt;
+  // A user calibration as PUT /v1/users/{id}/calibration and pdr run --calibration take it.
+  const nlohmann::json fitted = fitted_calibration_json(c, raw, r.name, r.format, cv_android);
 
   if (args.flag("json")) {
-    nlohmann::json cv = {{"raw", cv_raw}, {"calibrated", cv_calibrated}, {"android", nullptr}};
-    if (cv_android) cv["android"] = *cv_android;
-    // A user calibration as PUT /v1/users/{id}/calibration and pdr run --calibration take it.
-    const nlohmann::json out = {{"magnetometer", c},
-                                {"fitted_from",
-                                 {{"name", r.name},
-                                  {"format", r.format},
-                                  {"readings", r.magnetometer.size()},
-                                  {"magnitude_cv", cv}}}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << fitted.dump(2) << "\n";
   } else {
-    print_table(r, c, cv_raw, cv_android, cv_calibrated);
+    const auto& cv = fitted.at("fitted_from").at("magnitude_cv");
+    print_table(r, c, cv.at("raw").get<double>(), cv_android, cv.at("calibrated").get<double>());
   }
   return 0;
 }
