@@ -17,8 +17,6 @@ class MovingAverage {
   explicit MovingAverage(int samples = 1);
 
   int samples() const { return static_cast<int>(window_.capacity()); }
-  /// The lag of a slowly varying signal, in samples.
-  double delay_samples() const { return (samples() - 1) / 2.0; }
 
   Eigen::Vector3d update(const Eigen::Vector3d& x);
   void reset();

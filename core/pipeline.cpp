@@ -137,7 +137,6 @@ void Pipeline::push(const RawSample& s) {
       height_m_ = height_above(hpa, *reference_pressure_hpa_);
       return;
     }
-    default: ++counters_.samples_dropped; return;
   }
   drain_conditioner();
 }
@@ -327,13 +326,6 @@ void Pipeline::restart_heading() {
   HeadingEstimator::Settings heading_settings = settings_.heading;
   heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
   heading_ = HeadingEstimator(heading_settings);
-}
-
-void Pipeline::force_mode(std::optional<MotionMode> mode) {
-  settings_.forced_mode = mode;
-  recognizer_.reset();
-  if (settings_.mode_model && !mode) recognizer_.emplace(settings_.mode_model);
-  if (mode) set_mode(recent_frames_.empty() ? 0.0 : recent_frames_.back().t_s, *mode);
 }
 
 void Pipeline::reset(const StartState& start) {

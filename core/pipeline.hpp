@@ -149,9 +149,6 @@ class Pipeline {
   void apply_calibration(const nlohmann::json& calibration);
   const UserCalibration& calibration() const { return calibration_; }
 
-  /// Forces the mode (nullopt: back to recognition).
-  void force_mode(std::optional<MotionMode> mode);
-
   /// Starts over from `start`, keeping the calibration.
   void reset(const StartState& start);
 

@@ -179,7 +179,6 @@ ClassPrediction SvmClassifier::predict(const Eigen::Ref<const Eigen::VectorXd>& 
 }
 
 int SvmClassifier::feature_count() const { return impl_ ? int(impl_->scaler.size()) : 0; }
-int SvmClassifier::support_vector_count() const { return impl_ ? int(impl_->support_vectors.rows()) : 0; }
 const std::vector<int>& SvmClassifier::labels() const {
   static const std::vector<int> none;
   return impl_ ? impl_->labels : none;

@@ -37,7 +37,6 @@ class SvmClassifier {
 
   bool trained() const { return impl_ != nullptr; }
   int feature_count() const;
-  int support_vector_count() const;
   const std::vector<int>& labels() const;
 
   nlohmann::json to_json() const;

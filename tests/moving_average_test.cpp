@@ -9,7 +9,6 @@ using pdr::MovingAverage;
 
 TEST(MovingAverageTest, AveragesTheLastNAndWhatItHasAtTheStart) {
   MovingAverage avg(3);
-  EXPECT_EQ(avg.delay_samples(), 1.0);
   EXPECT_DOUBLE_EQ(avg.update({3, 0, 0}).x(), 3);    // only one so far
   EXPECT_DOUBLE_EQ(avg.update({6, 0, 0}).x(), 4.5);  // two
   EXPECT_DOUBLE_EQ(avg.update({9, 0, 0}).x(), 6);
