@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "protocol/sensor_logger.hpp"
+#include "server/clock.hpp"
 #include "server/rest_api.hpp"
 #include "server/sensor_logger_endpoint.hpp"
 #include "server/shared_state.hpp"
@@ -10,14 +11,6 @@
 #include "server/websocket_session.hpp"
 
 namespace pdr::server {
-
-namespace {
-
-std::chrono::steady_clock::duration seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
-}
-
-}  // namespace
 
 HttpSession::HttpSession(SharedState& state, tcp::socket&& socket) : state_(state), stream_(std::move(socket)) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);

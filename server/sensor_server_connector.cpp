@@ -4,17 +4,10 @@
 
 #include "protocol/sensor_server.hpp"
 #include "server/app_ingest.hpp"
+#include "server/clock.hpp"
 #include "server/shared_state.hpp"
 
 namespace pdr::server {
-
-namespace {
-
-std::chrono::steady_clock::duration seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
-}
-
-}  // namespace
 
 SensorServerConnector::SensorServerConnector(SharedState& state, SensorServerPhone phone)
     : state_(state),

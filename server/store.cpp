@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
+#include "server/clock.hpp"
+
 namespace pdr::server {
 
 namespace {
@@ -99,10 +101,6 @@ sqlite3* open_db(const std::filesystem::path& file, int extra_flags, Durability 
   exec(db, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;");
   exec(db, durability == Durability::power_loss ? "PRAGMA synchronous=FULL;" : "PRAGMA synchronous=NORMAL;");
   return db;
-}
-
-double unix_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace

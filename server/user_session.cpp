@@ -4,25 +4,13 @@
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
+#include "server/clock.hpp"
 #include "server/shared_state.hpp"
 
 namespace pdr::server {
 
 namespace net = boost::asio;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-double unix_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-template <class Duration = Clock::duration>
-Duration seconds(double s) {
-  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
-}
-
-}  // namespace
 
 std::string_view to_string(Transport transport) {
   switch (transport) {

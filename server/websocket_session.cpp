@@ -2,15 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/clock.hpp"
 #include "server/rest_api.hpp"
 
 namespace pdr::server {
 
 namespace {
-
-std::chrono::steady_clock::duration seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
-}
 
 constexpr std::size_t kDashboardMessageMax = 4096;  // dashboards send nothing but control frames
 
