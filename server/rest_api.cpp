@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <map>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,30 @@ HttpResponse store_calibration(SharedState& state, const std::string& user, cons
   const std::int64_t revision = state.store().put_calibration(user, calibration.dump());
   if (auto session = state.session(user, false)) session->apply_calibration(calibration, revision);
   return ok({{"user", user}, {"revision", revision}, {"calibration", calibration}});
+}
+
+// What the store knows of a user pdrd holds no session for (it restarted since): the cursor
+// committed with the user's last batch, the last stored position and its mode.
+SessionStatus stored_status(SharedState& state, const std::string& user, const PhoneCursor& c) {
+  SessionStatus s;
+  s.user = user;
+  s.device = c.device;
+  s.phone_session = c.phone_session;
+  s.next_seq = c.next_seq;
+  s.sequence = {c.released, c.duplicates, c.lost, c.reordered};
+  s.positions = c.positions;
+  s.last_seen_unix_s = c.updated_unix_s;
+  if (const auto last = state.store().last_point(user)) {
+    s.last_position = last->event_json;
+    const json p = json::parse(last->event_json, nullptr, false);
+    if (p.is_object()) {
+      const auto movement = parse_movement_state(p.value("state", ""));
+      const auto pose = parse_pose(p.value("pose", ""));
+      if (movement && pose) s.mode = MotionMode{*movement, *pose};
+    }
+  }
+  if (const auto calibration = state.store().calibration(user)) s.calibration_revision = calibration->revision;
+  return s;
 }
 
 HttpResponse put_calibration(SharedState& state, const std::string& user, const std::string& body) {
@@ -236,8 +261,14 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (parts.size() == 2 && parts[1] == "sessions") {
     if (!is_get) return error(405, "method_not_allowed", "GET only");
     if (!can_read) return error(401, "unauthorized", "dashboard or admin token required");
+    // Every user the store knows, the ones pdrd has met since it started from memory.
+    std::map<std::string, json> by_user;
+    for (const auto& s : state.sessions()) by_user.emplace(s->user(), status_json(*s->status()));
+    for (const auto& [user, cursor] : state.store().cursors()) {
+      if (!by_user.count(user)) by_user.emplace(user, status_json(stored_status(state, user, cursor)));
+    }
     json list = json::array();
-    for (const auto& s : state.sessions()) list.push_back(status_json(*s->status()));
+    for (auto& [user, status] : by_user) list.push_back(std::move(status));
     return ok({{"sessions", std::move(list)}});
   }
   const bool turn = parts.size() == 5 && parts[3] == "calibration";
@@ -254,6 +285,7 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (leaf.empty() && is_get) {
     auto session = state.session(user, false);
     if (!session) {
+      if (const auto cursor = state.store().cursor(user)) return ok(status_json(stored_status(state, user, *cursor)));
       if (!state.store().calibration(user)) return error(404, "not_found", "unknown user " + user);
       return ok({{"user", user}, {"live", false}, {"last_position", nullptr}, {"mode", nullptr}});
     }

@@ -22,7 +22,7 @@ CREATE TABLE IF NOT EXISTS snapshots(
 CREATE TABLE IF NOT EXISTS cursors(
   user TEXT PRIMARY KEY, phone_session TEXT NOT NULL, device TEXT NOT NULL, next_seq INTEGER NOT NULL,
   released INTEGER NOT NULL, duplicates INTEGER NOT NULL, lost INTEGER NOT NULL, reordered INTEGER NOT NULL,
-  positions INTEGER NOT NULL);
+  positions INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
 )sql";
 
 void check(sqlite3* db, int rc, const char* what) {
@@ -206,11 +206,11 @@ bool Store::commit(const std::vector<Write>& writes) {
                          "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
       Statement cursor(writer_db_,
                        "INSERT INTO cursors(user, phone_session, device, next_seq, released, duplicates, lost, "
-                       "reordered, positions) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) ON CONFLICT(user) DO UPDATE "
-                       "SET phone_session = excluded.phone_session, device = excluded.device, "
-                       "next_seq = excluded.next_seq, released = excluded.released, "
+                       "reordered, positions, updated_unix_s) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10) "
+                       "ON CONFLICT(user) DO UPDATE SET phone_session = excluded.phone_session, "
+                       "device = excluded.device, next_seq = excluded.next_seq, released = excluded.released, "
                        "duplicates = excluded.duplicates, lost = excluded.lost, reordered = excluded.reordered, "
-                       "positions = excluded.positions");
+                       "positions = excluded.positions, updated_unix_s = excluded.updated_unix_s");
       const double now = unix_now_s();
       for (const Write& w : writes) {
         for (const TrackPoint& p : w.track) {
@@ -228,7 +228,7 @@ bool Store::commit(const std::vector<Write>& writes) {
           auto i = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
           cursor.bind(1, w.user).bind(2, c->phone_session).bind(3, c->device).bind(4, i(c->next_seq))
               .bind(5, i(c->released)).bind(6, i(c->duplicates)).bind(7, i(c->lost)).bind(8, i(c->reordered))
-              .bind(9, i(c->positions)).step();
+              .bind(9, i(c->positions)).bind(10, now).step();
           cursor.reset();
           ++rows;
         }
@@ -279,14 +279,38 @@ std::optional<std::string> Store::snapshot(const std::string& user) {
   return q.text(0);
 }
 
+namespace {
+
+constexpr const char* kCursorColumns =
+    "SELECT user, phone_session, device, next_seq, released, duplicates, lost, reordered, positions, updated_unix_s "
+    "FROM cursors";
+
+PhoneCursor cursor_of(const Statement& q) {
+  auto u = [&](int col) { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, q.integer(col))); };
+  return PhoneCursor{q.text(1), q.text(2), u(3), u(4), u(5), u(6), u(7), u(8), q.real(9)};
+}
+
+}  // namespace
+
 std::optional<PhoneCursor> Store::cursor(const std::string& user) {
-  Statement q(reader_db_,
-              "SELECT phone_session, device, next_seq, released, duplicates, lost, reordered, positions "
-              "FROM cursors WHERE user = ?1");
+  Statement q(reader_db_, (std::string(kCursorColumns) + " WHERE user = ?1").c_str());
   q.bind(1, user);
   if (!q.step()) return std::nullopt;
-  auto u = [&](int col) { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, q.integer(col))); };
-  return PhoneCursor{q.text(0), q.text(1), u(2), u(3), u(4), u(5), u(6), u(7)};
+  return cursor_of(q);
+}
+
+std::vector<std::pair<std::string, PhoneCursor>> Store::cursors() {
+  Statement q(reader_db_, (std::string(kCursorColumns) + " ORDER BY user").c_str());
+  std::vector<std::pair<std::string, PhoneCursor>> out;
+  while (q.step()) out.emplace_back(q.text(0), cursor_of(q));
+  return out;
+}
+
+std::optional<TrackPoint> Store::last_point(const std::string& user) {
+  Statement q(reader_db_, "SELECT id, t_s, event FROM tracks WHERE user = ?1 ORDER BY id DESC LIMIT 1");
+  q.bind(1, user);
+  if (!q.step()) return std::nullopt;
+  return TrackPoint{q.integer(0), q.real(1), q.text(2)};
 }
 
 std::vector<TrackPoint> Store::track(const std::string& user, std::int64_t since_id, std::size_t limit) {

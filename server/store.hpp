@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 struct sqlite3;
@@ -52,6 +53,7 @@ struct PhoneCursor {
   std::uint64_t lost = 0;
   std::uint64_t reordered = 0;
   std::uint64_t positions = 0;   // positions stored for the user
+  double updated_unix_s = 0;     // when it was committed (set by the store)
 };
 
 /// What a commit survives (SQLite's `synchronous`, in WAL mode).
@@ -97,6 +99,10 @@ class Store {
   std::optional<StoredCalibration> calibration(const std::string& user);
   std::optional<std::string> snapshot(const std::string& user);
   std::optional<PhoneCursor> cursor(const std::string& user);
+  /// Every user with a cursor, by user id.
+  std::vector<std::pair<std::string, PhoneCursor>> cursors();
+  /// The user's last stored point.
+  std::optional<TrackPoint> last_point(const std::string& user);
   /// The user's points with id > since_id, in the order they were stored, at most `limit`.
   std::vector<TrackPoint> track(const std::string& user, std::int64_t since_id, std::size_t limit);
 

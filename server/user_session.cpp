@@ -216,6 +216,9 @@ void UserSession::activate() {
       sequencer_ = Sequencer<Batch>(state_.config().reorder_window, state_.config().max_seq_jump);
       sequencer_.resume_at(c->next_seq, {c->released, c->duplicates, c->lost, c->reordered});
       positions_ = c->positions;
+      if (!last_position_) {
+        if (const auto last = state_.store().last_point(user_)) last_position_ = last->event_json;
+      }
     }
   } catch (const std::exception& e) {
     spdlog::error("session {}: stored phone session unreadable: {}", user_, e.what());

@@ -76,6 +76,19 @@ TEST(ServerReliabilityTest, AcknowledgedBatchesSurviveKillNineAndComeBackAsDupli
   daemon.kill_now(SIGKILL);
   daemon.start();
 
+  // Before the phone is back, the restarted daemon knows the user from the store.
+  const json idle = daemon.get_json("/v1/users/dora");
+  EXPECT_EQ(idle.at("live"), false);
+  EXPECT_EQ(idle.at("next_seq"), before_kill);
+  EXPECT_EQ(idle.at("positions"), track_before.size());
+  json last = track_before.back();
+  last.erase("id");
+  EXPECT_EQ(idle.at("last_position"), last);
+  EXPECT_EQ(idle.at("mode").at("state"), "Walking");
+  const auto sessions = daemon.get_json("/v1/sessions").at("sessions");
+  ASSERT_EQ(sessions.size(), 1u);
+  EXPECT_EQ(sessions[0].at("user"), "dora");
+
   Phone phone(daemon);
   // The phone never saw some acks and re-sends the last few: every one is known.
   for (std::size_t i = before_kill - 5; i < before_kill; ++i) {
