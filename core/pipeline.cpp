@@ -359,7 +359,7 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
 }
 
 nlohmann::json Pipeline::snapshot() const {
-  const Eigen::Vector3d& o = gyro_iron_.state().offset_ut;
+  const auto learnt = learnt_hard_iron();
   return {{"version", 1},
           {"start", {{"east_m", start_.east_m}, {"north_m", start_.north_m}, {"heading_deg", start_.heading_deg},
                      {"heading_known", start_.heading_known}}},
@@ -371,15 +371,23 @@ nlohmann::json Pipeline::snapshot() const {
           {"counters", {{"positions", counters_.positions_out}, {"steps", counters_.steps},
                         {"distance_m", counters_.distance_m}}},
           {"calibration", to_json(calibration_)},
-          {"learnt_hard_iron_ut", gyro_iron_.state().pinned_directions >= 2
-                                      ? nlohmann::json{o.x(), o.y(), o.z()}
-                                      : nlohmann::json(nullptr)}};
+          {"learnt_hard_iron_ut",
+           learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)}};
 }
 
-void Pipeline::forget_learnt_hard_iron() {
+std::optional<Eigen::Vector3d> Pipeline::learnt_hard_iron() const {
+  if (gyro_iron_.state().pinned_directions < 2) return std::nullopt;
+  return gyro_iron_.state().offset_ut;
+}
+
+void Pipeline::switch_phone(const std::optional<Eigen::Vector3d>& learnt_ut) {
+  if (learnt_ut && !(learnt_ut->norm() <= kMaxLearntHardIron_ut)) {
+    throw std::invalid_argument("learnt hard iron: beyond a magnetometer's range");
+  }
   gyro_iron_.reset();
   if (gyro_iron_in_use_) heading_.forget_magnetic_reference();
   gyro_iron_in_use_ = false;
+  if (learnt_ut) gyro_iron_.seed(*learnt_ut);
 }
 
 void Pipeline::restore(const nlohmann::json& snapshot) {

@@ -152,8 +152,13 @@ class Pipeline {
   /// Starts over from `start`, keeping the calibration.
   void reset(const StartState& start);
 
-  /// Forgets the hard iron learnt from the gyroscope (a different phone streams now).
-  void forget_learnt_hard_iron();
+  /// Another phone streams now: forgets the hard iron learnt from the gyroscope for the
+  /// previous one, and starts from `learnt_ut`, the new phone's own from an earlier session
+  /// (learnt_hard_iron() then), when known. Throws std::invalid_argument for an offset
+  /// beyond a magnetometer's range.
+  void switch_phone(const std::optional<Eigen::Vector3d>& learnt_ut);
+  /// The hard iron learnt from the gyroscope, once it has pinned two directions.
+  std::optional<Eigen::Vector3d> learnt_hard_iron() const;
 
   /// The walk's state (position, heading, counts, mode, calibration, the hard iron learnt from
   /// the gyroscope), bounded in size, to persist and restore a session. The signal filters are

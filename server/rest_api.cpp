@@ -151,10 +151,23 @@ HttpResponse finish_calibration_turn(SharedState& state, const std::string& user
   return store_calibration(state, user, calibration);
 }
 
+// What was uploaded (or fitted from a calibration turn), and what each phone of the user
+// taught the gyroscope's hard-iron estimate.
 HttpResponse get_calibration(SharedState& state, const std::string& user) {
   const auto stored = state.store().calibration(user);
-  if (!stored) return error(404, "not_found", "no calibration stored for user " + user);
-  return ok({{"user", user}, {"revision", stored->revision}, {"calibration", json::parse(stored->json)}});
+  const auto learnt = state.store().learnt_hard_irons(user);
+  if (!stored && learnt.empty()) return error(404, "not_found", "no calibration stored or learnt for user " + user);
+  json phones = json::array();
+  for (const auto& l : learnt) {
+    phones.push_back({{"device", l.device},
+                      {"source", "gyroscope"},
+                      {"offset_ut", l.offset_ut},
+                      {"updated_unix_s", l.updated_unix_s}});
+  }
+  return ok({{"user", user},
+             {"revision", stored ? stored->revision : 0},
+             {"calibration", stored ? json::parse(stored->json) : json::object()},
+             {"learnt", std::move(phones)}});
 }
 
 HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {

@@ -23,6 +23,9 @@ CREATE TABLE IF NOT EXISTS cursors(
   user TEXT PRIMARY KEY, phone_session TEXT NOT NULL, device TEXT NOT NULL, next_seq INTEGER NOT NULL,
   released INTEGER NOT NULL, duplicates INTEGER NOT NULL, lost INTEGER NOT NULL, reordered INTEGER NOT NULL,
   positions INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS learnt_hard_irons(
+  user TEXT NOT NULL, device TEXT NOT NULL, x_ut REAL NOT NULL, y_ut REAL NOT NULL, z_ut REAL NOT NULL,
+  updated_unix_s REAL NOT NULL, PRIMARY KEY(user, device));
 )sql";
 
 void check(sqlite3* db, int rc, const char* what) {
@@ -211,6 +214,10 @@ bool Store::commit(const std::vector<Write>& writes) {
                        "device = excluded.device, next_seq = excluded.next_seq, released = excluded.released, "
                        "duplicates = excluded.duplicates, lost = excluded.lost, reordered = excluded.reordered, "
                        "positions = excluded.positions, updated_unix_s = excluded.updated_unix_s");
+      Statement learnt(writer_db_,
+                       "INSERT INTO learnt_hard_irons(user, device, x_ut, y_ut, z_ut, updated_unix_s) "
+                       "VALUES(?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT(user, device) DO UPDATE SET x_ut = excluded.x_ut, "
+                       "y_ut = excluded.y_ut, z_ut = excluded.z_ut, updated_unix_s = excluded.updated_unix_s");
       const double now = unix_now_s();
       for (const Write& w : writes) {
         for (const TrackPoint& p : w.track) {
@@ -230,6 +237,12 @@ bool Store::commit(const std::vector<Write>& writes) {
               .bind(5, i(c->released)).bind(6, i(c->duplicates)).bind(7, i(c->lost)).bind(8, i(c->reordered))
               .bind(9, i(c->positions)).bind(10, now).step();
           cursor.reset();
+          ++rows;
+        }
+        if (const auto& l = w.learnt) {
+          learnt.bind(1, w.user).bind(2, l->device).bind(3, l->offset_ut[0]).bind(4, l->offset_ut[1])
+              .bind(5, l->offset_ut[2]).bind(6, now).step();
+          learnt.reset();
           ++rows;
         }
       }
@@ -304,6 +317,22 @@ std::vector<std::pair<std::string, PhoneCursor>> Store::cursors() {
   std::vector<std::pair<std::string, PhoneCursor>> out;
   while (q.step()) out.emplace_back(q.text(0), cursor_of(q));
   return out;
+}
+
+std::vector<LearntHardIron> Store::learnt_hard_irons(const std::string& user) {
+  Statement q(reader_db_,
+              "SELECT device, x_ut, y_ut, z_ut, updated_unix_s FROM learnt_hard_irons WHERE user = ?1 ORDER BY device");
+  q.bind(1, user);
+  std::vector<LearntHardIron> out;
+  while (q.step()) out.push_back({q.text(0), {q.real(1), q.real(2), q.real(3)}, q.real(4)});
+  return out;
+}
+
+std::optional<LearntHardIron> Store::learnt_hard_iron(const std::string& user, const std::string& device) {
+  for (auto& l : learnt_hard_irons(user)) {
+    if (l.device == device) return l;
+  }
+  return std::nullopt;
 }
 
 std::optional<TrackPoint> Store::last_point(const std::string& user) {

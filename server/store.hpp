@@ -10,6 +10,7 @@
 // sessions refuse new batches rather than pile them up. Cold path (REST, session start): synchronous
 // reads and calibration writes on a second connection, serialized by SQLite itself.
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -56,6 +57,15 @@ struct PhoneCursor {
   double updated_unix_s = 0;     // when it was committed (set by the store)
 };
 
+/// The hard iron one phone of a user taught the gyroscope estimate (core/gyro_hard_iron),
+/// kept per device so that the phone's next session, after the user streamed from another
+/// one, starts from it.
+struct LearntHardIron {
+  std::string device;
+  std::array<double, 3> offset_ut{0, 0, 0};
+  double updated_unix_s = 0;  // set by the store
+};
+
 /// What a commit survives (SQLite's `synchronous`, in WAL mode).
 enum class Durability {
   process_crash,  // NORMAL: a kill -9 of pdrd loses nothing acknowledged; an OS crash or
@@ -87,6 +97,7 @@ class Store {
     /// Runs on the writer thread once the transaction committed (true), or at shutdown
     /// with the store still failing (false).
     std::function<void(bool committed)> on_commit;
+    std::optional<LearntHardIron> learnt;  // replaces the user's for that device when set
   };
   void submit(Write write);
   /// Blocks until everything submitted before the call is committed (or, while the store
@@ -101,6 +112,9 @@ class Store {
   std::optional<PhoneCursor> cursor(const std::string& user);
   /// Every user with a cursor, by user id.
   std::vector<std::pair<std::string, PhoneCursor>> cursors();
+  /// What each of the user's phones taught the gyroscope estimate, by device.
+  std::vector<LearntHardIron> learnt_hard_irons(const std::string& user);
+  std::optional<LearntHardIron> learnt_hard_iron(const std::string& user, const std::string& device);
   /// The user's last stored point.
   std::optional<TrackPoint> last_point(const std::string& user);
   /// The user's points with id > since_id, in the order they were stored, at most `limit`.

@@ -46,7 +46,7 @@ void UserSession::ack_duplicate(const Batch& batch) {
   // Answered once the store has committed what was submitted before: the first copy may
   // have been processed but not yet committed, and an ack means committed.
   state_.store().submit(
-      {user_, {}, std::nullopt, std::nullopt, [batch](bool ok) { answer_commit(batch, true, ok); }});
+      {user_, {}, std::nullopt, std::nullopt, [batch](bool ok) { answer_commit(batch, true, ok); }, std::nullopt});
 }
 
 void UserSession::answer_commit(const Batch& batch, bool duplicate, bool committed) {
@@ -81,8 +81,7 @@ void UserSession::on_ingest(Batch batch) {
     state_.metrics().drop(DropReason::store_failed);
     return refuse(batch, "store_failed", "the server cannot store batches now (disk full?); send it again later");
   }
-  // The hard iron learnt from the gyroscope is the phone's own: another phone learns its own.
-  if (!device_.empty() && b.device != device_) pipeline_->forget_learnt_hard_iron();
+  if (!device_.empty() && b.device != device_) switch_phone(b.device);
   device_ = b.device;
   transport_ = batch->transport;
   const auto lost_before = sequencer_.counters().lost;
@@ -160,7 +159,7 @@ void UserSession::process(const Batch& batch) {
                                               : metrics.batches_app)
       .fetch_add(1, std::memory_order_relaxed);
 
-  Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr};
+  Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr, std::nullopt};
   for (const PipelineEvent& e : events_) {
     auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
     const auto* position = std::get_if<PositionEvent>(&e);
@@ -180,6 +179,7 @@ void UserSession::process(const Batch& batch) {
   // the last position stored, not from one up to snapshot-interval-s older.
   if (!write.track.empty() || Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
     write.snapshot_json = snapshot().dump();
+    write.learnt = learnt_hard_iron();
     last_snapshot_ = Clock::now();
   }
   write.cursor = cursor();
@@ -189,6 +189,29 @@ void UserSession::process(const Batch& batch) {
     answer_commit(batch, false, ok);
   };
   state_.store().submit(std::move(write));
+}
+
+// The hard iron learnt from the gyroscope is the phone's own: the one of the phone that
+// stopped is kept, and the one that streams now starts from what it taught in an earlier
+// session, or from nothing.
+void UserSession::switch_phone(const std::string& device) {
+  if (auto learnt = learnt_hard_iron()) state_.store().submit({user_, {}, std::nullopt, std::nullopt, nullptr, learnt});
+  std::optional<Eigen::Vector3d> known;
+  try {
+    if (const auto l = state_.store().learnt_hard_iron(user_, device)) {
+      known = Eigen::Vector3d(l->offset_ut[0], l->offset_ut[1], l->offset_ut[2]);
+    }
+    pipeline_->switch_phone(known);
+  } catch (const std::exception& e) {
+    spdlog::warn("session {}: hard iron of device {} not used: {}", user_, device, e.what());
+    pipeline_->switch_phone(std::nullopt);
+  }
+}
+
+std::optional<LearntHardIron> UserSession::learnt_hard_iron() const {
+  const auto learnt = pipeline_->learnt_hard_iron();
+  if (!learnt || device_.empty()) return std::nullopt;
+  return LearntHardIron{device_, {learnt->x(), learnt->y(), learnt->z()}, 0};
 }
 
 PhoneCursor UserSession::cursor() const {
@@ -249,7 +272,7 @@ void UserSession::deactivate() {
 }
 
 void UserSession::save_snapshot() {
-  state_.store().submit({user_, {}, snapshot().dump(), cursor(), nullptr});
+  state_.store().submit({user_, {}, snapshot().dump(), cursor(), nullptr, learnt_hard_iron()});
   last_snapshot_ = Clock::now();
 }
 

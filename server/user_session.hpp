@@ -108,6 +108,8 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   void save_snapshot();
   nlohmann::json snapshot() const;
   PhoneCursor cursor() const;
+  void switch_phone(const std::string& device);
+  std::optional<LearntHardIron> learnt_hard_iron() const;
   void arm_idle_timer();
   void publish_status();
 

@@ -391,8 +391,14 @@ TEST(PipelineDatasetTest, LearnsTheHardIronFromTheGyroscopeAndKeepsItInTheSnapsh
   Pipeline second(holding());
   second.restore(snap);
   EXPECT_LT((second.diagnostics().gyro_iron.offset_ut - d.gyro_iron.offset_ut).norm(), 1e-6);
-  second.forget_learnt_hard_iron();
+  ASSERT_TRUE(second.learnt_hard_iron());
+  EXPECT_EQ(*second.learnt_hard_iron(), second.diagnostics().gyro_iron.offset_ut);
+  second.switch_phone(std::nullopt);  // a phone never seen: learns its own from zero
   EXPECT_EQ(second.diagnostics().gyro_iron.offset_ut, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(second.learnt_hard_iron());
+  second.switch_phone(d.gyro_iron.offset_ut);  // back to the first phone: starts from its own
+  EXPECT_LT((second.diagnostics().gyro_iron.offset_ut - d.gyro_iron.offset_ut).norm(), 1e-6);
+  EXPECT_THROW(second.switch_phone(Eigen::Vector3d(1e6, 0, 0)), std::invalid_argument);
 
   nlohmann::json bad = snap;
   bad["learnt_hard_iron_ut"] = {1e6, 0, 0};

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <thread>
 
 #include "server/shared_state.hpp"
 
@@ -122,7 +123,7 @@ TEST_F(ServerRestTest, CalibrationReachesTheLiveSession) {
 TEST_F(ServerRestTest, AnUnusableSnapshotLosesNeitherTheCalibrationNorTheCursor) {
   ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":1})").status, 200);
   store_->submit({"alice", {}, R"({"pipeline":{"version":"from the future"}})", PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0},
-                  nullptr});
+                  nullptr, std::nullopt});
   store_->flush();
   ingest(4);  // a re-send: known from the cursor
   ingest(5);
@@ -178,6 +179,84 @@ TEST_F(ServerRestTest, ACalibrationTurnFitsTheHardIronAndKeepsTheOtherValues) {
   EXPECT_EQ(json::parse(call("GET", "/v1/users/alice/calibration").body).at("revision"), 2);
 }
 
+// A phone held flat and turned round and round (0.5 rad/s about its z axis) with `offset_ut`
+// of hard iron: the gyroscope's estimate pins the two horizontal components.
+std::vector<pdr::RawSample> turning_phone(double t0_s, double seconds, const Eigen::Vector3d& offset_ut) {
+  std::vector<pdr::RawSample> samples;
+  for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
+    const double t = t0_s + i / 100.0, yaw = 0.5 * (t - t0_s);
+    const Eigen::Vector3d world(0, 20, -40);
+    const Eigen::Vector3d device = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) * world;
+    samples.push_back({pdr::SensorType::Accelerometer, t, {0, 0, 9.81}});
+    samples.push_back({pdr::SensorType::Gyroscope, t, {0, 0, 0.5}});
+    samples.push_back({pdr::SensorType::Magnetometer, t, device + offset_ut});
+  }
+  return samples;
+}
+
+namespace {
+
+Config quick_takeover() {
+  Config c;
+  c.phone_takeover_s = 0.05;
+  return c;
+}
+
+// Phones that take a user over from each other within a test's time.
+class ServerRestPhonesTest : public ServerRestTest {
+ protected:
+  ServerRestPhonesTest() : ServerRestTest(quick_takeover()) {}
+};
+
+}  // namespace
+
+// What a phone taught the gyroscope's hard-iron estimate is kept per device: another phone
+// learns its own, and the first one, back, starts from what it taught.
+TEST_F(ServerRestPhonesTest, TheHardIronLearntIsKeptPerPhone) {
+  std::uint64_t seq = 0;
+  auto stream = [&](const std::string& device, const std::string& session, double t0_s, const Eigen::Vector3d& offset) {
+    std::atomic<int> acked{0};
+    int sent = 0;
+    const auto samples = turning_phone(t0_s, 60, offset);
+    for (const auto& chunk : pdr::protocol::split_by_time(samples, 1.0)) {
+      state_->session("alice", true)->ingest({{"alice", device, session, seq++, "", {chunk.begin(), chunk.end()}},
+                                              Transport::websocket, std::chrono::steady_clock::now(),
+                                              [&](const pdr::protocol::Reply& r) {
+                                                acked += r.ack.has_value();
+                                                if (!r.ack) ADD_FAILURE() << r.error_code << ": " << r.detail;
+                                              }});
+      ++sent;
+    }
+    settle();
+    store_->flush();
+    ASSERT_EQ(acked.load(), sent);
+  };
+  const Eigen::Vector3d first(40, -30, 0), second(-60, 10, 0);
+  stream("phone-a", "a1", 0, first);
+  EXPECT_EQ(call("GET", "/v1/users/alice/calibration").status, 404);  // learnt, not yet stored
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // phone-a goes quiet
+  stream("phone-b", "b1", 100, second);  // phone-a's is stored when phone-b takes over
+  auto learnt = json::parse(call("GET", "/v1/users/alice/calibration").body).at("learnt");
+  ASSERT_EQ(learnt.size(), 1u);
+  EXPECT_EQ(learnt[0].at("device"), "phone-a");
+  EXPECT_EQ(learnt[0].at("source"), "gyroscope");
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(learnt[0].at("offset_ut")[k].get<double>(), first[k], 3.0) << k;
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto a_again = {pdr::RawSample{pdr::SensorType::Accelerometer, 200, {0, 0, 9.81}}};
+  state_->session("alice", true)->ingest({{"alice", "phone-a", "a2", seq++, "", a_again}, Transport::websocket,
+                                          std::chrono::steady_clock::now(), nullptr});
+  settle();
+  store_->flush();
+  const auto magnetometer = json::parse(call("GET", "/v1/users/alice").body).at("magnetometer");
+  const auto offset = magnetometer.at("gyro_hard_iron").at("offset_ut");
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(offset[k].get<double>(), first[k], 3.0) << "phone-a starts from its own";
+  learnt = json::parse(call("GET", "/v1/users/alice/calibration").body).at("learnt");
+  ASSERT_EQ(learnt.size(), 2u);
+  EXPECT_EQ(learnt[1].at("device"), "phone-b");
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(learnt[1].at("offset_ut")[k].get<double>(), second[k], 3.0) << k;
+}
+
 TEST_F(ServerRestTest, SessionsListAndSequenceCounters) {
   ingest(0);
   ingest(1);
@@ -213,9 +292,9 @@ TEST_F(ServerRestTest, UnknownAndMalformedTargets) {
 // The phone cursor is written in the batch's own transaction: the last one of a user wins.
 TEST_F(ServerRestTest, TheStoreKeepsTheLastPhoneCursorOfEachUser) {
   EXPECT_FALSE(store_->cursor("alice"));
-  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 7, 7, 0, 0, 0, 3}, nullptr});
-  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 8, 8, 1, 2, 3, 4}, nullptr});
-  store_->submit({"bob", {}, std::nullopt, PhoneCursor{"b", "x", 1, 1, 0, 0, 0, 0}, nullptr});
+  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 7, 7, 0, 0, 0, 3}, nullptr, std::nullopt});
+  store_->submit({"alice", {}, std::nullopt, PhoneCursor{"s1", "pixel", 8, 8, 1, 2, 3, 4}, nullptr, std::nullopt});
+  store_->submit({"bob", {}, std::nullopt, PhoneCursor{"b", "x", 1, 1, 0, 0, 0, 0}, nullptr, std::nullopt});
   store_->flush();
   const auto c = store_->cursor("alice");
   ASSERT_TRUE(c);
@@ -241,7 +320,8 @@ TEST_F(ServerRestTest, TrackPagesThroughStoredPoints) {
                     {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}},
                     std::nullopt,
                     std::nullopt,
-                    [&](bool ok) { committed += ok; }});
+                    [&](bool ok) { committed += ok; },
+                    std::nullopt});
   }
   store_->flush();
   ASSERT_EQ(committed.load(), 5);
@@ -278,7 +358,7 @@ TEST_F(ServerRestGeoTest, GeoJsonTrackIsInWgs84AroundTheSiteOrigin) {
   p.east_m = 100;
   p.north_m = 50;
   store_->submit({"alice", {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}}, std::nullopt, std::nullopt,
-                  [&](bool ok) { committed += ok; }});
+                  [&](bool ok) { committed += ok; }, std::nullopt});
   store_->flush();
   ASSERT_EQ(committed.load(), 1);
   const auto geo = call("GET", "/v1/users/alice/track?format=geojson");
