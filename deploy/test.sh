@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds everything and runs all tests; then builds the unit tests
-# once more under AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+# once more under AddressSanitizer + UndefinedBehaviorSanitizer and runs them; then fuzzes
+# every parser (tests/fuzz/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 deploy/install-deps.sh
@@ -17,3 +18,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DPDR_SANITIZE=ON -DPDR_BENCHM
       -DPDR_WERROR=$werror > /dev/null
 cmake --build build-asan -j "$jobs" --target pdr_tests pdr
 (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 600 -E 'DatasetTest')
+
+# Fuzzing (tests/fuzz/): every parser and decoder under ASan+UBSan, over its regression inputs,
+# then 20 s of libFuzzer per target, as many targets at a time as there are cores.
+tests/fuzz/run.sh 20

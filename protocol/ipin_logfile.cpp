@@ -157,6 +157,12 @@ class Parser {
       counter.skip_malformed(line, skip_reason::kNotANumber, line.text);
       return;
     }
+    // Clocks too far apart for their difference to be a number give no clock offset (an
+    // infinite one would make every later time infinite): the line is not a reading.
+    if (is_clock_reference && !std::isfinite(v[0] - v[1])) {
+      counter.skip(line, skip_reason::kOutOfRange, line.text);
+      return;
+    }
     const std::size_t before = out.size();
     push_in_order(out, Vec3Sample{v[1], {v[2], v[3], v[4]}}, line, counter);
     if (is_clock_reference && out.size() > before) app_minus_sensor_s_.push_back(v[0] - v[1]);

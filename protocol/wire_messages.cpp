@@ -585,6 +585,10 @@ Parsed<PushEvent> event_from(const json& doc) {
         !s || !ps) {
       return failure<PushEvent>(WireError::wrong_type, "position: missing or mistyped field");
     }
+    // A position is one step or one stride: a count that must fit an int, and be whole.
+    if (!(steps >= 0 && steps <= 1000) || steps != std::floor(steps)) {
+      return failure<PushEvent>(WireError::wrong_type, "position: steps must be a whole number from 0 to 1000");
+    }
     p.mode = {*s, *ps};
     p.steps = static_cast<int>(steps);
     out.event = p;

@@ -128,3 +128,19 @@ TEST(IpinLogfileTest, ReadsThePhoneFromAOneLineHeader) {
   EXPECT_EQ(r.metadata.at("android_api"), "27");
   EXPECT_EQ(r.accelerometer.size(), 1u);
 }
+
+// Found by tests/fuzz (recording_file): an accelerometer line whose AppTimestamp minus
+// SensorTimestamp overflows gives no clock offset; taking it made the offset infinite, and
+// the recording could no longer be written as a pdr-recording that reads back.
+TEST(IpinLogfileTest, SkipsAReadingWhoseClocksGiveNoFiniteOffset) {
+  const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(
+      "ACCE;1e308;-1e308;0.1;9.8;0.2;3\n"
+      "ACCE;0.0580;65093.5672;0.22505;8.30788;8.50420;3\n")}});
+  EXPECT_DOUBLE_EQ(r.common_minus_sensor_s, 0.0580 - 65093.5672);
+  ASSERT_EQ(r.accelerometer.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.accelerometer[0].t_s, 65093.5672);
+  ASSERT_EQ(r.problems.size(), 1u);
+  EXPECT_NE(r.problems[0].find("ACCE: 1 of 2 lines skipped (1 value out of range"), std::string::npos);
+  const pdr::Recording back = parse_pdr_recording({"trial.pdrrec", serialize_pdr_recording(r)});
+  EXPECT_EQ(back.common_minus_sensor_s, r.common_minus_sensor_s);
+}

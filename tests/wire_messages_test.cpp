@@ -190,6 +190,17 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   ASSERT_TRUE(ne);
   EXPECT_EQ(std::get<NoticeEvent>(ne.value->event).code, "gap");
   EXPECT_FALSE(parse_event(R"({"type":"position","user":"dave","t_s":1})"));
+  // Found by tests/fuzz: a step count beyond an int was converted unchecked.
+  const std::string position =
+      R"({"type":"position","user":"a","t_s":1,"east_m":1,"north_m":2,"heading_deg":3,"length_m":0.7,"steps":STEPS,)"
+      R"("state":"Walking","pose":"Holding","position_sigma_m":0.9,"heading_sigma_deg":6})";
+  auto with_steps = [&](const std::string& steps) {
+    return parse_event(std::string(position).replace(position.find("STEPS"), 5, steps));
+  };
+  EXPECT_TRUE(with_steps("2"));
+  EXPECT_EQ(with_steps("1e300").error.code, WireError::wrong_type);
+  EXPECT_EQ(with_steps("1.5").error.code, WireError::wrong_type);
+  EXPECT_EQ(with_steps("-1").error.code, WireError::wrong_type);
 }
 
 TEST(WireMessagesTest, EventArraysKeepOrderAndRefuseABadElement) {
