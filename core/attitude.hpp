@@ -88,6 +88,12 @@ class AttitudeFilter {
   /// Time of the last frame used, seconds.
   double last_t_s() const { return last_t_s_; }
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(q_, vertical_rotation_rad_, last_t_s_, initialised_);
+  }
+
  private:
   AttitudeFilterSettings settings_;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();

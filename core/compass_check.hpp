@@ -49,11 +49,22 @@ class CompassCheck {
   /// Forgets the window and the verdict (the compass changed: a new calibration).
   void reset();
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(window_, verdict_, spread_rad_);
+  }
+
  private:
   struct Stride {
     double t_s = 0;
     double gyro_rad = 0;
     double north_rad = 0;
+
+    template <class A>
+    void visit_state(A& a) {
+      a(t_s, gyro_rad, north_rad);
+    }
   };
 
   void judge();

@@ -63,6 +63,11 @@ struct Gap {
   ImuStream stream = ImuStream::Accelerometer;
   double start_s = 0;  // sensor clock: the last sample before the gap
   double end_s = 0;    // sensor clock: the first sample after it (the stream restarts there)
+
+  template <class A>
+  void visit_state(A& a) {
+    a(stream, start_s, end_s);
+  }
 };
 
 struct StreamDiagnostics {
@@ -75,6 +80,12 @@ struct StreamDiagnostics {
                                          // re-designs the low-pass once re-measured)
   double rate_hz = 0;                    // from the mean of recent intervals; 0 until measured
   bool lowpass_bypassed = false;         // rate below 2.2 x cutoff: nothing left to remove
+
+  template <class A>
+  void visit_state(A& a) {
+    a(accepted, invalid_dropped, out_of_order_dropped, warmup_dropped, gaps, rate_changes, rate_hz,
+      lowpass_bypassed);
+  }
 };
 
 struct ConditionerDiagnostics {
@@ -85,6 +96,12 @@ struct ConditionerDiagnostics {
   std::size_t frames_dropped = 0;         // output queue full: nobody pops
   std::size_t gaps_dropped = 0;           // gap queue full: nobody pops
   std::size_t stream_values_dropped = 0;  // gyroscope or magnetometer values that ran too far
+
+  template <class A>
+  void visit_state(A& a) {
+    a(accelerometer, gyroscope, magnetometer, frames, frames_without_gyro, frames_without_mag, frames_dropped,
+      gaps_dropped, stream_values_dropped);
+  }
                                           // ahead of the accelerometer
 };
 
@@ -123,6 +140,12 @@ class Conditioner {
 
   ConditionerDiagnostics diagnostics() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(streams_, pending_, output_, gaps_, counters_);
+  }
+
  private:
   // One sensor's chain, from raw samples to smoothed values on the grid.
   class Stream {
@@ -136,6 +159,12 @@ class Conditioner {
     double frontier_s() const;
     const StreamDiagnostics& diagnostics() const { return diagnostics_; }
     std::size_t values_dropped() const { return values_dropped_; }
+
+    template <class A>
+    void visit_state(A& a) {
+      a(last_t_s_, intervals_s_, interval_sum_s_, designed_rate_hz_, intervals_since_design_, lowpass_active_,
+        lowpass_, last_lowpassed_, smoother_, resampler_, values_, values_dropped_, diagnostics_);
+    }
 
    private:
     // The rate is the mean of up to kRateWindow intervals (gaps excluded), which timestamp

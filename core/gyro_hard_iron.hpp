@@ -62,6 +62,12 @@ class GyroHardIron {
     double variance_ratio = 1;
     bool steadier = false;               // variance_ratio under max_variance_ratio
     bool converged = false;              // see converged()
+
+    template <class A>
+    void visit_state(A& a) {
+      a(offset_ut, pinned_directions, rotation_seen_deg, residual_ut, pairs, pairs_left_out, variance_ratio,
+        steadier, converged);
+    }
   };
 
   /// Throws std::invalid_argument for settings that are not positive and finite.
@@ -84,11 +90,23 @@ class GyroHardIron {
   Eigen::Vector3d apply(const Eigen::Vector3d& raw_ut) const { return raw_ut - state_.offset_ut; }
   void reset();
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(history_, lag_frames_, last_t_s_, running_, gating_, attitude_, normal_, rhs_, y_squares_, weight_, m_weight_,
+      m_h_, m_hh_, m_qh_, m_q_, m_qq_, since_solve_, state_);
+  }
+
  private:
   struct Reading {
     double t_s = 0;
     Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // device to a fixed frame
     Eigen::Vector3d raw_ut{0, 0, 0};
+
+    template <class A>
+    void visit_state(A& a) {
+      a(t_s, attitude, raw_ut);
+    }
   };
 
   void solve();

@@ -52,6 +52,12 @@ class GyroStridePeriod {
   /// rotation does not repeat.
   std::optional<double> period_s() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(samples_, count_);
+  }
+
  private:
   GyroStridePeriodSettings settings_;
   std::size_t window_samples_ = 0, min_lag_ = 0, max_lag_ = 0;

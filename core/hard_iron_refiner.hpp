@@ -49,6 +49,11 @@ class HardIronRefiner {
     std::size_t left_out = 0;       // non-finite, or off the field by more than max_deviation
     std::size_t fits = 0;           // tried
     std::size_t accepted_fits = 0;
+
+    template <class A>
+    void visit_state(A& a) {
+      a(readings, left_out, fits, accepted_fits);
+    }
   };
 
   /// Throws std::invalid_argument for settings that are not positive and finite.
@@ -66,6 +71,13 @@ class HardIronRefiner {
   /// Forgets every reading. `expected_field_ut`: the calibration's field strength, which the
   /// fit leans towards where the readings leave it open (0 or not finite: none).
   void reset(double expected_field_ut = 0);
+
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(fade_, expected_field_ut_, normal_, rhs_, t_squares_, weight_, mean_magnitude_ut_, accepted_readings_, offset_ut_,
+      field_ut_, diagnostics_);
+  }
 
  private:
   bool refit();

@@ -147,6 +147,13 @@ class HeadingEstimator {
     compass_.reset();
   }
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(attitude_, offset_, vote_, swing_vote_, disturbance_, reference_tracker_, compass_, buffer_,
+      last_vertical_rotation_rad_, last_stride_end_s_, heading_rad_, variance_rad2_);
+  }
+
  private:
   struct Buffered {  // one frame as the attitude filter saw it, world-level axes (z up)
     double t_s = 0;
@@ -156,6 +163,11 @@ class HeadingEstimator {
     Eigen::Vector3d mag_device{0, 0, 0};
     double vertical_rotation_rad = 0;  // the filter's accumulated rotation about the vertical
     bool has_mag = false;
+
+    template <class A>
+    void visit_state(A& a) {
+      a(t_s, acc_world, mag_world, up_device, mag_device, vertical_rotation_rad, has_mag);
+    }
   };
 
   template <typename F>

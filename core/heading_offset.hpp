@@ -60,6 +60,12 @@ class HeadingOffset {
   };
   State state() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(pose_, forward_sum_, strides_learnt_);
+  }
+
  private:
   HeadingOffsetSettings settings_;
   std::optional<Pose> pose_;

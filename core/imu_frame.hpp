@@ -12,6 +12,11 @@ struct ImuFrame {
   Eigen::Vector3d mag{0, 0, 0};    // microtesla, device axes, as measured (uncalibrated)
   bool has_gyro = false;           // false: the recording has no gyroscope here
   bool has_mag = false;            // false: the recording has no magnetometer here
+
+  template <class A>
+  void visit_state(A& a) {
+    a(t_s, acc, gyro, mag, has_gyro, has_mag);
+  }
 };
 
 }  // namespace pdr

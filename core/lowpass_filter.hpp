@@ -17,6 +17,11 @@ struct LowpassSettings {
   double sample_rate_hz = 100;  // Hz: rate of the samples given to update()
   double cutoff_hz = 15;        // Hz: -3 dB point; must lie below sample_rate_hz / 2
   int order = 4;                // 1..kMaxOrder; order 4 = two biquads, 24 dB per octave
+
+  template <class A>
+  void visit_state(A& a) {
+    a(sample_rate_hz, cutoff_hz, order);
+  }
 };
 
 inline constexpr LowpassSettings kDefaultLowpassSettings{};
@@ -48,9 +53,19 @@ class LowpassFilter {
   /// Group delay at DC, seconds: the lag of a slowly varying signal.
   double group_delay_s() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(settings_, sections_, section_count_, state_, primed_);
+  }
+
  private:
   struct Section {  // y = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2) x
     double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+    template <class A>
+    void visit_state(A& a) {
+      a(b0, b1, b2, a1, a2);
+    }
   };
   static constexpr int kMaxSections = (kMaxOrder + 1) / 2;
 

@@ -14,6 +14,11 @@ namespace pdr {
 struct MagneticReference {
   double field_ut = 0;  // microtesla
   double dip_rad = 0;   // radians below horizontal (positive in the northern hemisphere)
+
+  template <class A>
+  void visit_state(A& a) {
+    a(field_ut, dip_rad);
+  }
 };
 
 /// Strength and dip of one calibrated field reading, given the up direction (same axes).
@@ -21,6 +26,11 @@ struct MagneticReference {
 struct FieldGeometry {
   double field_ut = 0;
   double dip_rad = 0;
+
+  template <class A>
+  void visit_state(A& a) {
+    a(field_ut, dip_rad);
+  }
 };
 std::optional<FieldGeometry> field_geometry(const Eigen::Vector3d& mag_ut, const Eigen::Vector3d& up);
 
@@ -48,6 +58,12 @@ class MagneticDisturbance {
   void set_reference(const MagneticReference& reference) { reference_ = reference; }
   /// A stride's mean field strength and dip against the reference.
   Assessment assess(const FieldGeometry& stride) const;
+
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(reference_);
+  }
 
  private:
   MagneticReference reference_;

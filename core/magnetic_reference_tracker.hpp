@@ -30,6 +30,12 @@ class MagneticReferenceTracker {
   /// The medians over the window; nullopt until min_strides strides have been added.
   std::optional<MagneticReference> reference() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(strides_);
+  }
+
  private:
   MagneticReferenceTrackerSettings settings_;
   RingBuffer<FieldGeometry> strides_;

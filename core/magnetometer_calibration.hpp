@@ -62,6 +62,11 @@ struct MagCalibration {
   std::size_t samples = 0;  // finite readings fitted
   MagFitIssue ellipsoid_issue = MagFitIssue::None;  // why the ellipsoid was not used
   MagFitIssue sphere_issue = MagFitIssue::None;     // why the sphere was not used (model None)
+
+  template <class A>
+  void visit_state(A& a) {
+    a(model, offset_ut, soft_iron, field_ut, residual, coverage, samples, ellipsoid_issue, sphere_issue);
+  }
 };
 
 /// Fits a calibration to raw readings (microtesla, device axes). Non-finite readings are
@@ -100,6 +105,11 @@ class OnlineMagCalibrator {
     std::size_t filled_cells = 0;  // direction cells holding a reading
     std::size_t fits = 0;          // fits tried
     std::size_t accepted_fits = 0;
+
+    template <class A>
+    void visit_state(A& a) {
+      a(samples, rejected, filled_cells, fits, accepted_fits);
+    }
   };
 
   /// Throws std::invalid_argument for direction_bins outside 6..10000 or a refit setting
@@ -114,10 +124,21 @@ class OnlineMagCalibrator {
   Diagnostics diagnostics() const;
   void reset();
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(cells_, centre_ut_, calibration_, diagnostics_, filled_at_last_fit_, samples_at_last_fit_);
+  }
+
  private:
   struct Cell {
     Eigen::Vector3d raw_ut{0, 0, 0};
     std::size_t sequence = 0;  // 0 = empty; otherwise which reading it was (newest wins)
+
+    template <class A>
+    void visit_state(A& a) {
+      a(raw_ut, sequence);
+    }
   };
 
   int cell_of(const Eigen::Vector3d& raw_ut) const;

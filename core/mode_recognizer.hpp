@@ -45,6 +45,11 @@ struct ModeRecognizerCounters {
   std::size_t windows = 0;
   std::size_t restarts = 0;           // gaps, time going backwards, non-finite frames
   std::size_t rejected_frames = 0;    // non-finite values
+
+  template <class A>
+  void visit_state(A& a) {
+    a(frames, windows, restarts, rejected_frames);
+  }
 };
 
 class ModeRecognizer {
@@ -59,6 +64,12 @@ class ModeRecognizer {
 
   void reset();
   ModeRecognizerCounters counters() const { return counters_; }
+
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(ring_, next_, filled_, since_decision_, last_t_s_, vote_, counters_);
+  }
 
  private:
   void restart();

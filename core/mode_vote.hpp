@@ -28,6 +28,12 @@ class ModeVote {
   /// Forgets the decisions (after a gap: the next one starts a new vote).
   void reset();
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(recent_, count_, next_, smoothed_);
+  }
+
  private:
   int windows_;
   double min_pose_prob_;

@@ -14,6 +14,11 @@ struct MotionMode {
   MovementState state = MovementState::Walking;
   Pose pose = Pose::Holding;
   friend bool operator==(const MotionMode&, const MotionMode&) = default;
+
+  template <class A>
+  void visit_state(A& a) {
+    a(state, pose);
+  }
 };
 
 inline constexpr MovementState kAllStates[] = {MovementState::Still, MovementState::Walking,

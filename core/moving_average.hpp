@@ -21,6 +21,12 @@ class MovingAverage {
   Eigen::Vector3d update(const Eigen::Vector3d& x);
   void reset();
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(window_, sum_, updates_since_resum_);
+  }
+
  private:
   RingBuffer<Eigen::Vector3d> window_;
   Eigen::Vector3d sum_{0, 0, 0};

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/magnetometer_calibration_json.hpp"
+#include "core/state_archive.hpp"
 
 namespace pdr {
 
@@ -430,6 +431,36 @@ void Pipeline::restore(const nlohmann::json& snapshot) {
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("snapshot: ") + e.what());
   }
+}
+
+// Every member that changes; the settings, the calibration and the scratch buffers are what
+// the pipeline is made and given, not state.
+template <class A>
+void Pipeline::visit_state(A& a) {
+  bool recognising = recognizer_.has_value();
+  a(recognising);
+  if (recognising != recognizer_.has_value()) throw std::invalid_argument("pipeline state of another mode model setting");
+  if (recognizer_) a(*recognizer_);
+  a(start_, conditioner_, online_mag_, gyro_iron_, gyro_iron_in_use_, gyro_iron_announced_, hard_iron_, step_detector_,
+    heading_, step_sway_, recent_frames_, mode_, east_m_, north_m_, position_variance_m2_, heading_offset_rad_,
+    heading_offset_pending_, last_heading_deg_, newest_t_s_, last_step_t_s_, disturbed_, compass_trusted_,
+    reference_pressure_hpa_, height_m_, gyro_missing_since_s_, mag_missing_since_s_, gyro_notice_sent_,
+    mag_notice_sent_, counters_);
+}
+
+std::string Pipeline::state() const {
+  StateWriter writer;
+  const_cast<Pipeline*>(this)->visit_state(writer);  // the writer only reads
+  return writer.take();
+}
+
+void Pipeline::resume(std::string_view state) {
+  Pipeline next = *this;
+  StateReader reader(state);
+  next.visit_state(reader);
+  reader.finish();
+  next.pending_.clear();
+  *this = std::move(next);
 }
 
 }  // namespace pdr

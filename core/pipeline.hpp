@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -82,6 +83,11 @@ struct StartState {
   double north_m = 0;
   double heading_deg = 0;
   bool heading_known = false;  // false: the magnetometer gives the absolute heading
+
+  template <class A>
+  void visit_state(A& a) {
+    a(east_m, north_m, heading_deg, heading_known);
+  }
 };
 
 /// A user's calibration, as the daemon's REST API and `pdr run --calibration` carry it:
@@ -167,6 +173,16 @@ class Pipeline {
   /// Throws std::invalid_argument for a snapshot that does not fit.
   void restore(const nlohmann::json& snapshot);
 
+  /// The whole walk as it stands, every filter, window and estimate included
+  /// (core/state_archive), so that a restart of the process resumes the very same track. A few
+  /// hundred kB: for a clean stop, where snapshot() is for a crash. Events not yet polled are
+  /// not part of it.
+  std::string state() const;
+  /// Goes on from a state(). The pipeline must have been made with the same settings and given
+  /// the same calibration. Throws std::invalid_argument for a state that does not fit (another
+  /// build, other settings, a corrupt one); nothing is changed then.
+  void resume(std::string_view state);
+
   struct Diagnostics {
     std::size_t samples_in = 0;
     std::size_t samples_dropped = 0;  // invalid, out of order, or unknown (conditioner's counts included)
@@ -186,6 +202,12 @@ class Pipeline {
     std::string mag_source = "none";
     GyroHardIron::State gyro_iron;  // the gyroscope's estimate, whether applied or not
     bool compass_trusted = true;    // the compass turns with the gyroscope (core/compass_check)
+
+    template <class A>
+    void visit_state(A& a) {
+      a(samples_in, samples_dropped, frames, clock_jumps, positions_out, steps, distance_m, mode, has_gyro, has_mag,
+        mag_model, mag_refinement_ut, mag_source, gyro_iron, compass_trusted);
+    }
   };
   Diagnostics diagnostics() const;
 
@@ -197,6 +219,8 @@ class Pipeline {
   void notice(double t_s, std::string code, std::string text);
   void restart_stages();
   void restart_heading();  // a fresh heading estimator for the calibration's declination
+  template <class A>
+  void visit_state(A& a);
 
   PipelineSettings settings_;
   UserCalibration calibration_;

@@ -20,6 +20,11 @@ namespace pdr {
 struct GridSample {
   std::int64_t index = 0;
   Eigen::Vector3d value{0, 0, 0};
+
+  template <class A>
+  void visit_state(A& a) {
+    a(index, value);
+  }
 };
 
 class Resampler {
@@ -60,6 +65,12 @@ class Resampler {
     return last_ ? std::optional<double>(last_->t_s) : std::nullopt;
   }
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(last_, next_index_);
+  }
+
  private:
   // A sample within this fraction of a grid period after a grid point counts as on it
   // (absorbs the rounding of k / rate).
@@ -68,6 +79,11 @@ class Resampler {
   struct Last {
     double t_s;
     Eigen::Vector3d value;
+
+    template <class A>
+    void visit_state(A& a) {
+      a(t_s, value);
+    }
   };
 
   double rate_hz_;

@@ -41,6 +41,12 @@ class RightVectorVote {
   /// Pocket: the latest strides say back pocket (and vote with the ArmSwing cue reversed).
   bool back_pocket() const;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(pose_, vote_, strides_, disagreement_);
+  }
+
  private:
   static constexpr int kMinPocketStrides = 3;  // before a share means anything
 

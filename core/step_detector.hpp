@@ -41,6 +41,11 @@ struct StepEvent {
   double period_s = 0;      // seconds this event covers: the time since the previous peak(s),
                             // or a fallback after a pause (see StepDetectorSettings)
   double acc_variance = 0;  // (m/s^2)^2: variance of |acc| over the period
+
+  template <class A>
+  void visit_state(A& a) {
+    a(t_s, steps, period_s, acc_variance);
+  }
 };
 
 enum class StrideRule {
@@ -133,6 +138,15 @@ class StepDetector {
   // the history, and the held peaks before it are given out only as far back as it reaches).
   static constexpr std::size_t kHistory = 1024;
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(mode_, magnitude_, smoothed_, time_s_, gyro_stride_, count_, history_start_, last_frame_t_s_, stats_count_, mean_,
+      variance_, smoothed_count_, previous_, before_previous_, previous_t_s_, armed_, pending_, last_peak_t_s_,
+      last_peak_index_, last_step_period_s_, walking_, provisional_, provisional_count_, half_stride_, out_, out_head_,
+      out_count_, rejected_frames_);
+  }
+
  private:
   static constexpr int kMaxHeldPeaks = 12;  // peaks held by the walk gate; bounds min_walk_peaks
 
@@ -141,6 +155,11 @@ class StepDetector {
     double value_mps2 = 0;
     std::size_t index = 0;  // sample index of the peak in the ring buffer's numbering
     bool stride_pose = false;  // the pose at the peak makes events strides
+
+    template <class A>
+    void visit_state(A& a) {
+      a(t_s, value_mps2, index, stride_pose);
+    }
   };
   // An event with what merging two of them into a stride needs.
   struct Piece {
@@ -149,6 +168,11 @@ class StepDetector {
     double acc_mean = 0;  // m/s^2 over the period
     double samples = 0;
     std::size_t index = 0;  // of the peak, as in Peak
+
+    template <class A>
+    void visit_state(A& a) {
+      a(event, stride_pose, acc_mean, samples, index);
+    }
   };
 
   double threshold() const;

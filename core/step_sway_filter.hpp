@@ -30,6 +30,12 @@ class StepSwayFilter {
   /// returned as it is.
   double filter(double t_s, double heading_deg, int steps);
 
+  /// Every member that changes, for core/state_archive.
+  template <class A>
+  void visit_state(A& a) {
+    a(previous_deg_, history_, last_t_s_);
+  }
+
  private:
   StepSwayFilterSettings settings_;
   double previous_deg_[2] = {0, 0};  // h_{k-1}, h_{k-2}: the inputs, not the outputs

@@ -19,6 +19,8 @@ CREATE TABLE IF NOT EXISTS tracks(
 CREATE INDEX IF NOT EXISTS tracks_by_user ON tracks(user, id);
 CREATE TABLE IF NOT EXISTS snapshots(
   user TEXT PRIMARY KEY, json TEXT NOT NULL, updated_unix_s REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS pipeline_states(
+  user TEXT PRIMARY KEY, state BLOB NOT NULL, calibration_revision INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
 CREATE TABLE IF NOT EXISTS cursors(
   user TEXT PRIMARY KEY, phone_session TEXT NOT NULL, device TEXT NOT NULL, next_seq INTEGER NOT NULL,
   released INTEGER NOT NULL, duplicates INTEGER NOT NULL, lost INTEGER NOT NULL, reordered INTEGER NOT NULL,
@@ -58,6 +60,10 @@ class Statement {
     check(db_, sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT), "bind");
     return *this;
   }
+  Statement& bind_blob(int i, const std::string& v) {
+    check(db_, sqlite3_bind_blob64(stmt_, i, v.data(), v.size(), SQLITE_TRANSIENT), "bind");
+    return *this;
+  }
   Statement& bind(int i, double v) {
     check(db_, sqlite3_bind_double(stmt_, i, v), "bind");
     return *this;
@@ -78,6 +84,10 @@ class Statement {
   }
   std::string text(int col) const {
     const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
+    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
+  }
+  std::string blob(int col) const {
+    const auto* p = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
     return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
   }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
@@ -207,6 +217,11 @@ bool Store::commit(const std::vector<Write>& writes) {
       Statement snapshot(writer_db_,
                          "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
                          "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
+      Statement whole(writer_db_,
+                      "INSERT INTO pipeline_states(user, state, calibration_revision, updated_unix_s) "
+                      "VALUES(?1, ?2, ?3, ?4) ON CONFLICT(user) DO UPDATE SET state = excluded.state, "
+                      "calibration_revision = excluded.calibration_revision, updated_unix_s = excluded.updated_unix_s");
+      Statement stale(writer_db_, "DELETE FROM pipeline_states WHERE user = ?1");
       Statement cursor(writer_db_,
                        "INSERT INTO cursors(user, phone_session, device, next_seq, released, duplicates, lost, "
                        "reordered, positions, updated_unix_s) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10) "
@@ -225,10 +240,17 @@ bool Store::commit(const std::vector<Write>& writes) {
           insert.reset();
           ++rows;
         }
-        if (w.snapshot_json) {
-          snapshot.bind(1, w.user).bind(2, *w.snapshot_json).bind(3, now).step();
+        if (const auto& snap = w.snapshot) {
+          snapshot.bind(1, w.user).bind(2, snap->json).bind(3, now).step();
           snapshot.reset();
           ++rows;
+          if (snap->state) {
+            whole.bind(1, w.user).bind_blob(2, *snap->state).bind(3, snap->calibration_revision).bind(4, now).step();
+            whole.reset();
+          } else {
+            stale.bind(1, w.user).step();
+            stale.reset();
+          }
         }
         if (const auto& c = w.cursor) {
           // seq is at most 2^53 - 1 (protocol::kMaxSeq) and counters stay below it: int64 holds them.
@@ -290,6 +312,13 @@ std::optional<std::string> Store::snapshot(const std::string& user) {
   q.bind(1, user);
   if (!q.step()) return std::nullopt;
   return q.text(0);
+}
+
+std::optional<StoredSnapshot> Store::pipeline_state(const std::string& user) {
+  Statement q(reader_db_, "SELECT state, calibration_revision FROM pipeline_states WHERE user = ?1");
+  q.bind(1, user);
+  if (!q.step()) return std::nullopt;
+  return StoredSnapshot{{}, q.blob(0), q.integer(1)};
 }
 
 namespace {

@@ -66,6 +66,16 @@ struct LearntHardIron {
   double updated_unix_s = 0;  // set by the store
 };
 
+/// A user's saved walk. `json` (Pipeline::snapshot) goes with every batch that gives a
+/// position, so that after a crash the walk goes on from the last one stored. `state`
+/// (Pipeline::state, the whole pipeline) is set only by a clean stop, so that a restart resumes
+/// the very same track; any later snapshot deletes it, as it no longer is where the walk stands.
+struct StoredSnapshot {
+  std::string json;
+  std::optional<std::string> state;  // bytes
+  std::int64_t calibration_revision = 0;  // of the calibration the state was made with
+};
+
 /// What a commit survives (SQLite's `synchronous`, in WAL mode).
 enum class Durability {
   process_crash,  // NORMAL: a kill -9 of pdrd loses nothing acknowledged; an OS crash or
@@ -92,7 +102,7 @@ class Store {
   struct Write {
     std::string user;
     std::vector<TrackPoint> track;
-    std::optional<std::string> snapshot_json;  // replaces the user's snapshot when set
+    std::optional<StoredSnapshot> snapshot;    // replaces the user's snapshot when set
     std::optional<PhoneCursor> cursor;         // replaces the user's cursor when set
     /// Runs on the writer thread once the transaction committed (true), or at shutdown
     /// with the store still failing (false).
@@ -109,6 +119,9 @@ class Store {
   std::int64_t put_calibration(const std::string& user, const std::string& json);
   std::optional<StoredCalibration> calibration(const std::string& user);
   std::optional<std::string> snapshot(const std::string& user);
+  /// The whole pipeline state a clean stop saved, while no snapshot has replaced it (`json`
+  /// left empty: snapshot() reads that).
+  std::optional<StoredSnapshot> pipeline_state(const std::string& user);
   std::optional<PhoneCursor> cursor(const std::string& user);
   /// Every user with a cursor, by user id.
   std::vector<std::pair<std::string, PhoneCursor>> cursors();

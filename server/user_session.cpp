@@ -177,9 +177,13 @@ void UserSession::process(const Batch& batch) {
 
   // The snapshot goes with every new position, so that after a crash the walk resumes from
   // the last position stored, not from one up to snapshot-interval-s older.
-  if (!write.track.empty() || Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
-    write.snapshot_json = snapshot().dump();
+  // The first one after a resume also deletes the whole state the stop saved: the walk has
+  // moved on from it.
+  if (!write.track.empty() || whole_state_stored_ ||
+      Clock::now() - last_snapshot_ >= seconds(state_.config().snapshot_interval_s)) {
+    write.snapshot = snapshot(false);
     write.learnt = learnt_hard_iron();
+    whole_state_stored_ = false;
     last_snapshot_ = Clock::now();
   }
   write.cursor = cursor();
@@ -219,18 +223,25 @@ PhoneCursor UserSession::cursor() const {
   return {phone_session_, device_, sequencer_.next_seq(), c.released, c.duplicates, c.lost, c.reordered, positions_};
 }
 
-nlohmann::json UserSession::snapshot() const { return {{"pipeline", pipeline_->snapshot()}}; }
+StoredSnapshot UserSession::snapshot(bool whole) const {
+  StoredSnapshot s{nlohmann::json{{"pipeline", pipeline_->snapshot()}}.dump(), std::nullopt, calibration_revision_};
+  if (whole) s.state = pipeline_->state();
+  return s;
+}
 
 void UserSession::activate() {
   pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
   // The cold path: what the store knows of this user from earlier sessions or runs. Each part
   // on its own, so that one that cannot be used loses nothing of the others.
-  try {
-    if (auto saved = state_.store().snapshot(user_)) pipeline_->restore(nlohmann::json::parse(*saved).at("pipeline"));
-  } catch (const std::exception& e) {
-    // A snapshot from an incompatible pipeline version must not lock the user out.
-    spdlog::warn("session {}: walk starts afresh, stored pipeline state unusable: {}", user_, e.what());
-    pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+  if (!resume_whole_state()) {
+    try {
+      if (auto saved = state_.store().snapshot(user_)) pipeline_->restore(nlohmann::json::parse(*saved).at("pipeline"));
+    } catch (const std::exception& e) {
+      // A snapshot from an incompatible pipeline version must not lock the user out.
+      spdlog::warn("session {}: walk starts afresh, stored pipeline state unusable: {}", user_, e.what());
+      pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+    }
+    apply_stored_calibration();
   }
   try {
     if (auto c = state_.store().cursor(user_)) {
@@ -246,6 +257,32 @@ void UserSession::activate() {
   } catch (const std::exception& e) {
     spdlog::error("session {}: stored phone session unreadable: {}", user_, e.what());
   }
+  last_snapshot_ = Clock::now();
+  last_activity_ = Clock::now();
+  arm_idle_timer();
+}
+
+// A clean stop saved the whole pipeline: made with the calibration it had then (the one
+// stored, unless it was replaced since), the walk goes on exactly where it stopped.
+bool UserSession::resume_whole_state() {
+  try {
+    const auto saved = state_.store().pipeline_state(user_);
+    if (!saved) return false;
+    const auto calibration = state_.store().calibration(user_);
+    if ((calibration ? calibration->revision : 0) != saved->calibration_revision) return false;
+    if (calibration) pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
+    pipeline_->resume(*saved->state);
+    calibration_revision_ = saved->calibration_revision;
+    whole_state_stored_ = true;
+    return true;
+  } catch (const std::exception& e) {
+    spdlog::warn("session {}: saved pipeline state not resumed, going on from the snapshot: {}", user_, e.what());
+    pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+    return false;
+  }
+}
+
+void UserSession::apply_stored_calibration() {
   try {
     if (auto calibration = state_.store().calibration(user_)) {
       pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
@@ -254,25 +291,23 @@ void UserSession::activate() {
   } catch (const std::exception& e) {
     spdlog::error("session {}: stored calibration not applied: {}", user_, e.what());
   }
-  last_snapshot_ = Clock::now();
-  last_activity_ = Clock::now();
-  arm_idle_timer();
 }
 
-void UserSession::deactivate() {
+void UserSession::deactivate(bool whole) {
   if (!pipeline_) return;
   std::vector<Batch> leftover;
   sequencer_.flush(leftover);
   for (const auto& b : leftover) process(b);
-  save_snapshot();
+  save_snapshot(whole);
   pipeline_.reset();
   idle_timer_.cancel();
   state_.release_live();
   publish_status();
 }
 
-void UserSession::save_snapshot() {
-  state_.store().submit({user_, {}, snapshot().dump(), cursor(), nullptr, learnt_hard_iron()});
+void UserSession::save_snapshot(bool whole) {
+  state_.store().submit({user_, {}, snapshot(whole), cursor(), nullptr, learnt_hard_iron()});
+  whole_state_stored_ = whole;
   last_snapshot_ = Clock::now();
 }
 
@@ -283,7 +318,7 @@ void UserSession::arm_idle_timer() {
     if (ec || !self->pipeline_) return;
     if (Clock::now() - self->last_activity_ >= seconds(self->state_.config().session_idle_timeout_s)) {
       spdlog::info("session {}: idle, saved and freed", self->user_);
-      self->deactivate();
+      self->deactivate(false);
     } else {
       self->arm_idle_timer();
     }
@@ -313,14 +348,14 @@ void UserSession::reset(const StartState& start) {
     }
     self->pipeline_->reset(start);
     self->last_position_.reset();
-    self->save_snapshot();
+    self->save_snapshot(false);
     self->publish_status();
   });
 }
 
 void UserSession::park(std::function<void()> done) {
   net::post(strand_, [self = shared_from_this(), done = std::move(done)] {
-    self->deactivate();
+    self->deactivate(true);
     done();
   });
 }

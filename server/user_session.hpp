@@ -80,7 +80,8 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   void apply_calibration(nlohmann::json calibration, std::int64_t revision);
   /// Any thread. Starts the walk over (saved at once).
   void reset(const StartState& start);
-  /// Any thread: releases held batches, saves the snapshot, frees the pipeline; then `done`.
+  /// Any thread: releases held batches, saves the snapshot and the whole pipeline state (for a
+  /// restart to resume the same walk), frees the pipeline; then `done`.
   void park(std::function<void()> done);
   /// Any thread. Starts a calibration turn (protocol/WIRE_PROTOCOL.md): the raw magnetometer
   /// readings of the batches processed from now on are kept, at most kMaxTurnReadings.
@@ -104,9 +105,12 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   /// The phone's answer once the store has run the batch's transaction (or given it up).
   static void answer_commit(const Batch& batch, bool duplicate, bool committed);
   void activate();
-  void deactivate();
-  void save_snapshot();
-  nlohmann::json snapshot() const;
+  bool resume_whole_state();
+  void apply_stored_calibration();
+  /// `whole`: with the whole pipeline state (a clean stop), not only the snapshot.
+  void deactivate(bool whole);
+  void save_snapshot(bool whole);
+  StoredSnapshot snapshot(bool whole) const;
   PhoneCursor cursor() const;
   void switch_phone(const std::string& device);
   std::optional<LearntHardIron> learnt_hard_iron() const;
@@ -134,6 +138,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   Clock::time_point last_activity_;
   double last_seen_unix_s_ = 0;
   Clock::time_point last_snapshot_;
+  bool whole_state_stored_ = false;  // the store holds this walk's whole state (not yet stale)
   std::vector<Batch> ready_;             // scratch, reused
   std::vector<PipelineEvent> events_;    // scratch, reused
 

@@ -238,6 +238,102 @@ TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
   EXPECT_THROW(second.restore({{"version", 1}}), std::invalid_argument);
 }
 
+// What a restart of pdrd does with a clean stop: the walk so far in one pipeline, its state
+// into a new one, the rest of the walk there. Every event must be the one of the walk never
+// cut, bit for bit, wherever the cut falls.
+namespace {
+void expect_a_cut_walk_is_the_same(const PipelineSettings& settings, const nlohmann::json& calibration,
+                                   const std::vector<RawSample>& samples) {
+  Pipeline whole(settings);
+  whole.apply_calibration(calibration);
+  const auto want = run(whole, samples);
+  ASSERT_GT(positions(want).size(), 20u);
+
+  for (const std::size_t cut : {samples.size() / 3, samples.size() * 2 / 3 + 7}) {
+    Pipeline first(settings);
+    first.apply_calibration(calibration);
+    std::vector<PipelineEvent> got;
+    for (std::size_t i = 0; i < cut; ++i) {
+      first.push(samples[i]);
+      first.poll(got);
+    }
+    const std::string state = first.state();
+    std::printf("pipeline state at sample %zu of %zu: %zu bytes\n", cut, samples.size(), state.size());
+    EXPECT_LT(state.size(), 1u << 20) << "bounded, whatever the length of the walk";
+    Pipeline second(settings);
+    second.apply_calibration(calibration);
+    second.resume(state);
+    EXPECT_EQ(second.state(), state);
+    for (std::size_t i = cut; i < samples.size(); ++i) {
+      second.push(samples[i]);
+      second.poll(got);
+    }
+    second.finish();
+    second.poll(got);
+
+    ASSERT_EQ(got.size(), want.size()) << "cut at sample " << cut;
+    const auto a = positions(got), b = positions(want);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].t_s, b[i].t_s) << i;
+      EXPECT_EQ(a[i].east_m, b[i].east_m) << i;
+      EXPECT_EQ(a[i].north_m, b[i].north_m) << i;
+      EXPECT_EQ(a[i].heading_deg, b[i].heading_deg) << i;
+      EXPECT_EQ(a[i].length_m, b[i].length_m) << i;
+      EXPECT_EQ(a[i].mode, b[i].mode) << i;
+      EXPECT_EQ(a[i].heading_sigma_deg, b[i].heading_sigma_deg) << i;
+    }
+    EXPECT_EQ(second.diagnostics().gyro_iron.offset_ut, whole.diagnostics().gyro_iron.offset_ut);
+    EXPECT_EQ(second.diagnostics().samples_in, whole.diagnostics().samples_in);
+  }
+}
+}  // namespace
+
+// A turning walk, with a hard iron the pipeline learns on the way.
+TEST(PipelineTest, AStateResumesTheVeryWalkThatWasNotCut) {
+  auto samples = synthetic_walk(40, 1.8, 5.0, 0.25, 0.1);
+  for (auto& s : samples) {
+    if (s.sensor == SensorType::Magnetometer) s.value += Eigen::Vector3d(30, -20, 45);
+  }
+  expect_a_cut_walk_is_the_same(holding(), {{"declination_deg", 1.5}}, samples);
+}
+
+// A real swinging walk as pdrd runs it: the shipped model recognising the mode, the compass
+// learnt from the stream.
+TEST(PipelineDatasetTest, AStateResumesTheVeryRecordedWalkThatWasNotCut) {
+  const auto datasets = io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  PipelineSettings settings;
+  settings.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));
+  const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Guillaume_Nexus5_NoDist_Swinging");
+  expect_a_cut_walk_is_the_same(settings, nlohmann::json::object(), interleave_samples(walk));
+}
+
+// A state that does not fit the pipeline is refused whole, and the pipeline goes on as it was.
+TEST(PipelineTest, AStateThatDoesNotFitIsRefusedAndChangesNothing) {
+  PipelineSettings with_model;
+  with_model.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));
+  Pipeline recognising(with_model);
+  run(recognising, synthetic_walk(10, 2.0));
+  const std::string state = recognising.state();
+
+  Pipeline p(holding());
+  run(p, synthetic_walk(10, 2.0, 50.0));
+  const std::string before = p.state();
+  EXPECT_THROW(p.resume(state), std::invalid_argument) << "a state with a recogniser, into a pipeline without";
+  EXPECT_EQ(p.state(), before);
+
+  PipelineSettings other_rate = holding();
+  other_rate.conditioning.output_rate_hz = 50;
+  Pipeline slower(other_rate);
+  EXPECT_THROW(slower.resume(before), std::invalid_argument) << "buffers sized for another rate";
+  EXPECT_THROW(p.resume(std::string_view(before).substr(0, before.size() - 1)), std::invalid_argument);
+  EXPECT_THROW(p.resume(before + '\0'), std::invalid_argument);
+  EXPECT_EQ(p.state(), before);
+  p.resume(before);
+  EXPECT_EQ(p.state(), before);
+}
+
 TEST(PipelineTest, ResetStartsFromTheGivenPointAndHeading) {
   Pipeline p(holding());
   p.reset({100.0, -50.0, 90.0, true});

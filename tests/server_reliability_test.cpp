@@ -134,6 +134,70 @@ TEST(ServerReliabilityTest, AfterKillNineTheWalkGoesOnFromTheLastStoredPosition)
   std::filesystem::remove_all(dir);
 }
 
+// A clean stop (SIGTERM) saves each walk's whole pipeline: after the restart the track is the
+// one a daemon never stopped gives, position for position, and the state saved is gone once
+// the walk has moved on from it.
+TEST(ServerReliabilityTest, AfterACleanRestartMidWalkTheTrackIsTheUninterruptedOne) {
+  const auto batches = make_batches("ida", walk(30));
+  const std::size_t before_stop = batches.size() / 2 + 1;
+  auto without_ids = [](std::vector<json> track) {
+    for (auto& p : track) p.erase("id");
+    return track;
+  };
+  const auto uninterrupted_dir = fresh_dir("pdrd-uninterrupted");
+  std::vector<json> want;
+  {
+    Daemon daemon(uninterrupted_dir);
+    Phone phone(daemon);
+    for (const auto& b : batches) EXPECT_FALSE(phone.send(b).duplicate);
+    want = without_ids(stored_track(daemon, "ida"));
+  }
+  std::filesystem::remove_all(uninterrupted_dir);
+  ASSERT_GT(want.size(), 40u);
+
+  const auto dir = fresh_dir("pdrd-clean-restart");
+  Daemon daemon(dir);
+  {
+    Phone phone(daemon);
+    for (std::size_t i = 0; i < before_stop; ++i) EXPECT_FALSE(phone.send(batches[i]).duplicate);
+  }
+  EXPECT_EQ(daemon.kill_now(SIGTERM), 0);
+  daemon.start();
+  {
+    Phone phone(daemon);
+    EXPECT_TRUE(phone.send(batches[before_stop - 1]).duplicate);
+    for (std::size_t i = before_stop; i < batches.size(); ++i) EXPECT_FALSE(phone.send(batches[i]).duplicate);
+  }
+  const auto got = without_ids(stored_track(daemon, "ida"));
+  EXPECT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < std::min(got.size(), want.size()); ++i) {
+    ASSERT_EQ(got[i], want[i]) << "position " << i << " of the walk not stopped";
+  }
+
+  // Killed once the walk went on after the restart: what goes on is the last snapshot, as after
+  // any crash, not the state of the clean stop, which would take the walk back to where it was.
+  const auto more = make_batches("ida", walk(20, 40.0), "walk-2");
+  {
+    Phone phone(daemon);
+    for (std::size_t i = 0; i < more.size() / 2; ++i) EXPECT_FALSE(phone.send(more[i]).duplicate);
+  }
+  const auto last = stored_track(daemon, "ida").back();
+  daemon.kill_now(SIGKILL);
+  daemon.start();
+  {
+    Phone phone(daemon);
+    for (std::size_t i = more.size() / 2; i < more.size(); ++i) EXPECT_FALSE(phone.send(more[i]).duplicate);
+  }
+  const auto track = stored_track(daemon, "ida");
+  const auto next = std::find(track.begin(), track.end(), last) + 1;
+  ASSERT_LT(next, track.end());
+  EXPECT_LT(std::hypot(next->at("east_m").get<double>() - last.at("east_m").get<double>(),
+                       next->at("north_m").get<double>() - last.at("north_m").get<double>()),
+            2.0)
+      << "the walk jumped from " << last << " to " << *next;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServerReliabilityTest, AUdpCopyOfAHeldBatchIsNotAcknowledgedBeforeItIsCommitted) {
   const auto dir = fresh_dir("pdrd-udp-held");
   Daemon daemon(dir);

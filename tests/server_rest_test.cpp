@@ -122,8 +122,8 @@ TEST_F(ServerRestTest, CalibrationReachesTheLiveSession) {
 // pipeline starts the walk afresh but keeps the calibration and the phone cursor.
 TEST_F(ServerRestTest, AnUnusableSnapshotLosesNeitherTheCalibrationNorTheCursor) {
   ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":1})").status, 200);
-  store_->submit({"alice", {}, R"({"pipeline":{"version":"from the future"}})", PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0},
-                  nullptr, std::nullopt});
+  store_->submit({"alice", {}, StoredSnapshot{R"({"pipeline":{"version":"from the future"}})", std::nullopt, 0},
+                  PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0}, nullptr, std::nullopt});
   store_->flush();
   ingest(4);  // a re-send: known from the cursor
   ingest(5);
