@@ -28,12 +28,13 @@ std::optional<Eigen::Vector3d> up_from_mean_acc(std::span<const ImuFrame> frames
 /// readings it goes with. Eq. 5 assumes the accelerations other than gravity average out over a
 /// stride, which holds in a frame fixed to the room but not in device axes while the phone turns:
 /// a swinging hand's centripetal acceleration points at the shoulder all stride long, and on
-/// tyrex-attitude's Swinging walks the stride mean tilts 3-12 degrees from the captured up
-/// (median per walk), which the field's 60-degree dip turns into up to 20 degrees of heading.
+/// tyrex-attitude's Swinging walks the stride mean tilts visibly from the captured up, and the
+/// field's steep dip turns that tilt into a larger error of heading.
 /// Here each reading is rotated into the stride's first frame with the gyroscope, the mean there
-/// is gravity, and that up is rotated back into every frame and averaged in device axes (1.5-5
-/// degrees off on the same walks). nullopt where up_from_mean_acc() gives none, or a frame has no
-/// finite gyroscope reading, or frames are more than `max_gap_s` apart or out of order.
+/// is gravity, and that up is rotated back into every frame and averaged in device axes (much
+/// closer to the captured up on the same walks). nullopt where up_from_mean_acc() gives none,
+/// or a frame has no finite gyroscope reading, or frames are more than `max_gap_s` apart or out
+/// of order.
 std::optional<Eigen::Vector3d> up_from_gyro_stabilised_mean(std::span<const ImuFrame> frames,
                                                             double max_gap_s = 0.1);
 

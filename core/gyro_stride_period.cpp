@@ -89,8 +89,8 @@ std::optional<double> GyroStridePeriod::period_s() const {
   // A lobe still rising at the end of the range tops beyond it.
   if (!top_lag || *top_lag > max_lag_) return std::nullopt;
   // Half a stride later the arm or thigh swings the other way: anti-correlated. A multiple of a
-  // shorter stride whose own lobe was too narrow to reach the range correlates there (tyrex
-  // running with the phone in a pocket: 0.7 s strides, lobes at 1.4 and 2.1 s).
+  // shorter stride whose own lobe was too narrow to reach the range correlates there (running
+  // with the phone in a pocket: strides below the range, lobes at two and three of them).
   if (correlation(*top_lag / 2) >= 0) return std::nullopt;
   return static_cast<double>(*top_lag) / settings_.sample_rate_hz;
 }

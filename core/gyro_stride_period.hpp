@@ -2,7 +2,7 @@
 // Stride period from the gyroscope: a swinging arm, or the thigh a phone sits on in a pocket,
 // turns forth and back once per stride, so the device's rotation rate about its main axis
 // repeats with the stride period even where |acc| shows one peak per stride instead of one
-// per step (tyrex-attitude, Jakob Dist Swinging: 1.4-1.9 s strides, one broad |acc| hump
+// per step (a slow swinging walk: long strides, one broad |acc| hump
 // each). The step detector asks it whether a long gap between two peaks was one stride.
 //
 // The period is the lag (within [min_period_s, max_period_s]) at the top of the first lobe
@@ -25,8 +25,8 @@ struct GyroStridePeriodSettings {
   double min_period_s = 0.8;      // seconds: shorter periods are steps, or running strides,
                                   // which have a peak per step anyway
   double max_period_s = 2.4;      // seconds: two of the step detector's longest steps
-  double min_correlation = 0.6;   // normalised. tyrex-attitude, every 1 s of the walks: a stride
-                                  // is found in 92-98 % of the swinging ones, 54-93 % in a pocket
+  double min_correlation = 0.6;   // normalised. On tyrex-attitude's walks a stride is found
+                                  // nearly all along the swinging ones, mostly in a pocket
   double min_deviation_rad_s = 0.3;  // rad/s: the main axis must swing (a phone at rest or
                                      // carried without swinging has no stride period)
 };

@@ -1,6 +1,6 @@
 #pragma once
 // Follows a phone's hard iron after its calibration was made. The hard iron moves: between the
-// tyrex phone's four calibration sessions by up to 20 microtesla, about the Earth's horizontal
+// tyrex phone's calibration sessions by as much as the Earth's horizontal
 // field, and a magnetic heading computed with the wrong one swings back and forth instead of
 // turning (a walker circling a room drifts off in a straight line). A walk does not turn the
 // phone through the directions an ellipsoid fit needs, but it does turn it about the vertical:

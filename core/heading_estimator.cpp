@@ -217,9 +217,10 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     if (const auto h = offset_.update(pose, *axes, reference, carried)) offset = *h;
   }
   // The offset method in every pose once it has learnt: on tyrex-attitude a device direction
-  // with a constant offset follows the walk within 5-14 degrees (median, every pose but
-  // Swinging), while a single stride's PCA-GA right vector is 20-75 degrees off even with the
-  // captured attitude. The walking reference remains the offset's reference and the fallback.
+  // with a constant offset follows the walk closely (every pose but Swinging), while a single
+  // stride's PCA-GA right vector is far off even with the captured attitude (docs/accuracy.md,
+  // pdr eval heading's captured and PCA-GA columns). The walking reference remains the
+  // offset's reference and the fallback.
   const double magnetic = std::isfinite(offset) ? offset : walking;
 
   fuse(e, magnetic, pose);

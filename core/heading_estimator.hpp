@@ -85,13 +85,13 @@ struct HeadingEstimatorSettings {
   // Every pose but Calling: once the robust heading is known within this (one standard deviation,
   // radians; 0: never), a reference more than 90 degrees from the gyro-carried heading is PCA-GA's
   // 180-degree ambiguity resolved the wrong way, and the offset learns it turned back. The pose's
-  // cue fails on 20-40 % of tyrex-attitude's pocket strides, and runs of them turned the learnt
-  // forward vector (Jakob's NoDist BackPocket walk: 55 degrees median error, 8.5 with this). Held
-  // in front it fails on 15 %, and each such reference pulls the forward vector off the walk
-  // (NoDist Texting, the pipeline's p75: 13.8 -> 12.2 degrees with the check). At the ear the sign
-  // is a coin toss (53 % right) and, once fixed, the references sit farther from the walk than
-  // the prior (-y): unchecked they cancel out and the prior stays, checked they take over
-  // (NoDist Phoning p75 12.2 -> 14.0), so Calling is left unchecked. Known as well, it also seeds
+  // cue fails on many of tyrex-attitude's pocket strides, and runs of them turned the learnt
+  // forward vector round (a back-pocket walk headed far off the walk without the check). Held
+  // in front it fails less often, but each such reference pulls the forward vector off the walk
+  // (the check lowers the Texting walks' heading error). At the ear the sign is a coin toss
+  // and, once fixed, the references sit farther from the walk than the prior (-y): unchecked
+  // they cancel out and the prior stays, checked they take over (and the Phoning walks'
+  // heading error grows), so Calling is left unchecked. Known as well, it also seeds
   // a new Swinging or Pocket pose's offset (HeadingOffset::update's carried heading).
   double reference_flip_max_sigma_rad = 0.3;
   // The undisturbed field. field_ut = 0: learnt from the walk's own strides (the pipeline's
@@ -107,9 +107,9 @@ struct HeadingEstimatorSettings {
   // fraction of each stride's heading change. Not the bare gyroscope's noise: the integral of
   // gyro . up takes its up from the attitude filter, which tilts by several degrees while the
   // phone swings or sits in a pocket, and the walks turn through thousands of degrees in a small
-  // room. On tyrex-attitude walking the gyro-integrated heading drifts from the captured one by
-  // mostly under 0.4 degrees per second held in the hand or at the ear, by 1-3 in Jakob's
-  // pockets (the gyroscope alone after the first stride).
+  // room. On tyrex-attitude walking the gyro-integrated heading drifts slowly from the captured
+  // one held in the hand or at the ear, several times faster in a pocket where the thigh tilts
+  // the phone at every stride (the gyroscope alone after the first stride).
   double gyro_noise_rad_per_sqrt_s = 0.1;
   double gyro_scale_error = 0.05;
   // One standard deviation of one stride's magnetic heading, radians, indexed by Pose

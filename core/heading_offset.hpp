@@ -8,7 +8,7 @@
 // axis: each reference stride's walking direction (an independent per-stride estimate) is
 // expressed in device axes, and the learnt forward vector is their running mean. Its
 // heading is then the walker's heading, whatever the pose: at the ear (Calling) the phone's
-// long axis is within 40 degrees of vertical (tyrex-attitude Phoning), so the heading of any
+// long axis is close to vertical (tyrex-attitude Phoning), so the heading of any
 // single device axis swings with every small tilt, while the learnt forward vector stays
 // near horizontal, where neither pitch nor roll of the phone move its heading. Both the
 // reference and the device direction come from the same earth axes, so a disturbed magnetic
@@ -16,8 +16,8 @@
 //
 // Prior: Holding, the top of the screen (+y) points forward; Calling, the bottom of the
 // phone (-y, at the mouth) points forward and down: its horizontal part when the pose
-// starts. Each is worth prior_strides strides (on tyrex-attitude Texting, +y alone is within
-// 9 degrees of the walking direction at the median). Swinging and Pocket have no prior of
+// starts. Each is worth prior_strides strides (on tyrex-attitude Texting, +y alone stays
+// close to the walking direction). Swinging and Pocket have no prior of
 // their own: when the walker's heading is known as the pose starts (carried across the change
 // by the gyroscope), their forward vector starts as that heading's direction, worth
 // prior_strides strides. Otherwise the first reference stride would set it alone, and a

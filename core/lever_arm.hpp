@@ -3,7 +3,7 @@
 // 0.3 m ahead of the body's vertical axis, so in a turn it also sweeps sideways: a point r ahead
 // of a body moving at v while turning at omega moves at atan(r * omega / v) from the direction
 // the body (and the phone's top) points, towards the turn. On tyrex-attitude's Texting walks the
-// captured phone's displacement over a stride leads its pointing direction by 0.35-0.5 s times
+// captured phone's displacement over a stride leads its pointing direction in proportion to
 // the turn rate (both walkers), which is this lead at walking speed. At the ear and in the
 // swinging hand tyrex shows no lead that holds for both walkers, and in a pocket the front one
 // leads and the back one lags (ahead of and behind the hip), which the recogniser does not tell

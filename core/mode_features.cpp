@@ -66,7 +66,7 @@ struct SwingFit {
 // acceleration): u is gravity's reaction in the window's first device frame, R(t) the
 // rotation since then integrated from the gyro. Both u and p enter linearly, so one least
 // squares over the window gives them; |p| is the radius of the arc the phone moves on
-// (0.23-0.38 m measured in a swinging hand, 0.04-0.11 m in a pocket, at the ear or in front)
+// (most of an arm's length in a swinging hand, centimetres in a pocket, at the ear or in front)
 // whatever the grip, and the share of the acceleration's variance the fit explains says how
 // much of the motion is that of a limb rather than of the body's bounce.
 SwingFit swing_fit(std::span<const ImuFrame> window) {

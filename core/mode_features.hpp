@@ -66,14 +66,14 @@ std::optional<std::size_t> mode_feature_index(std::string_view name);
 /// - swing_radius_m: radius of the arc the phone moves on (0..2 m), from a least-squares fit
 ///   of the acceleration to gravity turning with the gyro plus the tangential and centripetal
 ///   acceleration of a point at a fixed offset from the rotation's pivot. The fit's ridge
-///   shrinks it below the arm's length; measured on tyrex: 0.23-0.38 m in a swinging hand,
-///   0.04-0.11 m in a pocket, at the ear or held in front, alike for both walkers;
+///   shrinks it below the arm's length; on tyrex most of an arm's length in a swinging hand,
+///   a few centimetres in a pocket, at the ear or held in front, alike for both walkers;
 /// - swing_explained_share: the share of the acceleration's variance that fit explains (0..1);
 /// - gyro_tilt_log_power: log10 of the mean of |w - (w.g) g|^2, the rotation rate about the
 ///   horizontal axes: a thigh tilts a pocket phone at every stride, a head at the ear barely
 ///   tilts it, and turning about the vertical (a walk round a small room is full of turns) is
 ///   left out. On tyrex-attitude Walking one threshold learnt on either walker tells Calling
-///   from Pocket for the other (92.5 and 94.1 % balanced accuracy).
+///   from Pocket for the other, mostly right.
 /// Without gyroscope (any frame has_gyro false)
 /// the gyro features are 0. Non-finite inputs give non-finite features: callers check
 /// (see mode_features_finite). Throws std::invalid_argument on a wrong window length.

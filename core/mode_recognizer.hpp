@@ -30,10 +30,10 @@ struct ModeRecognizerSettings {
                              // shows at the second window that sees it, a hop (1.28 s) after the first
   // A window whose pose comes from a tree leaf less pure than this votes for the pose in force
   // (ModeVote): on tyrex-attitude a pocket walk's misreads as Holding come in runs from one
-  // 64 %-pure leaf, and each run turned the heading (a Holding prior for a pocket phone).
-  // pdr eval modes leave-one-subject-out, vote of 3, combinations: 94.3 % at 0 and 0.6, 94.4 %
-  // at 0.7 and 0.8, 94.8 % at 0.9; pdr eval track tyrex walking 5.18 % at 0, 4.94 % at 0.7 and
-  // 0.8, 4.91 % at 0.9. 0.7: clear of that leaf without needing a pure leaf for every change.
+  // impure leaf, and each run turned the heading (a Holding prior for a pocket phone).
+  // In pdr eval modes (leave-one-subject-out, after the vote) a threshold does no worse than
+  // none, and in pdr eval track it shortens the tyrex walks' error, little more above 0.7.
+  // 0.7: clear of that leaf without needing a pure leaf for every change.
   double min_pose_prob = 0.7;
   double max_gap_s = 0.015;  // a larger step between frames restarts the window (1.5 grid periods)
 };

@@ -23,8 +23,8 @@ bool is_pose_geometry(std::string_view name) {
   return false;
 }
 // Which device axis a limb turns the phone about is how it sits in the hand or pocket, not the
-// pose: on tyrex-attitude Guillaume's running pocket phone turns about its y axis, Jakob's
-// about x, and the augmentation's half turns cannot make a share of one axis carry over.
+// pose: on tyrex-attitude one walker's running pocket phone turns about its y axis, the
+// other's about x, and the augmentation's half turns cannot make a share of one axis carry over.
 bool is_gyro_axis_share(std::string_view name) {
   return name == "gyro_x_share" || name == "gyro_y_share" || name == "gyro_z_share";
 }

@@ -32,10 +32,10 @@ struct LabelledWindow {
 
 /// Named feature sets the selection chooses among. Both stage-1 sets hold the spectra of
 /// |acc| and of the gyro total: the step rate (and the power in the running band, 2.5-4 Hz)
-/// and the rate at which the limb carrying the phone turns (on tyrex-attitude a swinging arm's
-/// dominant rotation is 0.55-0.75 Hz walking and 1.3-1.4 Hz running, median per walk) tell
+/// and the rate at which the limb carrying the phone turns (on tyrex-attitude a swinging arm
+/// turns about twice as fast running as walking, for each walker) tell
 /// running from a vigorous walk for any walker, while variances scale with how vigorously one
-/// walks (Jakob's swinging walk has the |acc| variance of Guillaume's run); a selection within
+/// walks (one walker's swinging walk has the |acc| variance of the other's run); a selection within
 /// one walker's data cannot see that, so it is not left to choose.
 enum class StateFeatureSet {
   AllTimeAndCadence,          // mean, variance, energy of every axis and both magnitudes
@@ -49,10 +49,10 @@ enum class PoseFeatureSet {
   // and of the gyro total: nothing that changes sign when the phone is upside down or at the
   // other ear, nor with the device axis a limb turns it about, so a tree learnt on one walker's
   // grip has less of it to memorise. Without the 4-10 Hz band powers: impacts, which depend on
-  // the shoe and the floor more than on the pose. With them, the Walking tree learnt on Jakob
-  // splits Calling from Pocket on the gyro total's 4-10 Hz power, which sits between the two
-  // poses for Guillaume, and never on the tilt-rate power (pdr eval modes leave-one-subject-out
-  // combinations 90.1 %, 93.3 % without them).
+  // the shoe and the floor more than on the pose. With them, the Walking tree learnt on one
+  // walker splits Calling from Pocket on the gyro total's 4-10 Hz power, which sits between the
+  // two poses for the other, and never on the tilt-rate power (pdr eval modes leave-one-subject-
+  // out scores lower with them than without).
   GeometryAndCadence,
 };
 

@@ -31,10 +31,10 @@ Sign forward_axis_sign(const Eigen::Vector3d& right, const EarthAxes& axes,
 
 Sign arm_swing_sign(std::span<const ImuFrame> frames, const Eigen::Vector3d& right, const EarthAxes& axes) {
   // The paper's cue (which hand, from the sign of the mean x acceleration) assumes a grip
-  // with x along the arm; on tyrex-attitude the phone hangs along y in 3 of 4 recordings and
+  // with x along the arm; on tyrex-attitude the phone mostly hangs along y, and there
   // that cue is a coin toss. This one does not depend on the grip: the angular rate about
   // the right vector (positive while the hand swings forward) against the vertical
-  // acceleration a quarter step (an eighth of the stride) earlier is positive on 66-81% of
+  // acceleration a quarter step (an eighth of the stride) earlier is positive on most of
   // the strides of every tyrex-attitude Swinging recording. Weak per stride: the pose-level
   // vote (RightVectorVote) turns it into one decision per grip.
   const std::size_t lag = frames.size() / 8;

@@ -46,8 +46,8 @@ struct PcaGaResult {
   bool flipped = false;   // the raw third eigenvector was reversed by the cue
   double cue_margin = 0;  // cue strength in [0, 1]: near 0 = the sign was a coin toss
   // ThighFlexion only: the ArmSwing cue's verdict on the same right vector, and its margin. In a
-  // front pocket the two agree on 83-100 % of tyrex-attitude's strides, in a back pocket on
-  // 35-50 %, where the ArmSwing cue reversed is the better one: RightVectorVote tells the two
+  // front pocket the two agree on nearly all of tyrex-attitude's strides, in a back pocket on
+  // half or fewer, where the ArmSwing cue reversed is the better one: RightVectorVote tells the two
   // pockets apart by it.
   bool arm_swing_agrees = true;
   double arm_swing_margin = 0;
@@ -64,8 +64,8 @@ std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, cons
 /// through the shoulder, so the principal axis of the gyroscope's rate over a stride (of its
 /// second moment) is the right vector, whichever way the hand grips the phone. It is projected
 /// onto the horizontal plane and signed by the ArmSwing cue; `eigenvalues` are the rate's,
-/// (rad/s)^2. On tyrex-attitude's NoDist Swinging walks its heading error is 11.2 / 20.5
-/// degrees at p50 / p75 against PCA-GA's 48.6 / 77.1. nullopt with fewer than 3 gyroscope
+/// (rad/s)^2. On tyrex-attitude's NoDist Swinging walks its heading error is a fraction of
+/// PCA-GA's (docs/accuracy.md). nullopt with fewer than 3 gyroscope
 /// frames, non-finite accelerations, no rotation, or an axis within 6 degrees of vertical.
 std::optional<PcaGaResult> swing_axis_heading(std::span<const ImuFrame> frames, const EarthAxes& axes);
 

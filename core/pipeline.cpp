@@ -278,8 +278,8 @@ void Pipeline::on_step(const StepEvent& step) {
   PositionEvent e;
   e.t_s = step.t_s;
   // The turn rate from the event's start to the newest frame: on tyrex-attitude's NoDist Texting
-  // walks it explains the phone's lead better than the heading change between the events
-  // (pipeline heading error p75 14.7 against 18.7 degrees; 19.4 without a lead).
+  // walks it explains the phone's lead better than the heading change between the events,
+  // which is itself better than no lead (the pipeline's heading error, pdr eval heading).
   const double forward_m = settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)];
   const auto turn_rate = forward_m != 0 ? turn_rate_rad_s(since_t0) : std::nullopt;
   const double lead_rad = turn_rate ? lever_arm_lead_rad(forward_m, *turn_rate, length_m / step.period_s) : 0.0;

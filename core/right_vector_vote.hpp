@@ -3,9 +3,9 @@
 // pose is stable the phone sits still in the hand or pocket, so the walker's right vector is
 // nearly fixed in device axes; each stride's cue (PcaGaResult::cue_margin says how sure it
 // was) is one weighted vote on which way that fixed vector points, and every stride takes
-// the sign of the recent majority. A cue right on 60-90% of strides (tyrex-attitude Swinging
-// and Pocket) then almost never flips a stride. A new pose starts a new vote. In a pocket the
-// vote also tells a back pocket from a front one (see back_pocket_disagreement).
+// the sign of the recent majority. A cue right on most strides but not all (tyrex-attitude
+// Swinging and Pocket) then almost never flips a stride. A new pose starts a new vote. In a
+// pocket the vote also tells a back pocket from a front one (see back_pocket_disagreement).
 
 #include <Eigen/Core>
 #include <optional>
@@ -20,9 +20,9 @@ struct RightVectorVoteSettings {
                             // changed grip within the same pose wins back within a minute
   // Pocket: above this share of strides on which the ThighFlexion and ArmSwing cues disagree
   // (the same time constant), the phone is in a back pocket and votes with the ArmSwing cue
-  // reversed. On tyrex-attitude the share is 0.00-0.17 in the front pockets and 0.50-0.65 in the
-  // back ones, where the thigh cue alone resolves 40-86 % of the strides after the vote and the
-  // reversed arm cue 73-97 % (why the arm cue turns round there, this data does not show).
+  // reversed. On tyrex-attitude the share is well below this in the front pockets and well above
+  // in the back ones, where the reversed arm cue resolves more of the strides after the vote
+  // than the thigh cue alone (why the arm cue turns round there, this data does not show).
   // 1: never.
   double back_pocket_disagreement = 0.35;
 };

@@ -235,8 +235,8 @@ void StepDetector::give_out(const Piece& piece) {
     StepEvent stride = piece.event;
     stride.period_s = a.event.period_s + piece.event.period_s;
     // Where the gyroscope measures the stride, two peaks closer than three quarters of it are
-    // a step and a swing's second |acc| peak (tyrex-attitude, Guillaume NoDist Swinging:
-    // 0.3-0.5 s apart in 1.4 s strides): one step.
+    // a step and a swing's second |acc| peak (a slow swinging walk: the two come well under
+    // half a stride apart): one step.
     const auto gyro_stride_s = gyro_stride_.period_s();
     stride.steps = gyro_stride_s && stride.period_s < 0.75 * *gyro_stride_s ? 1 : 2;
     stride.acc_variance = (a.samples * (a.event.acc_variance + std::pow(a.acc_mean - mean, 2)) +

@@ -77,15 +77,15 @@ struct StepDetectorSettings {
   double max_interval_ratio = 1.3;    // "regular": every interval spanning two peaks (one
                                       // stride) is within this factor of the row's mean. Single
                                       // intervals are not compared: a phone in a back pocket
-                                      // peaks early in one step and late in the other (0.33 s and
-                                      // 0.8 s, tyrex)
+                                      // peaks early in one step and late in the other (a short
+                                      // interval, then a long one)
   double min_stride_correlation = 0.5;  // ... and the smoothed |acc| over the row repeats itself
                                         // one stride (two steps) later: normalised correlation at
                                         // least this (-1 = off). oxford-steps: rows of walking
-                                        // measure 0.9-1.0 (median 0.98, 1% below 0.7), a walk's
-                                        // first row 0.3-0.96; a phone being handled (taken out,
+                                        // measure close to 1, hardly ever below this; a walk's
+                                        // first row may; a phone being handled (taken out,
                                         // pocketed) has bursts at step-like intervals but no
-                                        // repeating shape: median 0.0, 90% below 0.33. A first
+                                        // repeating shape: around 0, well below this. A first
                                         // row below it is not lost: the gate slides on
   StrideRule stride_rule = StrideRule::PairStepPeaks;
 };

@@ -2,12 +2,12 @@
 // Walking sways the body towards the stance foot, so a heading taken over a single step leans
 // left on one step and right on the next. A phone held in front or at the ear sways with the
 // trunk, and its per-step heading carries that alternation on top of the walk's (on
-// tyrex-attitude's NoDist Texting and Phoning walks the pipeline's heading error p75 goes
-// from 14.7 to 13.8 and from 12.4 to 12.2 degrees with it).
+// tyrex-attitude's NoDist Texting and Phoning walks the filter lowers the pipeline's heading
+// error: docs/accuracy.md).
 //
 // The filter is the shortest one that both removes an alternation exactly and follows a
 // steady turn without lag: out_k = (3 h_k + 2 h_{k-1} - h_{k-2}) / 4. A two-step mean also
-// removes the alternation but lags a turn by half a step (there the Texting p75 is 18.7).
+// removes the alternation but lags a turn by half a step (on Texting, worse than no filter).
 // Only consecutive single steps are filtered: an event of two steps (Swinging, Pocket) spans a
 // whole sway period already, and a pause or a reversed clock starts the history again.
 

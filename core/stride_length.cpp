@@ -162,7 +162,7 @@ StrideFit fit_stride_params(const std::vector<WalkSegment>& segments, const Stri
   // At one speed the segments' variance spread is not a speed: it is how the phone was held or
   // swung in each stretch (turns, handling), and b learnt from it does not carry over. On
   // tyrex-attitude, fitted on one walk and tested on the same user's other walks in the pose,
-  // it made Guillaume's other Swinging walk 67 % too long (b from one walk's 10 s segments,
+  // it made one walker's other Swinging walk far too long (b from one walk's 10 s segments,
   // applied to a walk whose |acc| varies more); so b waits for a.
   bool fit_b = fit_a && rows.size() >= 3 && fit.variance_spread >= settings.min_variance_spread;
   std::vector<std::string> notes;
