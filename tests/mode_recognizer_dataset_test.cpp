@@ -1,6 +1,6 @@
 // Motion-mode recognition on the shared real recordings: the shipped default model, and
 // leave-one-subject-out on tyrex-attitude with the shipped settings (no grid search here, to
-// stay fast). Thresholds sit a few points under what was measured (see deploy/models/README.md)
+// stay fast). Thresholds sit a few points under what was measured (docs/accuracy.md; docs/experiments/models.md)
 // so that they catch regressions, not noise.
 #include <gtest/gtest.h>
 
