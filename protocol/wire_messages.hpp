@@ -65,7 +65,8 @@ struct IngestBatch {
   std::string device;   // which phone (informational)
   std::string session;  // the phone's recording session; seq counts within it
   std::uint64_t seq = 0;
-  std::string token;    // UDP only (WebSocket authenticates at the upgrade); empty if absent
+  std::string token;    // UDP only (WebSocket authenticates at the upgrade); empty if absent.
+                        // pdrd sets it to the token that let the batch in, for every transport.
   /// Every sample, in the order the pipeline gets them: each stream in the order the phone
   /// sent it, the streams merged by sensor time (ties: accelerometer, gyroscope,
   /// magnetometer, pressure), exactly as pdr::interleave_samples orders a recording.

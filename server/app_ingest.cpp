@@ -61,6 +61,7 @@ AppIngest::Outcome AppIngest::ingest(const AppInput& input) {
   for (const auto& r : input.readings) device.assembler->add({r.sensor, device.clock.to_seconds(r.time_ns), r.value});
   device.assembler->take_ready(batches);
   device.transport = input.transport;
+  device.token = input.token;
   device.last_input = std::chrono::steady_clock::now();
   hand_over(device, batches);
   return Outcome::accepted;
@@ -105,7 +106,10 @@ void AppIngest::forget_devices() {
 
 void AppIngest::hand_over(Device& device, std::vector<protocol::IngestBatch>& batches) {
   const auto now = std::chrono::steady_clock::now();
-  for (auto& b : batches) device.session->ingest({std::move(b), device.transport, now, nullptr});
+  for (auto& b : batches) {
+    b.token = device.token;
+    device.session->ingest({std::move(b), device.transport, now, nullptr});
+  }
 }
 
 }  // namespace pdr::server

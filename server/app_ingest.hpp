@@ -32,6 +32,7 @@ struct AppInput {
   /// Numbers the app's messages within app_session (Sensor Logger's messageId): a message
   /// not after the last one taken is a repeat and is not used again.
   std::optional<std::uint64_t> message_id;
+  std::string token;  // the phone token it came with (server/shared_state.hpp, admit_live); "" for none
 };
 
 class AppIngest {
@@ -66,6 +67,7 @@ class AppIngest {
     std::string user;
     std::shared_ptr<UserSession> session;
     Transport transport = Transport::sensor_logger;  // of the last readings
+    std::string token;                               // of the last readings
     std::chrono::steady_clock::time_point last_input;
   };
   void hand_over(Device& device, std::vector<protocol::IngestBatch>& batches);

@@ -48,6 +48,9 @@ struct Config {
   // Users whose pipeline is in memory (each holds about half a megabyte); a batch that would
   // make one more live is refused (too_many_users) until an idle one is freed.
   unsigned max_users = 2000;
+  // Of those, how many one phone token may have live (0: max-users). With a token per phone,
+  // a leaked one cannot take every slot; one token shared by every phone needs max-users.
+  unsigned max_users_per_token = 0;
   unsigned max_known_users = 100000;    // users pdrd keeps a (small) session for since it started
 
   // Limits on every connection.

@@ -84,7 +84,7 @@ void SensorServerConnector::on_read(beast::error_code ec, std::size_t) {
     const protocol::AppReading reading = **parsed.value;
     const auto outcome = state_.app_ingest().ingest({Transport::sensor_server, phone_.user, device_,
                                                      "ws-" + std::to_string(connections_), {&reading, 1},
-                                                     std::nullopt});
+                                                     std::nullopt, ""});
     if (outcome == AppIngest::Outcome::refused) return retry_later({}, "max-users reached");
   }
   do_read();

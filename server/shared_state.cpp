@@ -61,18 +61,34 @@ std::vector<std::shared_ptr<UserSession>> SharedState::sessions() {
   return out;
 }
 
-bool SharedState::admit_live(bool force) {
+std::optional<std::string> SharedState::admit_live(bool force, const std::string& token) {
+  std::lock_guard lock(live_mutex_);
   auto& live = metrics_.sessions_live;
-  for (auto n = live.load(std::memory_order_relaxed);;) {
-    if (!force && n >= static_cast<std::int64_t>(config_.max_users)) {
-      metrics_.drop(DropReason::too_many_users);
-      return false;
-    }
-    if (live.compare_exchange_weak(n, n + 1, std::memory_order_relaxed)) return true;
+  const auto it = live_by_token_.find(token);
+  const std::size_t of_token = it == live_by_token_.end() ? 0 : it->second;
+  const std::size_t per_token = config_.max_users_per_token ? config_.max_users_per_token : config_.max_users;
+  std::optional<std::string> refusal;
+  if (live.load(std::memory_order_relaxed) >= static_cast<std::int64_t>(config_.max_users)) {
+    refusal = "max-users users are streaming; try again later";
+  } else if (of_token >= per_token) {
+    refusal = "max-users-per-token users are streaming with this token; try again later";
   }
+  if (refusal && !force) {
+    metrics_.drop(DropReason::too_many_users);
+    return refusal;
+  }
+  ++live_by_token_[token];
+  live.fetch_add(1, std::memory_order_relaxed);
+  return std::nullopt;
 }
 
-void SharedState::release_live() { metrics_.sessions_live.fetch_sub(1, std::memory_order_relaxed); }
+void SharedState::release_live(const std::string& token) {
+  std::lock_guard lock(live_mutex_);
+  if (const auto it = live_by_token_.find(token); it != live_by_token_.end() && --it->second == 0) {
+    live_by_token_.erase(it);
+  }
+  metrics_.sessions_live.fetch_sub(1, std::memory_order_relaxed);
+}
 
 void SharedState::subscribe(const std::shared_ptr<Subscriber>& subscriber) {
   auto current = subscribers_.load();
@@ -124,9 +140,10 @@ bool SharedState::authorized(Role role, const std::vector<std::string>& tokens) 
   return std::any_of(tokens.begin(), tokens.end(), [&](const std::string& t) { return authorized(role, t); });
 }
 
-bool SharedState::may_stream_for(const std::vector<std::string>& tokens, const std::string& user) const {
+std::optional<std::string> SharedState::phone_token_for(const std::vector<std::string>& tokens,
+                                                       const std::string& user) const {
   const auto& bound = config_.phone_token_users;
-  return std::any_of(tokens.begin(), tokens.end(), [&](const std::string& token) {
+  const auto it = std::find_if(tokens.begin(), tokens.end(), [&](const std::string& token) {
     if (!authorized(Role::phone, token)) return false;
     if (!config_.admin_token.empty() && token == config_.admin_token) return true;
     bool listed = false;
@@ -138,6 +155,7 @@ bool SharedState::may_stream_for(const std::vector<std::string>& tokens, const s
     }
     return !listed;
   });
+  return it == tokens.end() ? std::nullopt : std::optional<std::string>(*it);
 }
 
 void SharedState::park_all(std::function<void()> done) {

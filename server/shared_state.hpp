@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -65,11 +66,12 @@ class SharedState {
   std::shared_ptr<UserSession> session(const std::string& user, bool create,
                                        boost::asio::io_context* home = nullptr);
   std::vector<std::shared_ptr<UserSession>> sessions();
-  /// Any thread. Counts one more user with a pipeline in memory, unless max-users are live
-  /// already and `force` is false (then counted as a too_many_users drop); release_live()
-  /// when it is freed.
-  bool admit_live(bool force);
-  void release_live();
+  /// Any thread. Counts one more user with a pipeline in memory, made live by a batch that
+  /// came with `token`, unless max-users are live already, or max-users-per-token of that
+  /// token, and `force` is false: then it is counted as a too_many_users drop and the refusal
+  /// is said in words. release_live(token) when it is freed.
+  std::optional<std::string> admit_live(bool force, const std::string& token);
+  void release_live(const std::string& token);
 
   void subscribe(const std::shared_ptr<Subscriber>& subscriber);
   void unsubscribe(const Subscriber* subscriber);
@@ -80,10 +82,10 @@ class SharedState {
   bool authorized(Role role, std::string_view token) const;
   /// True when any of the request's tokens (rest_api.hpp's request_tokens) grants `role`.
   bool authorized(Role role, const std::vector<std::string>& tokens) const;
-  /// True when one of the phone `tokens` may stream for `user`: phone-token-users binds a
-  /// token to the users listed with it; a token not listed there (or the admin's) may
+  /// The first of the phone `tokens` that may stream for `user`, if any: phone-token-users
+  /// binds a token to the users listed with it; a token not listed there (or the admin's) may
   /// stream for anyone.
-  bool may_stream_for(const std::vector<std::string>& tokens, const std::string& user) const;
+  std::optional<std::string> phone_token_for(const std::vector<std::string>& tokens, const std::string& user) const;
 
   /// Parks every session (snapshots into the store) and calls `done` when all are saved.
   void park_all(std::function<void()> done);
@@ -113,6 +115,8 @@ class SharedState {
   std::unordered_map<std::string, std::shared_ptr<UserSession>> sessions_;
 
   std::mutex connections_mutex_;  // connect and shutdown only
+  std::mutex live_mutex_;         // a session made live or freed, never per batch
+  std::unordered_map<std::string, std::size_t> live_by_token_;  // tokens with a live user only
   std::vector<std::weak_ptr<Connection>> connections_;
 
   // Copy on write: publishers load it without locking; (un)subscribing swaps a new list.

@@ -42,7 +42,7 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
     return do_receive();
   }
   auto& batch = *parsed.value;
-  if (!state_.may_stream_for({batch.token}, batch.user)) {  // a phone token, and one that may stream for the user
+  if (!state_.phone_token_for({batch.token}, batch.user)) {  // a phone token, and one that may stream for the user
     state_.metrics().drop(DropReason::unauthorized);
     return do_receive();
   }

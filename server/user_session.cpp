@@ -66,9 +66,8 @@ void UserSession::refuse(const Batch& batch, std::string code, std::string detai
 void UserSession::on_ingest(Batch batch) {
   const auto now = Clock::now();
   if (!pipeline_) {
-    if (!state_.admit_live(false)) {
-      return refuse(batch, "too_many_users", "max-users users are streaming; try again later");
-    }
+    if (auto refusal = state_.admit_live(false, batch->batch.token)) return refuse(batch, "too_many_users", *refusal);
+    live_token_ = batch->batch.token;
     activate();
   }
   last_activity_ = now;
@@ -301,7 +300,7 @@ void UserSession::deactivate(bool whole) {
   save_snapshot(whole);
   pipeline_.reset();
   idle_timer_.cancel();
-  state_.release_live();
+  state_.release_live(live_token_);
   publish_status();
 }
 
@@ -343,7 +342,8 @@ void UserSession::reset(const StartState& start) {
   net::post(strand_, [self = shared_from_this(), start] {
     self->last_activity_ = Clock::now();
     if (!self->pipeline_) {
-      self->state_.admit_live(true);  // the admin asked: not refused by max-users
+      self->state_.admit_live(true, "");  // the admin asked: not refused by max-users
+      self->live_token_.clear();
       self->activate();
     }
     self->pipeline_->reset(start);

@@ -123,6 +123,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   boost::asio::steady_timer idle_timer_;
 
   std::unique_ptr<Pipeline> pipeline_;  // null while idle
+  std::string live_token_;              // the phone token it was made live with (admit_live)
   std::string phone_session_;
   std::string device_;
   Clock::time_point last_batch_at_;     // of the phone session streaming

@@ -93,7 +93,8 @@ void WebSocketSession::on_batch(std::string_view text) {
                      protocol::serialize_error(protocol::error_name(parsed.error.code), parsed.error.detail))}));
   }
   auto& batch = *parsed.value;
-  if (!state_.may_stream_for(tokens_, batch.user)) {
+  auto token = state_.phone_token_for(tokens_, batch.user);
+  if (!token) {
     state_.metrics().drop(DropReason::unauthorized);
     return send(std::make_shared<Slot>(Slot{"", std::make_shared<const std::string>(protocol::serialize_error(
                                                     "unauthorized", "this token may not stream for " + batch.user, batch.seq))}));
@@ -103,6 +104,7 @@ void WebSocketSession::on_batch(std::string_view text) {
     return send(std::make_shared<Slot>(Slot{
         "", std::make_shared<const std::string>(protocol::serialize_error("too_many_users", "max-known-users reached", batch.seq))}));
   }
+  batch.token = std::move(*token);  // which token's users it counts among (max-users-per-token)
   ++unacked_;
   state_.metrics().ack_queue_depth.fetch_add(1, std::memory_order_relaxed);
   // The ack comes from the store's thread: hop back onto this connection's strand.

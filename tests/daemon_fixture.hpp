@@ -173,7 +173,8 @@ inline void expect_same_positions(const std::vector<PositionEvent>& got, const s
 // A phone on WebSocket, stop-and-wait: each batch's ack before the next.
 class Phone {
  public:
-  explicit Phone(const Daemon& d) : ws_(kHost, d.http_port, std::string("/v1/ingest?token=") + kPhoneToken) {}
+  explicit Phone(const Daemon& d, const std::string& token = kPhoneToken)
+      : ws_(kHost, d.http_port, "/v1/ingest?token=" + token) {}
 
   protocol::Reply send(const std::string& text) {
     ws_.send(text);

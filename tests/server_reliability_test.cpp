@@ -298,20 +298,32 @@ TEST(ServerReliabilityTest, UnixEpochSecondsAreTakenAndTimesBeyondTheProtocolAre
   std::filesystem::remove_all(dir);
 }
 
-TEST(ServerReliabilityTest, MaxUsersRefusesWithAnErrorUntilAUserIdles) {
+// Beyond max-users live users, or max-users-per-token of one phone token (so that a leaked
+// token cannot take every slot), a batch is refused with an error naming the limit, until
+// users idle and their slots come back.
+TEST(ServerReliabilityTest, MaxUsersAndMaxUsersPerTokenRefuseWithAnErrorUntilUsersIdle) {
   const auto dir = fresh_dir("pdrd-max-users");
-  Daemon daemon(dir, {"--max-users=2", "--session-idle-timeout-s=0.5"});
+  Daemon daemon(dir, {std::string("--phone-tokens=") + kPhoneToken + ",second-secret", "--max-users=3",
+                      "--max-users-per-token=2", "--session-idle-timeout-s=0.5"});
   Phone phone(daemon);
+  Phone other(daemon, "second-secret");
   phone.send(make_batches("u1", walk(1))[0]);
   phone.send(make_batches("u2", walk(1))[0]);
   const auto third = make_batches("u3", walk(1));
-  const auto refused = phone.send(pdr::protocol::serialize_batch(third[0]));
-  EXPECT_EQ(refused.error_code, "too_many_users");
-  EXPECT_EQ(metric(daemon, "pdrd_sessions_live"), 2u);
-  std::this_thread::sleep_for(1500ms);  // u1 and u2 idle: saved and freed
+  const auto of_token = phone.send(pdr::protocol::serialize_batch(third[0]));
+  EXPECT_EQ(of_token.error_code, "too_many_users");
+  EXPECT_NE(of_token.detail.find("max-users-per-token"), std::string::npos) << of_token.detail;
+  EXPECT_FALSE(other.send(third[0]).duplicate) << "another token still has slots";
+  const auto fourth = make_batches("u4", walk(1));
+  const auto in_all = other.send(pdr::protocol::serialize_batch(fourth[0]));
+  EXPECT_EQ(in_all.error_code, "too_many_users");
+  EXPECT_NE(in_all.detail.find("max-users users"), std::string::npos) << in_all.detail;
+  EXPECT_EQ(metric(daemon, "pdrd_sessions_live"), 3u);
+  std::this_thread::sleep_for(1500ms);  // all idle: saved and freed, their slots with them
   EXPECT_EQ(metric(daemon, "pdrd_sessions_live"), 0u);
-  EXPECT_FALSE(phone.send(third[0]).duplicate);
-  EXPECT_EQ(metric(daemon, drops("too_many_users")), 1u);
+  EXPECT_FALSE(phone.send(fourth[0]).duplicate);
+  EXPECT_FALSE(phone.send(make_batches("u5", walk(1))[0]).duplicate);
+  EXPECT_EQ(metric(daemon, drops("too_many_users")), 2u);
   std::filesystem::remove_all(dir);
 }
 
