@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(pdrd VERSION 0.1 LANGUAGES CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -10,7 +11,9 @@ endif()
 
 option(PDR_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(PDR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(PDR_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(PDR_BUILD_TESTS "Build the test binaries (tests/unit, tests/daemon, tests/dataset)" ON)
+option(PDR_DATASET_TESTS "With PDR_BUILD_TESTS: also tests/dataset, which reads ../shared/datasets" ON)
+option(PDR_BENCHMARKS "Build the Google Benchmark targets (tests/bench)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(PDR_WERROR)
@@ -23,7 +26,6 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 
@@ -80,21 +82,45 @@ target_sources(pdr_server PRIVATE ${PDR_DASHBOARD_SOURCE})
 add_executable(pdrd server/main.cpp)
 target_link_libraries(pdrd PRIVATE pdr_server)
 
-enable_testing()
-include(GoogleTest)
-file(GLOB PDR_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
-add_executable(pdr_tests ${PDR_TEST_SOURCES})
-target_link_libraries(pdr_tests PRIVATE pdr_cli pdr_server GTest::gtest_main)
-add_dependencies(pdr_tests pdrd pdr)  # the integration tests start the real daemon and `pdr replay`
-# The daemon tests start this binary ($PDRD overrides it).
-target_compile_definitions(pdr_tests PRIVATE PDRD_BINARY="$<TARGET_FILE:pdrd>" PDR_BINARY="$<TARGET_FILE:pdr>")
-gtest_discover_tests(pdr_tests DISCOVERY_TIMEOUT 60)
+install(TARGETS pdrd pdr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES deploy/models/modes-default.json DESTINATION ${CMAKE_INSTALL_DATADIR}/pdrd)
+install(FILES README.md protocol/WIRE_PROTOCOL.md protocol/RECORDING_FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# Three test binaries: unit (core, protocol and the clients' libraries: neither the daemon nor
+# the datasets), dataset (reads ../shared) and daemon (the server library and the real pdrd and
+# pdr). ctest labels them unit, dataset and daemon; the daemon tests that also read the
+# datasets (suites named *DatasetTest) are daemon_dataset, which `ctest -L daemon` and
+# `-L dataset` both select (labels are regular expressions there).
+if(PDR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  set(kinds unit daemon)
+  if(PDR_DATASET_TESTS)
+    list(APPEND kinds dataset)
+  endif()
+  foreach(kind ${kinds})
+    file(GLOB sources CONFIGURE_DEPENDS tests/${kind}/*_test.cpp)
+    add_executable(pdr_${kind}_tests ${sources})
+    target_link_libraries(pdr_${kind}_tests PRIVATE pdr_cli GTest::gtest_main)
+  endforeach()
+  gtest_discover_tests(pdr_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  if(PDR_DATASET_TESTS)
+    gtest_discover_tests(pdr_dataset_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dataset)
+  endif()
+
+  target_link_libraries(pdr_daemon_tests PRIVATE pdr_server)
+  add_dependencies(pdr_daemon_tests pdrd pdr)  # they start the real daemon and `pdr replay`
+  # The daemon tests start these binaries ($PDRD overrides the daemon).
+  target_compile_definitions(pdr_daemon_tests PRIVATE PDRD_BINARY="$<TARGET_FILE:pdrd>" PDR_BINARY="$<TARGET_FILE:pdr>")
+  gtest_discover_tests(pdr_daemon_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*DatasetTest*" PROPERTIES LABELS daemon)
+  gtest_discover_tests(pdr_daemon_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*DatasetTest*"
+                       PROPERTIES LABELS daemon_dataset)
+endif()
 
 if(PDR_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB PDR_BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*_bench.cpp)
-  if(PDR_BENCH_SOURCES)
-    add_executable(pdr_bench ${PDR_BENCH_SOURCES})
-    target_link_libraries(pdr_bench PRIVATE pdr_io benchmark::benchmark_main)
-  endif()
+  add_executable(pdr_bench ${PDR_BENCH_SOURCES})
+  target_link_libraries(pdr_bench PRIVATE pdr_io benchmark::benchmark_main)
 endif()

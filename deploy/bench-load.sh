@@ -19,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-BUILD=${BUILD:-build-bench}
+BUILD=${BUILD:-build/release}
 PHONES=${PHONES:-"100 250 500 1000 1500 2000"}
 DURATION=${DURATION:-20}
 MODEL=${MODEL:-deploy/models/modes-default.json}  # "none": no motion-mode recognition
@@ -35,7 +35,7 @@ fi
 
 # A new build directory is configured Release; an existing one keeps its configuration.
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DPDR_BENCHMARKS=OFF > /dev/null
+  cmake --preset release -B "$BUILD" > /dev/null
 fi
 if [ -z "${SKIP_BUILD:-}" ]; then cmake --build "$BUILD" -j "$(nproc)" --target pdr pdrd > /dev/null; fi
 build_type=$(awk -F= '/^CMAKE_BUILD_TYPE:/ { print $2 }' "$BUILD/CMakeCache.txt")

@@ -3,7 +3,7 @@
 # chromium). Idempotent, no prompts: when everything is already installed it does nothing.
 set -euo pipefail
 packages=(
-  cmake g++ make pkg-config
+  cmake ninja-build g++ make pkg-config
   libboost1.74-dev
   libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev

@@ -5,8 +5,9 @@
 #
 #   bash deploy/install.sh            # PREFIX=/usr/local by default
 #
-# Installs: PREFIX/bin/pdrd and pdr, PREFIX/share/pdrd/modes-default.json, the README under
-# PREFIX/share/doc/pdrd, /etc/pdrd/pdrd.conf (data in /var/lib/pdrd), the system user pdrd,
+# Installs (`cmake --install`, CMakeLists.txt's install rules): PREFIX/bin/pdrd and pdr,
+# PREFIX/share/pdrd/modes-default.json, the README and protocol docs under PREFIX/share/doc/pdrd;
+# then /etc/pdrd/pdrd.conf (data in /var/lib/pdrd), the system user pdrd,
 # and /etc/systemd/system/pdrd.service (enabled and started when systemd runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,8 +25,8 @@ fi
 
 # Build as the calling user (the tree stays theirs); the browser test's chromium is not needed.
 deploy/install-deps.sh --no-test-browser
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-cmake --build build -j "$(nproc)" --target pdrd pdr
+cmake --preset release > /dev/null
+cmake --build --preset release -j "$(nproc)"
 
 if ! getent passwd pdrd > /dev/null; then
   $sudo useradd --system --user-group --home-dir /var/lib/pdrd --no-create-home \
@@ -35,11 +36,7 @@ fi
 
 # systemd's StateDirectory= makes it too; this is for running pdrd by hand without systemd.
 $sudo install -d -m 0750 -o pdrd -g pdrd /var/lib/pdrd
-$sudo install -D -m 0755 build/pdrd "$prefix/bin/pdrd"
-$sudo install -D -m 0755 build/pdr "$prefix/bin/pdr"
-$sudo install -D -m 0644 deploy/models/modes-default.json "$prefix/share/pdrd/modes-default.json"
-$sudo install -D -m 0644 README.md "$prefix/share/doc/pdrd/README.md"
-$sudo install -D -m 0644 protocol/WIRE_PROTOCOL.md "$prefix/share/doc/pdrd/WIRE_PROTOCOL.md"
+$sudo cmake --install build/release --prefix "$prefix"
 
 # The shipped defaults, with this installation's paths. The live file is the operator's: keep
 # it, and leave the new defaults beside it to compare.

@@ -5,8 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 deploy/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-cmake --build build -j "$(nproc)" --target pdr pdrd
+cmake --preset dev > /dev/null
+cmake --build --preset dev -j "$(nproc)" --target pdr pdrd
 echo "pdrd: dashboard http://127.0.0.1:8780/  health http://127.0.0.1:8780/healthz  data build/pdrd-data/"
-echo "      replay a walk into it: build/pdr replay ../shared/datasets/tyrex-attitude/Guillaume_Nexus5_NoDist_Texting --user alice"
-exec build/pdrd --config deploy/pdrd.conf --data-dir build/pdrd-data --mode-model deploy/models/modes-default.json
+echo "      replay a walk into it: build/dev/pdr replay ../shared/datasets/tyrex-attitude/Guillaume_Nexus5_NoDist_Texting --user alice"
+exec build/dev/pdrd --config deploy/pdrd.conf --data-dir build/pdrd-data --mode-model deploy/models/modes-default.json

@@ -3,7 +3,7 @@
 # docs/results.json (every evaluation's --json output, keyed by its command line), then
 # docs/accuracy.md, rendered from that file alone by docs/accuracy_md.py.
 #
-#   bash docs/make-results.sh                       # build/pdr, ../shared/datasets
+#   bash docs/make-results.sh                       # build/dev/pdr, ../shared/datasets
 #   PDR=/tmp/pdr DATASETS=/data/shared bash docs/make-results.sh
 #
 # Relative PDR= and DATASETS= paths are taken from the project root. Commit the two

@@ -18,7 +18,7 @@ struct EmbeddedFile {
   std::string_view etag;  // quoted, from the content's SHA-256
 };
 
-/// Every embedded file, by name (generated: build/generated/dashboard_files.cpp).
+/// Every embedded file, by name (generated: generated/dashboard_files.cpp in the build folder).
 std::span<const EmbeddedFile> embedded_files();
 
 /// The file served at `path` (no query): "/", "/dashboard" and "/dashboard/" are

@@ -12,7 +12,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "core/recording_replay.hpp"
-#include "tests/daemon_fixture.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using namespace std::chrono_literals;
 using namespace pdr::test;

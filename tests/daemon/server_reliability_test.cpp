@@ -11,7 +11,7 @@
 #include <numbers>
 #include <set>
 
-#include "tests/daemon_fixture.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using namespace std::chrono_literals;
 using namespace pdr::test;

@@ -9,7 +9,7 @@
 
 #include "core/mode_features.hpp"
 #include "core/mode_trainer.hpp"
-#include "mode_test_data.hpp"
+#include "tests/support/mode_test_data.hpp"
 
 namespace pdr {
 namespace {

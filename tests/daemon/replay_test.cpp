@@ -14,7 +14,7 @@
 #include "core/recording_replay.hpp"
 #include "protocol/recording_formats.hpp"
 #include "server/sequencer.hpp"
-#include "tests/daemon_fixture.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using namespace pdr::test;
 using nlohmann::json;

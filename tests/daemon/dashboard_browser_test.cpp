@@ -20,7 +20,7 @@
 
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/commands.hpp"
-#include "tests/daemon_fixture.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using namespace pdr::test;
 using nlohmann::json;

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/mode_test_data.hpp"
+#include "tests/support/mode_test_data.hpp"
 
 using namespace pdr;
 

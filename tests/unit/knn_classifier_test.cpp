@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/classifier_test_data.hpp"
+#include "tests/support/classifier_test_data.hpp"
 
 using namespace pdr;
 

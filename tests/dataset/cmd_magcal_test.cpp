@@ -7,7 +7,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/commands.hpp"
 #include "core/pipeline.hpp"
-#include "tests/capture_stdout.hpp"
+#include "tests/support/capture_stdout.hpp"
 
 TEST(CmdMagcalDatasetTest, JsonIsAUserCalibrationThePipelineTakesAsPrinted) {
   const auto datasets = pdr::io::datasets_dir();

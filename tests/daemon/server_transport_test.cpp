@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "tests/daemon_fixture.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using namespace std::chrono_literals;
 using namespace pdr::test;

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "tests/mode_test_data.hpp"
+#include "tests/support/mode_test_data.hpp"
 
 using namespace pdr;
 

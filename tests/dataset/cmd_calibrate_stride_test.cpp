@@ -8,7 +8,7 @@
 
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/commands.hpp"
-#include "tests/capture_stdout.hpp"
+#include "tests/support/capture_stdout.hpp"
 
 TEST(CmdCalibrateStrideDatasetTest, OneWalkCalibratesTheUsersOtherWalksBetterThanThePopulation) {
   const auto datasets = pdr::io::datasets_dir();

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/angle.hpp"
-#include "tests/heading_synthetic.hpp"
+#include "tests/support/heading_synthetic.hpp"
 
 using namespace pdr;
 

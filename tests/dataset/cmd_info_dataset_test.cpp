@@ -1,21 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "clients/io/datasets.hpp"
-#include "clients/pdr/commands.hpp"
-#include "tests/capture_stdout.hpp"
+#include "tests/support/run_info.hpp"
 
-namespace {
-
-// Runs `pdr info ARGS` in-process and returns its exit code and standard output.
-std::pair<int, std::string> run_info(const pdr::cli::Words& args) {
-  pdr::test::CaptureStdout capture;
-  const int code = pdr::cli::cmd_info(args);
-  return {code, capture.text()};
-}
-
-}  // namespace
+using pdr::test::run_info;
 
 TEST(CmdInfoDatasetTest, JsonDescribesAnIpinLogfile) {
   const auto datasets = pdr::io::datasets_dir();
@@ -39,8 +30,4 @@ TEST(CmdInfoDatasetTest, FindsRelativePathsInTheDatasetsFolder) {
   const auto [code, out] = run_info({"tyrex-attitude/calib_mag_Nexus5_d2"});
   EXPECT_EQ(code, 0);
   EXPECT_NE(out.find("format      tyrex-attitude"), std::string::npos) << out;
-}
-
-TEST(CmdInfoTest, MissingPathIsAnError) {
-  EXPECT_THROW(run_info({"/nonexistent/recording"}), std::exception);
 }

@@ -18,11 +18,11 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "core/recording_replay.hpp"
-#include "daemon_fixture.hpp"
 #include "protocol/sensor_logger.hpp"
 #include "protocol/sensor_server.hpp"
 #include "server/config.hpp"
 #include "server/net.hpp"
+#include "tests/support/daemon_fixture.hpp"
 
 using nlohmann::json;
 using pdr::RawSample;

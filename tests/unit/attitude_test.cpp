@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/angle.hpp"
-#include "tests/heading_synthetic.hpp"
+#include "tests/support/heading_synthetic.hpp"
 
 using namespace pdr;
 

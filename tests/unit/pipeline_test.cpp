@@ -1,0 +1,255 @@
+#include "core/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "clients/pdr/mode_dataset.hpp"
+#include "core/angle.hpp"
+#include "tests/support/pipeline_runs.hpp"
+
+using namespace pdr;
+using namespace pdr::test;  // tests/support/pipeline_runs.hpp
+
+namespace {
+
+// A phone held flat in front (screen up, top pointing where the walker goes) by someone walking
+// north at `step_hz` steps per second and turning clockwise at `turn_rad_s` from t = 0: vertical
+// acceleration bounces once per step, the field points north and down (dip 60 degrees).
+// `yaw_sway_rad`: the phone also turns left and right with the trunk, once per stride.
+std::vector<RawSample> synthetic_walk(double duration_s, double step_hz, double t0_s = 0, double turn_rad_s = 0,
+                                      double yaw_sway_rad = 0) {
+  std::vector<RawSample> samples;
+  const double horizontal = 47.0 * std::cos(M_PI / 3), down = 47.0 * std::sin(M_PI / 3);
+  for (int i = 0; i < static_cast<int>(duration_s * 200); ++i) {
+    const double t = t0_s + i / 200.0;
+    const double heading = turn_rad_s * (t - t0_s) + yaw_sway_rad * std::sin(M_PI * step_hz * t);
+    const double heading_rate = turn_rad_s + yaw_sway_rad * M_PI * step_hz * std::cos(M_PI * step_hz * t);
+    const double bounce = 2.5 * std::sin(2 * M_PI * step_hz * t);
+    const double sway = 0.8 * std::sin(M_PI * step_hz * t);  // lateral, once per stride
+    samples.push_back({SensorType::Accelerometer, t, {sway, 0.3 * bounce, 9.81 + bounce}});
+    samples.push_back({SensorType::Gyroscope, t, {0, 0, -heading_rate}});  // clockwise: about -up
+    const Eigen::Vector3d field(-horizontal * std::sin(heading), horizontal * std::cos(heading), -down);
+    if (i % 4 == 0) samples.push_back({SensorType::Magnetometer, t, field});
+  }
+  return samples;
+}
+
+bool has_notice(const std::vector<PipelineEvent>& events, const std::string& code) {
+  for (const auto& e : events) {
+    if (const auto* n = std::get_if<NoticeEvent>(&e); n && n->code == code) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(PipelineTest, CountsTheStepsOfASyntheticWalkAndMovesAlongOneDirection) {
+  Pipeline p(holding());
+  const auto track = positions(run(p, synthetic_walk(20, 2.0)));
+  int steps = 0;
+  for (const auto& e : track) steps += e.steps;
+  EXPECT_NEAR(steps, 40, 3);
+  ASSERT_FALSE(track.empty());
+  const auto& last = track.back();
+  const double distance = std::hypot(last.east_m, last.north_m);
+  EXPECT_NEAR(distance, p.diagnostics().distance_m, 0.05 * distance) << "a straight walk";
+  EXPECT_GT(distance, 0.4 * steps);
+  EXPECT_LT(distance, 1.0 * steps);
+  for (const auto& e : track) {
+    EXPECT_TRUE(std::isfinite(e.east_m) && std::isfinite(e.north_m) && std::isfinite(e.heading_deg));
+    EXPECT_EQ(e.mode, (MotionMode{MovementState::Walking, Pose::Holding}));
+  }
+}
+
+TEST(PipelineTest, FreesTheHeadingOfEachStepOfTheTrunksSway) {
+  // Walking north while the phone turns 10 degrees left and right with the trunk: one step's
+  // heading leans one way, the next the other (core/step_sway_filter). Without a lever arm: the
+  // lead it adds for the sway's turn rate would cancel most of the lean here.
+  const auto samples = synthetic_walk(30, 2.0, 0, 0, deg_to_rad(10));
+  PipelineSettings with = holding();
+  with.lever_arm.forward_m = {0, 0, 0, 0};
+  PipelineSettings without = with;
+  without.step_sway.max_gap_s = 0;
+  Pipeline p_with(with), p_without(without);
+  const auto filtered = positions(run(p_with, samples)), swaying = positions(run(p_without, samples));
+  ASSERT_EQ(filtered.size(), swaying.size());
+  ASSERT_GT(filtered.size(), 40u);
+  const auto spread_deg = [](const std::vector<PositionEvent>& track) {
+    double lo = 180, hi = -180;
+    for (std::size_t i = track.size() / 2; i < track.size(); ++i) {  // the heading settled
+      const double h = std::remainder(track[i].heading_deg, 360.0);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+    return hi - lo;
+  };
+  EXPECT_GT(spread_deg(swaying), 4.0);
+  EXPECT_LT(spread_deg(filtered), 0.25 * spread_deg(swaying));
+}
+
+TEST(PipelineTest, HeadsWhereAPhoneHeldInFrontMovesInATurn) {
+  // Turning clockwise at 0.5 rad/s: a phone 0.3 m ahead of the turning axis moves at
+  // atan(0.3 * 0.5 / v) clockwise of where it points; at the ear it moves where it points.
+  const double turn_rad_s = 0.5;
+  const auto samples = synthetic_walk(30, 2.0, 0, turn_rad_s);
+  for (const Pose pose : {Pose::Holding, Pose::Calling}) {
+    PipelineSettings with = holding(), without = holding();
+    with.forced_mode = without.forced_mode = MotionMode{MovementState::Walking, pose};
+    without.lever_arm.forward_m = {0, 0, 0, 0};
+    Pipeline p_with(with), p_without(without);
+    const auto led = positions(run(p_with, samples)), pointed = positions(run(p_without, samples));
+    ASSERT_EQ(led.size(), pointed.size());
+    ASSERT_GT(led.size(), 40u);
+    for (std::size_t i = led.size() / 2; i < led.size(); ++i) {  // the turn under way
+      ASSERT_GT(led[i].length_m, 0);
+      const double speed_m_s = led[i].length_m / (led[i].t_s - led[i - 1].t_s);
+      const double expected_deg = pose == Pose::Holding ? rad_to_deg(std::atan(0.3 * turn_rad_s / speed_m_s)) : 0.0;
+      EXPECT_NEAR(rad_to_deg(wrap_angle(deg_to_rad(led[i].heading_deg - pointed[i].heading_deg))), expected_deg, 0.5)
+          << to_string(pose) << " at " << led[i].t_s << " s";
+    }
+  }
+}
+
+TEST(PipelineTest, DropsAndCountsNonFiniteSamplesWithoutChangingTheTrack) {
+  auto samples = synthetic_walk(10, 2.0);
+  Pipeline clean(holding());
+  const auto reference = positions(run(clean, samples));
+  for (std::size_t i = 100; i < samples.size(); i += 97) {
+    samples.insert(samples.begin() + static_cast<std::ptrdiff_t>(i), RawSample{SensorType::Accelerometer, NAN, {0, 0, 0}});
+  }
+  samples.push_back({SensorType::Gyroscope, 1.0, {NAN, 0, 0}});
+  Pipeline dirty(holding());
+  const auto track = positions(run(dirty, samples));
+  EXPECT_GE(dirty.diagnostics().samples_dropped, samples.size() / 97);
+  ASSERT_EQ(track.size(), reference.size());
+  for (std::size_t i = 0; i < track.size(); ++i) EXPECT_NEAR(track[i].north_m, reference[i].north_m, 1e-9);
+}
+
+TEST(PipelineTest, RejectsABadCalibrationNamingTheFieldAndKeepsTheOldOne) {
+  Pipeline p;
+  p.apply_calibration({{"declination_deg", 3.0}, {"stride", {{"Pocket", {{"a", 0.2}, {"b", 0.01}, {"c", 0.3}}}}}});
+  EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
+  try {
+    p.apply_calibration({{"declination_deg", "north"}});
+    FAIL() << "accepted a text declination";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("declination_deg"), std::string::npos);
+  }
+  EXPECT_THROW(p.apply_calibration({{"stride", {{"Hopping", {{"a", 1}, {"b", 0}, {"c", 0}}}}}}), std::invalid_argument);
+  EXPECT_THROW(p.apply_calibration({{"colour", 1}}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
+  EXPECT_DOUBLE_EQ(p.calibration().stride.params(Pose::Pocket).c, 0.3);
+}
+
+// A phone that stamps samples with Unix-epoch seconds walks the same track as one that
+// stamps them with its uptime: a double keeps well under a microsecond at 1.7e9 s.
+TEST(PipelineTest, UnixEpochTimestampsGiveTheSameTrack) {
+  const auto samples = synthetic_walk(30, 2.0, 0, deg_to_rad(6));
+  auto shifted = samples;
+  constexpr double kEpoch_s = 1.7e9;
+  for (auto& s : shifted) s.t_s += kEpoch_s;
+  Pipeline uptime(holding()), epoch(holding());
+  const auto want = positions(run(uptime, samples));
+  const auto got = positions(run(epoch, shifted));
+  ASSERT_GT(want.size(), 20u);
+  ASSERT_EQ(got.size(), want.size());
+  EXPECT_EQ(epoch.diagnostics().samples_dropped, 0u);
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_NEAR(got[i].t_s - kEpoch_s, want[i].t_s, 1e-5) << i;
+    EXPECT_NEAR(got[i].east_m, want[i].east_m, 1e-3) << i;
+    EXPECT_NEAR(got[i].north_m, want[i].north_m, 1e-3) << i;
+  }
+}
+
+TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
+  Pipeline first(holding());
+  first.apply_calibration({{"declination_deg", 1.5}});
+  const auto before = positions(run(first, synthetic_walk(10, 2.0)));
+  ASSERT_FALSE(before.empty());
+  const nlohmann::json snap = first.snapshot();
+
+  Pipeline second(holding());
+  second.restore(nlohmann::json::parse(snap.dump()));
+  EXPECT_DOUBLE_EQ(second.calibration().declination_deg, 1.5);
+  EXPECT_EQ(second.diagnostics().steps, first.diagnostics().steps);
+  const auto after = positions(run(second, synthetic_walk(10, 2.0, 100.0)));
+  ASSERT_FALSE(after.empty());
+  // The first step after the restore starts from the last position before it.
+  const double jump = std::hypot(after.front().east_m - before.back().east_m, after.front().north_m - before.back().north_m);
+  EXPECT_LT(jump, 1.5);
+  EXPECT_THROW(second.restore({{"version", 99}}), std::invalid_argument);
+  EXPECT_THROW(second.restore({{"version", 1}}), std::invalid_argument);
+}
+
+// A turning walk, with a hard iron the pipeline learns on the way.
+TEST(PipelineTest, AStateResumesTheVeryWalkThatWasNotCut) {
+  auto samples = synthetic_walk(40, 1.8, 5.0, 0.25, 0.1);
+  for (auto& s : samples) {
+    if (s.sensor == SensorType::Magnetometer) s.value += Eigen::Vector3d(30, -20, 45);
+  }
+  expect_a_cut_walk_is_the_same(holding(), {{"declination_deg", 1.5}}, samples);
+}
+
+// A state that does not fit the pipeline is refused whole, and the pipeline goes on as it was.
+TEST(PipelineTest, AStateThatDoesNotFitIsRefusedAndChangesNothing) {
+  PipelineSettings with_model;
+  with_model.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));
+  Pipeline recognising(with_model);
+  run(recognising, synthetic_walk(10, 2.0));
+  const std::string state = recognising.state();
+
+  Pipeline p(holding());
+  run(p, synthetic_walk(10, 2.0, 50.0));
+  const std::string before = p.state();
+  EXPECT_THROW(p.resume(state), std::invalid_argument) << "a state with a recogniser, into a pipeline without";
+  EXPECT_EQ(p.state(), before);
+
+  PipelineSettings other_rate = holding();
+  other_rate.conditioning.output_rate_hz = 50;
+  Pipeline slower(other_rate);
+  EXPECT_THROW(slower.resume(before), std::invalid_argument) << "buffers sized for another rate";
+  EXPECT_THROW(p.resume(std::string_view(before).substr(0, before.size() - 1)), std::invalid_argument);
+  EXPECT_THROW(p.resume(before + '\0'), std::invalid_argument);
+  EXPECT_EQ(p.state(), before);
+  p.resume(before);
+  EXPECT_EQ(p.state(), before);
+}
+
+TEST(PipelineTest, ResetStartsFromTheGivenPointAndHeading) {
+  Pipeline p(holding());
+  p.reset({100.0, -50.0, 90.0, true});
+  const auto track = positions(run(p, synthetic_walk(10, 2.0)));
+  ASSERT_GT(track.size(), 5u);
+  EXPECT_NEAR(track.front().heading_deg, 90.0, 1e-6) << "the known start heading is taken as given";
+  EXPECT_GT(track.back().east_m, 100.0 + 0.3 * static_cast<double>(track.size()) * 0.5);
+  EXPECT_NEAR(track.back().north_m, -50.0, 0.25 * (track.back().east_m - 100.0));
+}
+
+TEST(PipelineTest, SurvivesAClockJumpAndSaysSo) {
+  auto samples = synthetic_walk(10, 2.0, 500.0);
+  const auto later = synthetic_walk(10, 2.0, 3.0);  // the phone rebooted: its clock restarts
+  samples.insert(samples.end(), later.begin(), later.end());
+  Pipeline p(holding());
+  const auto events = run(p, samples);
+  EXPECT_TRUE(has_notice(events, "clock_jump"));
+  EXPECT_EQ(p.diagnostics().clock_jumps, 1u);
+  const auto track = positions(events);
+  int steps = 0;
+  for (const auto& e : track) steps += e.steps;
+  EXPECT_NEAR(steps, 40, 5) << "both halves counted";
+}
+
+TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
+  auto samples = synthetic_walk(10, 2.0);
+  std::erase_if(samples, [](const RawSample& s) { return s.sensor == SensorType::Gyroscope; });
+  Pipeline p(holding());
+  const auto events = run(p, samples);
+  EXPECT_TRUE(has_notice(events, "no_gyroscope"));
+  EXPECT_FALSE(has_notice(events, "no_magnetometer"));
+  EXPECT_FALSE(positions(events).empty()) << "steps still come from the accelerometer";
+}
