@@ -32,11 +32,16 @@ find_library(LIBSVM_LIBRARY svm REQUIRED)
 # Datasets live beside the project, never inside it (see README).
 set(PDR_DATASETS_DIR "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH "Shared real recordings")
 
-# core: the PDR library. Pure computation: no I/O, threads or global state.
+# core: the PDR library that runs live. Pure computation: no I/O, threads or global state.
 file(GLOB PDR_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(pdr_core STATIC ${PDR_CORE_SOURCES})
 target_include_directories(pdr_core PUBLIC ${CMAKE_SOURCE_DIR} ${LIBSVM_INCLUDE_DIR})
 target_link_libraries(pdr_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY})
+
+# core/offline: what only training and evaluation use (the daemon never links it).
+file(GLOB PDR_OFFLINE_SOURCES CONFIGURE_DEPENDS core/offline/*.cpp)
+add_library(pdr_offline STATIC ${PDR_OFFLINE_SOURCES})
+target_link_libraries(pdr_offline PUBLIC pdr_core)
 
 # protocol: wire and file formats, parsed from bytes, no I/O.
 file(GLOB PDR_PROTOCOL_SOURCES CONFIGURE_DEPENDS protocol/*.cpp)
@@ -54,22 +59,29 @@ target_compile_definitions(pdr_io PRIVATE PDR_DEFAULT_DATASETS_DIR="${PDR_DATASE
 file(GLOB PDR_CLI_SOURCES CONFIGURE_DEPENDS clients/pdr/*.cpp)
 list(REMOVE_ITEM PDR_CLI_SOURCES ${CMAKE_SOURCE_DIR}/clients/pdr/main.cpp)
 add_library(pdr_cli STATIC ${PDR_CLI_SOURCES})
-target_link_libraries(pdr_cli PUBLIC pdr_io pdr_server)  # replay and load use server/client.hpp
+target_link_libraries(pdr_cli PUBLIC pdr_io pdr_offline pdr_net)  # replay and load use server/client.hpp
 add_executable(pdr clients/pdr/main.cpp)
 target_link_libraries(pdr PRIVATE pdr_cli)
 
-# server: the daemon pdrd (Boost.Asio/Beast); its parts are a library so that tests and the
-# clients can use them. Asio and Beast are compiled once (server/boost_sources.cpp).
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+
+# net: Asio and Beast compiled once (server/boost_sources.cpp) and the phone-side client of the
+# wire protocol, shared by pdrd and by `pdr replay` and `pdr load`, which need no SQLite.
+add_library(pdr_net STATIC server/boost_sources.cpp server/client.cpp)
+target_include_directories(pdr_net PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pdr_net PUBLIC Boost::headers Threads::Threads)
+target_compile_definitions(pdr_net PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
+                                          BOOST_ASIO_NO_DEPRECATED)
+
+# server: the daemon pdrd; its parts are a library so that the daemon tests can use them.
 file(GLOB PDR_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
-list(REMOVE_ITEM PDR_SERVER_SOURCES ${CMAKE_SOURCE_DIR}/server/main.cpp)
+list(REMOVE_ITEM PDR_SERVER_SOURCES ${CMAKE_SOURCE_DIR}/server/main.cpp ${CMAKE_SOURCE_DIR}/server/boost_sources.cpp
+                 ${CMAKE_SOURCE_DIR}/server/client.cpp)
 add_library(pdr_server STATIC ${PDR_SERVER_SOURCES})
-target_link_libraries(pdr_server PUBLIC pdr_protocol Boost::headers spdlog::spdlog SQLite::SQLite3 Threads::Threads)
-target_compile_definitions(pdr_server PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
-                                             BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(pdr_server PUBLIC pdr_protocol pdr_net spdlog::spdlog SQLite::SQLite3)
 # The web dashboard (clients/dashboard/) is compiled into pdr_server: an installed pdrd needs no path.
 file(GLOB PDR_DASHBOARD_FILES CONFIGURE_DEPENDS clients/dashboard/*)
 set(PDR_DASHBOARD_SOURCE ${CMAKE_BINARY_DIR}/generated/dashboard_files.cpp)

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/recording.hpp"
-#include "core/track_alignment.hpp"
+#include "core/offline/track_alignment.hpp"
 
 namespace pdr::cli {
 

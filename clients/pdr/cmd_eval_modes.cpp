@@ -18,7 +18,7 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/mode_dataset.hpp"
-#include "core/mode_evaluation.hpp"
+#include "core/offline/mode_evaluation.hpp"
 #include "core/mode_recognizer.hpp"
 
 namespace pdr::cli {

@@ -20,7 +20,7 @@
 #include "clients/pdr/pipeline_positions.hpp"
 #include "core/error_stats.hpp"
 #include "core/magnetometer_calibration_json.hpp"
-#include "core/track_alignment.hpp"
+#include "core/offline/track_alignment.hpp"
 
 namespace pdr::cli {
 

@@ -9,7 +9,7 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/mode_dataset.hpp"
-#include "core/mode_trainer.hpp"
+#include "core/offline/mode_trainer.hpp"
 
 namespace pdr::cli {
 

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "core/mode_model.hpp"
-#include "core/mode_trainer.hpp"
+#include "core/offline/mode_trainer.hpp"
 #include "core/recording.hpp"
 #include "protocol/mode_labels.hpp"
 

@@ -10,7 +10,7 @@
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/conditioning.hpp"
-#include "core/mode_evaluation.hpp"
+#include "core/offline/mode_evaluation.hpp"
 #include "core/mode_recognizer.hpp"
 
 using namespace pdr;

@@ -16,7 +16,7 @@
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/recording_replay.hpp"
-#include "core/track_alignment.hpp"
+#include "core/offline/track_alignment.hpp"
 #include "tests/support/pipeline_runs.hpp"
 
 using namespace pdr;

@@ -38,12 +38,10 @@ find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 
 # The parsers and everything they reach: protocol/, core/ (the calibration check builds a
-# Pipeline) but for what only training and evaluation use, the daemon's config parser and the
-# dataset folder names. A static library, so that each target links only the objects it uses.
+# Pipeline; core/offline/, what only training and evaluation use, is left out), the daemon's
+# config parser and the dataset folder names. A static library, so that each target links only
+# the objects it uses.
 file(GLOB PDR_FUZZ_PROJECT_SOURCES CONFIGURE_DEPENDS ${PDR_ROOT}/protocol/*.cpp ${PDR_ROOT}/core/*.cpp)
-foreach(offline_only knn_classifier mlp_classifier mode_evaluation mode_trainer track_alignment)
-  list(REMOVE_ITEM PDR_FUZZ_PROJECT_SOURCES ${PDR_ROOT}/core/${offline_only}.cpp)
-endforeach()
 list(APPEND PDR_FUZZ_PROJECT_SOURCES ${PDR_ROOT}/server/config.cpp ${PDR_ROOT}/clients/io/dataset_names.cpp)
 add_library(pdr_fuzz_project STATIC ${PDR_FUZZ_PROJECT_SOURCES})
 target_include_directories(pdr_fuzz_project PUBLIC ${PDR_ROOT} ${LIBSVM_INCLUDE_DIR})

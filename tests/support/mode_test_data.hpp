@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/mode_trainer.hpp"
+#include "core/offline/mode_trainer.hpp"
 
 namespace pdr::test {
 

@@ -1,4 +1,4 @@
-#include "core/knn_classifier.hpp"
+#include "core/offline/knn_classifier.hpp"
 
 #include <gtest/gtest.h>
 

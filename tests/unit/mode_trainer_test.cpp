@@ -1,4 +1,4 @@
-// Unit tests for core/mode_trainer.cpp: grouped cross-validation and the one-standard-error rule.
+// Unit tests for core/offline/mode_trainer.cpp: grouped cross-validation and the one-standard-error rule.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/mode_features.hpp"
-#include "core/mode_trainer.hpp"
+#include "core/offline/mode_trainer.hpp"
 #include "tests/support/mode_test_data.hpp"
 
 namespace pdr {

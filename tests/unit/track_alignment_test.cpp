@@ -1,4 +1,4 @@
-#include "core/track_alignment.hpp"
+#include "core/offline/track_alignment.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/mode_evaluation.hpp"
+#include "core/offline/mode_evaluation.hpp"
 
 #include <algorithm>
 #include <map>

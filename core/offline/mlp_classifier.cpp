@@ -1,4 +1,4 @@
-#include "core/mlp_classifier.hpp"
+#include "core/offline/mlp_classifier.hpp"
 
 #include <cmath>
 #include <map>

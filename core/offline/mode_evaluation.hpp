@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "core/knn_classifier.hpp"
-#include "core/mlp_classifier.hpp"
-#include "core/mode_trainer.hpp"
+#include "core/offline/knn_classifier.hpp"
+#include "core/offline/mlp_classifier.hpp"
+#include "core/offline/mode_trainer.hpp"
 
 namespace pdr {
 

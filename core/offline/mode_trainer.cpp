@@ -1,4 +1,4 @@
-#include "core/mode_trainer.hpp"
+#include "core/offline/mode_trainer.hpp"
 
 #include <algorithm>
 #include <cmath>
