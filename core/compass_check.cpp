@@ -30,16 +30,16 @@ void CompassCheck::add(double t_s, double gyro_rotation_rad, double north_rad) {
 }
 
 void CompassCheck::judge() {
-  double low = window_.front().gyro_rad, high = low, sin_sum = 0, cos_sum = 0;
+  double low = window_.front().gyro_rad, high = low;
+  CircularMean north;
   for (std::size_t i = 0; i < window_.size(); ++i) {
     const Stride& s = window_[i];
     low = std::min(low, s.gyro_rad);
     high = std::max(high, s.gyro_rad);
-    sin_sum += std::sin(s.north_rad);
-    cos_sum += std::cos(s.north_rad);
+    north.add(s.north_rad);
   }
   if (high - low < settings_.min_span_rad) return;  // straight on: nothing to judge by
-  const double mean = std::atan2(sin_sum, cos_sum);
+  const double mean = north.value();
   double squares = 0;
   for (std::size_t i = 0; i < window_.size(); ++i) squares += std::pow(wrap_angle(window_[i].north_rad - mean), 2);
   spread_rad_ = std::sqrt(squares / static_cast<double>(window_.size()));

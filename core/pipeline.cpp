@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/angle.hpp"
 #include "core/magnetometer_calibration_json.hpp"
 #include "core/state_archive.hpp"
 
@@ -10,8 +11,6 @@ namespace pdr {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr double kDegToRad = M_PI / 180.0;
 // The frames of a step the detector gives out late: a walk's first steps come out when the
 // recognizer has seen the walk, up to the detector's history after their peaks (6.3 s at
 // most on the shared recordings).
@@ -23,11 +22,6 @@ constexpr double kClockJumpBack_s = 2.0;
 // Phone magnetometers measure up to about 5,000 microtesla: a larger hard iron in a snapshot is
 // not one a phone could have.
 constexpr double kMaxLearntHardIron_ut = 5000;
-
-double wrap_deg(double deg) {
-  deg = std::fmod(deg, 360.0);
-  return deg < 0 ? deg + 360.0 : deg;
-}
 
 // Barometric height difference (international standard atmosphere), metres.
 double height_above(double pressure_hpa, double reference_hpa) {
@@ -252,13 +246,13 @@ void Pipeline::on_step(const StepEvent& step) {
   const std::span<const ImuFrame> since_t0(stride_scratch_);
   const HeadingEstimate h = heading_.update(since_t0.first(stride_frames), mode_.pose);
 
-  double heading_deg = std::isfinite(h.heading_rad) ? h.heading_rad * kRadToDeg : NAN;
+  double heading_deg = std::isfinite(h.heading_rad) ? rad_to_deg(h.heading_rad) : NAN;
   if (std::isfinite(heading_deg) && heading_offset_pending_) {
-    heading_offset_rad_ = (start_.heading_deg - heading_deg) * kDegToRad;
+    heading_offset_rad_ = deg_to_rad(start_.heading_deg - heading_deg);
     heading_offset_pending_ = false;
   }
   // Nothing usable (no magnetometer yet, too few frames): hold the last direction.
-  heading_deg = std::isfinite(heading_deg) ? wrap_deg(heading_deg + heading_offset_rad_ * kRadToDeg) : last_heading_deg_;
+  heading_deg = std::isfinite(heading_deg) ? wrap_degrees(heading_deg + rad_to_deg(heading_offset_rad_)) : last_heading_deg_;
   last_heading_deg_ = heading_deg;
   if (h.magnetically_disturbed != disturbed_) {
     disturbed_ = h.magnetically_disturbed;
@@ -283,8 +277,8 @@ void Pipeline::on_step(const StepEvent& step) {
   const double forward_m = settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)];
   const auto turn_rate = forward_m != 0 ? turn_rate_rad_s(since_t0) : std::nullopt;
   const double lead_rad = turn_rate ? lever_arm_lead_rad(forward_m, *turn_rate, length_m / step.period_s) : 0.0;
-  e.heading_deg = wrap_deg(step_sway_.filter(step.t_s, heading_deg + lead_rad * kRadToDeg, step.steps));
-  const double psi = e.heading_deg * kDegToRad;
+  e.heading_deg = wrap_degrees(step_sway_.filter(step.t_s, heading_deg + rad_to_deg(lead_rad), step.steps));
+  const double psi = deg_to_rad(e.heading_deg);
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);
   const double heading_sigma = std::isfinite(h.uncertainty_rad) ? h.uncertainty_rad : M_PI;
@@ -296,7 +290,7 @@ void Pipeline::on_step(const StepEvent& step) {
   e.steps = step.steps;
   e.mode = mode_;
   e.position_sigma_m = std::sqrt(position_variance_m2_);
-  e.heading_sigma_deg = heading_sigma * kRadToDeg;
+  e.heading_sigma_deg = rad_to_deg(heading_sigma);
   e.height_m = height_m_;
   ++counters_.positions_out;
   counters_.steps += static_cast<std::size_t>(step.steps);
@@ -325,7 +319,7 @@ void Pipeline::apply_calibration(const nlohmann::json& calibration) {
 
 void Pipeline::restart_heading() {
   HeadingEstimator::Settings heading_settings = settings_.heading;
-  heading_settings.declination_rad = calibration_.declination_deg * kDegToRad;
+  heading_settings.declination_rad = deg_to_rad(calibration_.declination_deg);
   heading_ = HeadingEstimator(heading_settings);
 }
 

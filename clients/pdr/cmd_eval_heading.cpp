@@ -173,13 +173,11 @@ double fit_room_north(const std::vector<ImuFrame>& frames, const std::vector<Moc
     azimuths.push_back(std::atan2(m_room.x(), m_room.y()));
   }
   const auto circular_mean = [&](double centre, double window) {
-    double s = 0, c = 0;
+    CircularMean mean;
     for (double a : azimuths) {
-      if (std::abs(wrap_angle(a - centre)) > window) continue;
-      s += std::sin(a);
-      c += std::cos(a);
+      if (std::abs(wrap_angle(a - centre)) <= window) mean.add(a);
     }
-    return std::atan2(s, c);
+    return mean.value();
   };
   const double first = circular_mean(0, 4);  // every sample
   return circular_mean(first, deg_to_rad(30));
@@ -211,22 +209,6 @@ double stride_period_s(const std::vector<ImuFrame>& frames, const std::vector<St
     }
   }
   return best_lag_s;
-}
-
-// The angle c minimising sum |wrap(a - c)| over the samples (searched among the samples
-// themselves): unlike the circular mean it ignores strides whose direction came out reversed.
-// 0 when empty.
-double circular_median(const std::vector<double>& angles) {
-  double best = 0, best_cost = std::numeric_limits<double>::infinity();
-  for (double c : angles) {
-    double cost = 0;
-    for (double a : angles) cost += std::abs(wrap_angle(a - c));
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = c;
-    }
-  }
-  return best;
 }
 
 // The captured phone's horizontal displacement between two conditioned-frame times (shifted

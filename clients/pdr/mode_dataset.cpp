@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <numbers>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/files.hpp"
 #include "clients/io/load_recording.hpp"
+#include "core/angle.hpp"
 #include "core/conditioning.hpp"
 
 namespace pdr::cli {
@@ -100,22 +100,21 @@ std::string subject_of(const Recording& r, const std::string& folder) {
 }  // namespace
 
 std::vector<Eigen::Matrix3d> pose_rotations(Pose pose) {
-  constexpr double deg = std::numbers::pi / 180;
   auto about = [](double angle, const Eigen::Vector3d& axis) { return Eigen::AngleAxisd(angle, axis).toRotationMatrix(); };
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
   switch (pose) {
     case Pose::Holding:  // screen up, tilted towards the face more or less
-      return {about(-15 * deg, x), about(15 * deg, x), about(30 * deg, x), about(-15 * deg, y), about(15 * deg, y)};
+      return {about(deg_to_rad(-15), x), about(deg_to_rad(15), x), about(deg_to_rad(30), x), about(deg_to_rad(-15), y), about(deg_to_rad(15), y)};
     case Pose::Calling:  // the other ear, and the phone more or less upright
-      return {about(180 * deg, y), about(-20 * deg, z), about(20 * deg, z)};
+      return {about(deg_to_rad(180), y), about(deg_to_rad(-20), z), about(deg_to_rad(20), z)};
     case Pose::Pocket:  // upside down, screen towards or away from the leg
-      return {about(180 * deg, x), about(180 * deg, y), about(180 * deg, z)};
+      return {about(deg_to_rad(180), x), about(deg_to_rad(180), y), about(deg_to_rad(180), z)};
     case Pose::Swinging:
       // The hanging hand holds the phone flat against the palm, face parallel to the thigh:
       // the screen normal (z) stays across the body, and the phone's top may point down the arm,
       // forwards, backwards (tyrex has both x and y down) or up, screen in or out. Turning z
       // down would make it a phone lying flat, which is Holding's signature.
-      return {about(90 * deg, z), about(180 * deg, z), about(270 * deg, z), about(180 * deg, x), about(180 * deg, y)};
+      return {about(deg_to_rad(90), z), about(deg_to_rad(180), z), about(deg_to_rad(270), z), about(deg_to_rad(180), x), about(deg_to_rad(180), y)};
   }
   return {};
 }
