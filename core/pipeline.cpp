@@ -157,8 +157,18 @@ void Pipeline::on_frame(ImuFrame frame) {
   ++counters_.frames;
   counters_.has_gyro = frame.has_gyro;
   counters_.has_mag = frame.has_mag;
+  watch_sensors(frame);
+  if (frame.has_mag) calibrate_magnetometer(frame);
+  if (recognizer_) {
+    if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, decision->smoothed);
+  }
+  recent_frames_.push_back(frame);
+  heading_.feed(frame);
+  if (auto step = step_detector_.update(frame)) on_step(*step);
+}
 
-  // Missing sensors: say so once, after a while, and again when they come back.
+// Missing sensors: say so once, after a while, and again when they come back.
+void Pipeline::watch_sensors(const ImuFrame& frame) {
   auto track_missing = [&](bool present, std::optional<double>& since, bool& sent, const char* code,
                            const char* what) {
     if (present) {
@@ -177,50 +187,46 @@ void Pipeline::on_frame(ImuFrame frame) {
   };
   track_missing(frame.has_gyro, gyro_missing_since_s_, gyro_notice_sent_, "no_gyroscope", "gyroscope");
   track_missing(frame.has_mag, mag_missing_since_s_, mag_notice_sent_, "no_magnetometer", "magnetometer");
+}
 
-  if (frame.has_mag) {
-    if (calibration_.magnetometer) {
-      frame.mag = apply(*calibration_.magnetometer, frame.mag);
-    } else {
-      const Eigen::Vector3d raw = frame.mag;
-      if (online_mag_.update(raw)) {
-        const MagCalibration& c = online_mag_.calibration();
+// The user's calibration where there is one; else the ellipsoid fit learnt online once the
+// phone has turned through enough directions, and before that the hard iron the gyroscope's
+// turns reveal. Then the hard iron a calibration leaves over, followed from the walk's turns.
+void Pipeline::calibrate_magnetometer(ImuFrame& frame) {
+  if (calibration_.magnetometer) {
+    frame.mag = apply(*calibration_.magnetometer, frame.mag);
+  } else {
+    const Eigen::Vector3d raw = frame.mag;
+    if (online_mag_.update(raw)) {
+      const MagCalibration& c = online_mag_.calibration();
+      notice(frame.t_s, "mag_calibrated",
+             std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
+                 std::to_string(c.coverage));
+      hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
+      heading_.forget_magnetic_reference();  // the field's strength and dip change with the fit
+    }
+    const bool fitted = online_mag_.calibration().model != MagModel::None;
+    if (settings_.gyro_hard_iron && !fitted) {
+      gyro_iron_.update(frame);
+      if (gyro_iron_.converged() != gyro_iron_in_use_) {
+        gyro_iron_in_use_ = gyro_iron_.converged();
+        heading_.forget_magnetic_reference();
+      }
+      if (gyro_iron_in_use_ && !gyro_iron_announced_) {
+        gyro_iron_announced_ = true;
+        const auto& s = gyro_iron_.state();
         notice(frame.t_s, "mag_calibrated",
-               std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
-                   std::to_string(c.coverage));
-        hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
-        heading_.forget_magnetic_reference();  // the field's strength and dip change with the fit
+               "hard iron from the gyroscope's turns: offset " + std::to_string(s.offset_ut.norm()) +
+                   " uT after " + std::to_string(s.rotation_seen_deg) + " degrees of rotation");
       }
-      const bool fitted = online_mag_.calibration().model != MagModel::None;
-      if (settings_.gyro_hard_iron && !fitted) {
-        gyro_iron_.update(frame);
-        if (gyro_iron_.converged() != gyro_iron_in_use_) {
-          gyro_iron_in_use_ = gyro_iron_.converged();
-          heading_.forget_magnetic_reference();
-        }
-        if (gyro_iron_in_use_ && !gyro_iron_announced_) {
-          gyro_iron_announced_ = true;
-          const auto& s = gyro_iron_.state();
-          notice(frame.t_s, "mag_calibrated",
-                 "hard iron from the gyroscope's turns: offset " + std::to_string(s.offset_ut.norm()) +
-                     " uT after " + std::to_string(s.rotation_seen_deg) + " degrees of rotation");
-        }
-      }
-      frame.mag = fitted ? apply(online_mag_.calibration(), raw) : gyro_iron_in_use_ ? gyro_iron_.apply(raw) : raw;
     }
-    const bool calibrated = calibration_.magnetometer || online_mag_.calibration().model != MagModel::None;
-    if (settings_.refine_hard_iron && calibrated) {
-      hard_iron_.update(frame.mag);
-      frame.mag = hard_iron_.apply(frame.mag);
-    }
+    frame.mag = fitted ? apply(online_mag_.calibration(), raw) : gyro_iron_in_use_ ? gyro_iron_.apply(raw) : raw;
   }
-
-  if (recognizer_) {
-    if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, decision->smoothed);
+  const bool calibrated = calibration_.magnetometer || online_mag_.calibration().model != MagModel::None;
+  if (settings_.refine_hard_iron && calibrated) {
+    hard_iron_.update(frame.mag);
+    frame.mag = hard_iron_.apply(frame.mag);
   }
-  recent_frames_.push_back(frame);
-  heading_.feed(frame);
-  if (auto step = step_detector_.update(frame)) on_step(*step);
 }
 
 void Pipeline::set_mode(double t_s, MotionMode mode) {
@@ -230,9 +236,22 @@ void Pipeline::set_mode(double t_s, MotionMode mode) {
   step_detector_.set_mode(mode);
 }
 
+// One step or stride, as the method takes it: its frames, its heading, its length, and the
+// position one stride further.
 void Pipeline::on_step(const StepEvent& step) {
-  // The frames of this step or stride: from the previous event (or one period back) to the
-  // event; the scratch goes on to the newest frame, which the detector gives the event out after.
+  const std::size_t stride_frames = collect_stride_frames(step);
+  const std::span<const ImuFrame> since_start(stride_scratch_);
+  const HeadingEstimate h = heading_.update(since_start.first(stride_frames), mode_.pose);
+  const double heading_deg = walk_heading_deg(h);
+  announce_heading_source(step.t_s, h);
+  const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
+  advance(step, length_m, stride_direction_deg(step, heading_deg, length_m, since_start), h);
+}
+
+// The frames of this step or stride, into the scratch: from the previous event (or one period
+// back) to the event, then on to the newest frame, which the detector gives the event out
+// after. Returns how many of them are the stride's own.
+std::size_t Pipeline::collect_stride_frames(const StepEvent& step) {
   const double t0 = last_step_t_s_ ? std::max(*last_step_t_s_, step.t_s - step.period_s) : step.t_s - step.period_s;
   last_step_t_s_ = step.t_s;
   stride_scratch_.clear();
@@ -243,41 +262,56 @@ void Pipeline::on_step(const StepEvent& step) {
     stride_scratch_.push_back(f);
     if (f.t_s <= step.t_s) stride_frames = stride_scratch_.size();
   }
-  const std::span<const ImuFrame> since_t0(stride_scratch_);
-  const HeadingEstimate h = heading_.update(since_t0.first(stride_frames), mode_.pose);
+  return stride_frames;
+}
 
+// The walk's heading in degrees: the estimator's, turned so that the walk starts at the start
+// heading. Where the estimator has none (no magnetometer yet, too few frames), the last one.
+double Pipeline::walk_heading_deg(const HeadingEstimate& h) {
   double heading_deg = std::isfinite(h.heading_rad) ? rad_to_deg(h.heading_rad) : NAN;
   if (std::isfinite(heading_deg) && heading_offset_pending_) {
     heading_offset_rad_ = deg_to_rad(start_.heading_deg - heading_deg);
     heading_offset_pending_ = false;
   }
-  // Nothing usable (no magnetometer yet, too few frames): hold the last direction.
   heading_deg = std::isfinite(heading_deg) ? wrap_degrees(heading_deg + rad_to_deg(heading_offset_rad_)) : last_heading_deg_;
   last_heading_deg_ = heading_deg;
+  return heading_deg;
+}
+
+// Says when the heading's source changes: a disturbed field, or a compass that does not turn
+// with the gyroscope, leaves the heading to the gyroscope.
+void Pipeline::announce_heading_source(double t_s, const HeadingEstimate& h) {
   if (h.magnetically_disturbed != disturbed_) {
     disturbed_ = h.magnetically_disturbed;
-    notice(step.t_s, disturbed_ ? "mag_disturbed" : "mag_clean",
+    notice(t_s, disturbed_ ? "mag_disturbed" : "mag_clean",
            disturbed_ ? "magnetic field disturbed: heading carried by the gyroscope"
                       : "magnetic field clean again: heading pulled back to magnetic");
   }
-
   if (h.compass_trusted != compass_trusted_) {
     compass_trusted_ = h.compass_trusted;
-    notice(step.t_s, compass_trusted_ ? "compass_trusted" : "compass_untrusted",
+    notice(t_s, compass_trusted_ ? "compass_trusted" : "compass_untrusted",
            compass_trusted_ ? "the compass turns with the gyroscope again: heading pulled back to magnetic"
                             : "the compass does not turn with the gyroscope: heading carried by the gyroscope alone");
   }
+}
 
-  const double length_m = calibration_.stride.event_length_m(mode_.pose, step);
+// The direction the walker moved in the stride, in degrees: the heading, plus the lead of a
+// phone held ahead of the body in a turn (lever arm; the turn rate from the event's start to
+// the newest frame), less the trunk's sway over the stride.
+double Pipeline::stride_direction_deg(const StepEvent& step, double heading_deg, double length_m,
+                                      std::span<const ImuFrame> since_start) {
+  const double forward_m = settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)];
+  const auto turn_rate = forward_m != 0 ? turn_rate_rad_s(since_start) : std::nullopt;
+  const double lead_rad = turn_rate ? lever_arm_lead_rad(forward_m, *turn_rate, length_m / step.period_s) : 0.0;
+  return wrap_degrees(step_sway_.filter(step.t_s, heading_deg + rad_to_deg(lead_rad), step.steps));
+}
+
+// Dead reckoning: east += L sin(psi), north += L cos(psi); the position's variance grows by the
+// stride's share of the heading and length errors.
+void Pipeline::advance(const StepEvent& step, double length_m, double direction_deg, const HeadingEstimate& h) {
   PositionEvent e;
   e.t_s = step.t_s;
-  // The turn rate from the event's start to the newest frame: on tyrex-attitude's NoDist Texting
-  // walks it explains the phone's lead better than the heading change between the events,
-  // which is itself better than no lead (the pipeline's heading error, pdr eval heading).
-  const double forward_m = settings_.lever_arm.forward_m[static_cast<std::size_t>(mode_.pose)];
-  const auto turn_rate = forward_m != 0 ? turn_rate_rad_s(since_t0) : std::nullopt;
-  const double lead_rad = turn_rate ? lever_arm_lead_rad(forward_m, *turn_rate, length_m / step.period_s) : 0.0;
-  e.heading_deg = wrap_degrees(step_sway_.filter(step.t_s, heading_deg + rad_to_deg(lead_rad), step.steps));
+  e.heading_deg = direction_deg;
   const double psi = deg_to_rad(e.heading_deg);
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);

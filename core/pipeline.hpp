@@ -3,15 +3,24 @@
 // own timestamps), events out. The offline tool and the daemon run exactly this.
 //
 //   raw samples -> Conditioner (100 Hz grid, 15 Hz low-pass, smoothing)
-//               -> magnetometer calibration (the user's; else learnt online: the ellipsoid fit
-//                  once the phone has turned through enough directions, before that the hard
-//                  iron from the gyroscope's turns, GyroHardIron), then the hard iron a
-//                  calibration leaves over, followed from the walk's turns (HardIronRefiner)
-//               -> ModeRecognizer (state x pose; or a forced mode)
-//               -> StepDetector (steps, or strides of two in Swinging/Pocket)
-//               -> stride length (L = a f + b var + c per pose) and HeadingEstimator (whose
-//                  compass corrects the heading only while it turns with the gyroscope)
-//               -> position: east += L sin(psi), north += L cos(psi)
+//   each frame, on_frame:
+//     watch_sensors            a missing gyroscope or magnetometer is said, once
+//     calibrate_magnetometer   the user's calibration; else learnt online: the ellipsoid fit once
+//                              the phone has turned through enough directions, before that the
+//                              hard iron from the gyroscope's turns (GyroHardIron); then the hard
+//                              iron a calibration leaves over, from the walk's turns
+//                              (HardIronRefiner)
+//     ModeRecognizer           state x pose (or a forced mode)
+//     StepDetector             steps, or strides of two in Swinging/Pocket
+//   each step or stride, on_step:
+//     collect_stride_frames    the frames since the previous step
+//     HeadingEstimator         the pose's heading method; its compass corrects the heading only
+//                              while it turns with the gyroscope (walk_heading_deg turns it to
+//                              the start heading; announce_heading_source says who heads)
+//     stride length            L = a f + b var + c, per pose
+//     stride_direction_deg     the heading, plus the lead of a phone held ahead in a turn, less
+//                              the trunk's sway
+//     advance                  east += L sin(psi), north += L cos(psi)
 //
 // Memory is bounded: every stage keeps fixed-size buffers, whatever the length of the walk.
 
@@ -19,6 +28,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -213,8 +223,18 @@ class Pipeline {
 
  private:
   void drain_conditioner();
+  // One conditioned frame, through the method's steps in order.
   void on_frame(ImuFrame frame);
+  void watch_sensors(const ImuFrame& frame);
+  void calibrate_magnetometer(ImuFrame& frame);
+  // One step or stride: its frames, heading, direction, and the position it leads to.
   void on_step(const StepEvent& step);
+  std::size_t collect_stride_frames(const StepEvent& step);
+  double walk_heading_deg(const HeadingEstimate& h);
+  void announce_heading_source(double t_s, const HeadingEstimate& h);
+  double stride_direction_deg(const StepEvent& step, double heading_deg, double length_m,
+                              std::span<const ImuFrame> since_start);
+  void advance(const StepEvent& step, double length_m, double direction_deg, const HeadingEstimate& h);
   void set_mode(double t_s, MotionMode mode);
   void notice(double t_s, std::string code, std::string text);
   void restart_stages();
