@@ -4,11 +4,12 @@
 
 #include "protocol/sensor_logger.hpp"
 #include "server/clock.hpp"
+#include "server/dashboard_connection.hpp"
+#include "server/phone_connection.hpp"
 #include "server/rest_api.hpp"
 #include "server/sensor_logger_endpoint.hpp"
 #include "server/shared_state.hpp"
 #include "server/static_files.hpp"
-#include "server/websocket_session.hpp"
 
 namespace pdr::server {
 
@@ -109,9 +110,13 @@ void HttpSession::upgrade() {
                              beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
   }
   stream_.expires_never();  // the websocket stream sets its own timeouts
-  std::make_shared<WebSocketSession>(state_, stream_.release_socket(),
-                                     phone ? WebSocketSession::Role::phone : WebSocketSession::Role::dashboard, tokens)
-      ->run(std::move(req));
+  std::shared_ptr<WebSocketConnection> connection;
+  if (phone) {
+    connection = std::make_shared<PhoneConnection>(state_, stream_.release_socket(), tokens);
+  } else {
+    connection = std::make_shared<DashboardConnection>(state_, stream_.release_socket(), target);
+  }
+  connection->run(std::move(req));
 }
 
 void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {

@@ -1,6 +1,6 @@
 #pragma once
-// Beast/Asio aliases and fail(), for the connection files only (listener, http_session,
-// websocket_session, udp_listener, daemon): keep these heavy headers out of everything else.
+// Beast/Asio aliases and fail(), for the connection files only (listener, http_session, the
+// WebSocket connections, udp_listener, daemon): keep these heavy headers out of everything else.
 
 #include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
 
