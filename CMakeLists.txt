@@ -15,7 +15,7 @@ option(PDR_BUILD_TESTS "Build the test binaries (tests/unit, tests/daemon, tests
 option(PDR_DATASET_TESTS "With PDR_BUILD_TESTS: also tests/dataset, which reads ../shared/datasets" ON)
 option(PDR_BENCHMARKS "Build the Google Benchmark targets (tests/bench)" OFF)
 
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wshadow -Wpedantic)
 if(PDR_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -133,9 +133,9 @@ void WebSocketClient::close() {
 
 struct UdpClient::Impl {
   net::io_context io;
-  udp::socket socket{io};
-  udp::endpoint server;
-  udp::endpoint sender;
+  net::ip::udp::socket socket{io};
+  net::ip::udp::endpoint server;
+  net::ip::udp::endpoint sender;
   std::array<std::byte, 65536> buffer;
   bool receiving = false;
   std::optional<std::pair<beast::error_code, std::size_t>> received;
@@ -143,7 +143,7 @@ struct UdpClient::Impl {
 
 UdpClient::UdpClient(const std::string& host, std::uint16_t port) : impl_(std::make_unique<Impl>()) {
   beast::error_code ec;
-  const auto endpoints = udp::resolver(impl_->io).resolve(host, std::to_string(port), ec);
+  const auto endpoints = net::ip::udp::resolver(impl_->io).resolve(host, std::to_string(port), ec);
   if (ec || endpoints.empty()) throw_error(ec, "resolve " + host);
   impl_->server = *endpoints.begin();
   impl_->socket.open(impl_->server.protocol(), ec);

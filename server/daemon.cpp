@@ -71,7 +71,7 @@ int run_daemon(const Config& config) {
 
   const auto address = net::ip::make_address(config.listen_address);
   auto listener = std::make_shared<Listener>(state, tcp::endpoint(address, config.port));
-  auto udp_listener = std::make_shared<UdpListener>(state, udp::endpoint(address, config.udp_port));
+  auto udp_listener = std::make_shared<UdpListener>(state, net::ip::udp::endpoint(address, config.udp_port));
   std::shared_ptr<Listener> hyperimu_listener;  // off unless a port is set: HyperIMU has no token
   if (config.hyperimu_port != 0) {
     hyperimu_listener =

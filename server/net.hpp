@@ -17,7 +17,6 @@ namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = net::ip::tcp;
-using udp = net::ip::udp;
 
 /// Logs a failed operation ("what: message"); the ends of a normal close and cancellations
 /// at shutdown are not failures and are not logged.

@@ -4,7 +4,7 @@
 
 namespace pdr::server {
 
-UdpListener::UdpListener(SharedState& state, udp::endpoint endpoint)
+UdpListener::UdpListener(SharedState& state, net::ip::udp::endpoint endpoint)
     : state_(state), socket_(net::make_strand(state.io().control())) {
   beast::error_code ec;
   socket_.open(endpoint.protocol(), ec);
@@ -65,7 +65,7 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
   do_receive();
 }
 
-void UdpListener::send_reply(const udp::endpoint& to, std::string text) {
+void UdpListener::send_reply(const net::ip::udp::endpoint& to, std::string text) {
   constexpr std::size_t kMaxRepliesInFlight = 4096;
   if (!socket_.is_open() || replies_in_flight_ >= kMaxRepliesInFlight) {
     state_.metrics().drop(DropReason::ack_not_sent);

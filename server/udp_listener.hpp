@@ -21,19 +21,19 @@ class UserSession;
 class UdpListener : public std::enable_shared_from_this<UdpListener> {
  public:
   /// Opens and binds; throws boost::system::system_error naming the step that failed.
-  UdpListener(SharedState& state, udp::endpoint endpoint);
+  UdpListener(SharedState& state, net::ip::udp::endpoint endpoint);
   void run();
   void stop();
-  udp::endpoint local_endpoint() const { return socket_.local_endpoint(); }
+  net::ip::udp::endpoint local_endpoint() const { return socket_.local_endpoint(); }
 
  private:
   void do_receive();
   void on_receive(beast::error_code ec, std::size_t bytes);
-  void send_reply(const udp::endpoint& to, std::string text);
+  void send_reply(const net::ip::udp::endpoint& to, std::string text);
 
   SharedState& state_;
-  udp::socket socket_;
-  udp::endpoint sender_;
+  net::ip::udp::socket socket_;
+  net::ip::udp::endpoint sender_;
   // One byte more than the protocol allows, so that an oversized datagram is seen as such.
   std::array<std::byte, protocol::kMaxDatagramBytes + 1> buffer_;
   // Sessions looked up so far: this strand's own cache, so datagrams take no lock.

@@ -53,8 +53,8 @@ struct Totals {
 };
 
 struct Phone {
-  Phone(net::io_context& io, std::size_t index, const Variant& variant)
-      : index(index), variant(variant), ws(io), timer(io), sent_ns(variant.messages.size()) {}
+  Phone(net::io_context& io, std::size_t phone_index, const Variant& phone_variant)
+      : index(phone_index), variant(phone_variant), ws(io), timer(io), sent_ns(phone_variant.messages.size()) {}
 
   std::size_t index;
   const Variant& variant;
@@ -72,7 +72,7 @@ struct Phone {
 // An io_context and its thread; the phones on it are touched by that thread only.
 struct Worker {
   net::io_context io{1};
-  std::optional<udp::socket> udp_socket;
+  std::optional<net::ip::udp::socket> udp_socket;
   std::vector<double> ack_ms, timer_lag_ms;
   std::thread thread;
 };
@@ -178,8 +178,8 @@ void Generator::connect(Phone& p, const tcp::resolver::results_type& endpoints) 
     }
     send_small_messages_at_once(beast::get_lowest_layer(p.ws).socket(), ec);
     const std::string target = o_.token.empty() ? "/v1/ingest" : "/v1/ingest?token=" + o_.token;
-    p.ws.async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this, &p](beast::error_code ec) {
-      if (ec) {
+    p.ws.async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this, &p](beast::error_code handshake_ec) {
+      if (handshake_ec) {
         ++totals_.connect_failures;
         return;
       }
@@ -286,8 +286,8 @@ void Generator::subscribe(const tcp::resolver::results_type& endpoints) {
     send_small_messages_at_once(beast::get_lowest_layer(*dashboard_).socket(), ec);
     std::string target = o_.event_arrays ? "/v1/subscribe?array=1" : "/v1/subscribe?array=0";
     if (!o_.dashboard_token.empty()) target += "&token=" + o_.dashboard_token;
-    dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this](beast::error_code ec) {
-      if (ec) {
+    dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this](beast::error_code handshake_ec) {
+      if (handshake_ec) {
         dashboard_failed_ = true;
         return;
       }
@@ -404,7 +404,7 @@ LoadReport Generator::run() {
   for (auto& w : workers_) {
     guards.push_back(net::make_work_guard(w->io));
     if (o_.udp) {
-      const auto udp_endpoints = udp::resolver(resolver_io).resolve(o_.host, std::to_string(o_.udp_port));
+      const auto udp_endpoints = net::ip::udp::resolver(resolver_io).resolve(o_.host, std::to_string(o_.udp_port));
       w->udp_socket.emplace(w->io);
       w->udp_socket->connect(*udp_endpoints.begin());
     }

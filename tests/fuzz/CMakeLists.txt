@@ -28,7 +28,7 @@ get_filename_component(PDR_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 # sees nothing wrong.
 set(PDR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                    -fno-omit-frame-pointer -g -O1)
-add_compile_options(${PDR_FUZZ_FLAGS} -D_GLIBCXX_ASSERTIONS -Wall -Wextra)
+add_compile_options(${PDR_FUZZ_FLAGS} -D_GLIBCXX_ASSERTIONS -Wall -Wextra -Wshadow -Wpedantic)
 add_link_options(-fsanitize=fuzzer,address,undefined)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
