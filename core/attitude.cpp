@@ -71,8 +71,7 @@ std::optional<EarthAxes> earth_axes(const Eigen::Vector3d& up, const Eigen::Vect
   return axes;
 }
 
-std::optional<double> heading_of(const EarthAxes& axes, const Eigen::Vector3d& v,
-                                 double min_horizontal_fraction) {
+std::optional<double> heading_of(const EarthAxes& axes, const Eigen::Vector3d& v, double min_horizontal_fraction) {
   if (!finite(v)) return std::nullopt;
   const double e = v.dot(axes.east);
   const double n = v.dot(axes.north);

@@ -35,8 +35,7 @@ std::optional<Eigen::Vector3d> up_from_mean_acc(std::span<const ImuFrame> frames
 /// closer to the captured up on the same walks). nullopt where up_from_mean_acc() gives none,
 /// or a frame has no finite gyroscope reading, or frames are more than `max_gap_s` apart or out
 /// of order.
-std::optional<Eigen::Vector3d> up_from_gyro_stabilised_mean(std::span<const ImuFrame> frames,
-                                                            double max_gap_s = 0.1);
+std::optional<Eigen::Vector3d> up_from_gyro_stabilised_mean(std::span<const ImuFrame> frames, double max_gap_s = 0.1);
 
 /// The earth's axes seen from the device: unit vectors in device axes, right-handed
 /// (east x north = up). North is magnetic north.
@@ -54,8 +53,7 @@ std::optional<EarthAxes> earth_axes(const Eigen::Vector3d& up, const Eigen::Vect
 /// Heading of the horizontal projection of `v` (device axes): radians clockwise from the
 /// axes' north, in (-pi, pi]. nullopt when v's horizontal part is under
 /// `min_horizontal_fraction` of its length (nearly vertical: no meaningful heading).
-std::optional<double> heading_of(const EarthAxes& axes, const Eigen::Vector3d& v,
-                                 double min_horizontal_fraction = 0.1);
+std::optional<double> heading_of(const EarthAxes& axes, const Eigen::Vector3d& v, double min_horizontal_fraction = 0.1);
 
 /// Gyro+accelerometer attitude filter (Mahony's complementary filter without the
 /// integral term): integrates the gyroscope and pulls the estimated up direction towards

@@ -53,8 +53,7 @@ double conditioning_delay_s(const ConditioningSettings& settings, double input_r
 
 // --- Stream ---------------------------------------------------------------------------
 
-Conditioner::Stream::Stream(ImuStream kind, bool filtered, const ConditioningSettings& settings,
-                            std::size_t capacity)
+Conditioner::Stream::Stream(ImuStream kind, bool filtered, const ConditioningSettings& settings, std::size_t capacity)
     : kind_(kind),
       filtered_(filtered),
       settings_(settings),
@@ -62,9 +61,7 @@ Conditioner::Stream::Stream(ImuStream kind, bool filtered, const ConditioningSet
       resampler_(settings.output_rate_hz, settings.max_gap_s),
       values_(capacity) {}
 
-double Conditioner::Stream::mean_rate_hz() const {
-  return static_cast<double>(intervals_s_.size()) / interval_sum_s_;
-}
+double Conditioner::Stream::mean_rate_hz() const { return static_cast<double>(intervals_s_.size()) / interval_sum_s_; }
 
 void Conditioner::Stream::add_interval(double dt_s) {
   if (intervals_s_.full()) interval_sum_s_ -= intervals_s_.front();
@@ -224,7 +221,8 @@ bool Conditioner::release_oldest(bool force) {
   ImuFrame frame;
   frame.t_s = static_cast<double>(acc.index) / settings_.output_rate_hz;
   frame.acc = acc.value;
-  force = force || streams_[static_cast<int>(ImuStream::Accelerometer)].frontier_s() > frame.t_s + settings_.stream_wait_s;
+  force =
+      force || streams_[static_cast<int>(ImuStream::Accelerometer)].frontier_s() > frame.t_s + settings_.stream_wait_s;
   // Another stream is settled for this grid point when it has its value, has moved past it
   // (a gap in it), or the wait is over.
   for (ImuStream kind : {ImuStream::Gyroscope, ImuStream::Magnetometer}) {

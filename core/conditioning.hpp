@@ -76,21 +76,20 @@ struct StreamDiagnostics {
   std::size_t out_of_order_dropped = 0;  // time not after the previous sample's (duplicates too)
   std::size_t warmup_dropped = 0;        // the stream's first samples, spent measuring its rate
   std::size_t gaps = 0;
-  std::size_t rate_changes = 0;          // times the measured rate moved by over 15% (each
-                                         // re-designs the low-pass once re-measured)
-  double rate_hz = 0;                    // from the mean of recent intervals; 0 until measured
-  bool lowpass_bypassed = false;         // rate below 2.2 x cutoff: nothing left to remove
+  std::size_t rate_changes = 0;   // times the measured rate moved by over 15% (each
+                                  // re-designs the low-pass once re-measured)
+  double rate_hz = 0;             // from the mean of recent intervals; 0 until measured
+  bool lowpass_bypassed = false;  // rate below 2.2 x cutoff: nothing left to remove
 
   template <class A>
   void visit_state(A& a) {
-    a(accepted, invalid_dropped, out_of_order_dropped, warmup_dropped, gaps, rate_changes, rate_hz,
-      lowpass_bypassed);
+    a(accepted, invalid_dropped, out_of_order_dropped, warmup_dropped, gaps, rate_changes, rate_hz, lowpass_bypassed);
   }
 };
 
 struct ConditionerDiagnostics {
   StreamDiagnostics accelerometer, gyroscope, magnetometer;
-  std::size_t frames = 0;                 // frames made
+  std::size_t frames = 0;  // frames made
   std::size_t frames_without_gyro = 0;
   std::size_t frames_without_mag = 0;
   std::size_t frames_dropped = 0;         // output queue full: nobody pops
@@ -102,7 +101,7 @@ struct ConditionerDiagnostics {
     a(accelerometer, gyroscope, magnetometer, frames, frames_without_gyro, frames_without_mag, frames_dropped,
       gaps_dropped, stream_values_dropped);
   }
-                                          // ahead of the accelerometer
+  // ahead of the accelerometer
 };
 
 /// The conditioning delay of a slowly varying accelerometer or gyroscope signal, seconds,
@@ -162,8 +161,8 @@ class Conditioner {
 
     template <class A>
     void visit_state(A& a) {
-      a(last_t_s_, intervals_s_, interval_sum_s_, designed_rate_hz_, intervals_since_design_, lowpass_active_,
-        lowpass_, last_lowpassed_, smoother_, resampler_, values_, values_dropped_, diagnostics_);
+      a(last_t_s_, intervals_s_, interval_sum_s_, designed_rate_hz_, intervals_since_design_, lowpass_active_, lowpass_,
+        last_lowpassed_, smoother_, resampler_, values_, values_dropped_, diagnostics_);
     }
 
    private:
@@ -208,7 +207,7 @@ class Conditioner {
   bool release_oldest(bool force);
 
   ConditioningSettings settings_;
-  std::vector<Stream> streams_;  // indexed by ImuStream
+  std::vector<Stream> streams_;     // indexed by ImuStream
   RingBuffer<GridSample> pending_;  // accelerometer grid values waiting for the other streams
   RingBuffer<ImuFrame> output_;
   RingBuffer<Gap> gaps_;

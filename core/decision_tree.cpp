@@ -70,9 +70,11 @@ struct Builder {
 
 }  // namespace
 
-DecisionTree DecisionTree::train(const SampleMatrix& samples, const LabelVector& labels, const DecisionTreeSettings& settings) {
+DecisionTree DecisionTree::train(const SampleMatrix& samples, const LabelVector& labels,
+                                 const DecisionTreeSettings& settings) {
   if (samples.rows() == 0) throw std::invalid_argument("tree: no training samples");
-  if (std::size_t(samples.rows()) != labels.size()) throw std::invalid_argument("tree: samples and labels differ in count");
+  if (std::size_t(samples.rows()) != labels.size())
+    throw std::invalid_argument("tree: samples and labels differ in count");
   if (!samples.allFinite()) throw std::invalid_argument("tree: non-finite training sample");
   if (settings.max_depth < 0 || settings.min_samples_leaf < 1) throw std::invalid_argument("tree: bad settings");
 
@@ -133,7 +135,8 @@ ClassPrediction DecisionTree::predict(const Eigen::Ref<const Eigen::VectorXd>& f
   if (nodes_.empty()) throw std::logic_error("tree: predict before train");
   if (features.size() != feature_count_) throw std::invalid_argument("tree: wrong feature count");
   const Node* node = &nodes_[0];
-  while (node->feature >= 0) node = &nodes_[std::size_t(features[node->feature] <= node->threshold ? node->left : node->right)];
+  while (node->feature >= 0)
+    node = &nodes_[std::size_t(features[node->feature] <= node->threshold ? node->left : node->right)];
   return {node->label, node->probability};
 }
 
@@ -162,8 +165,13 @@ nlohmann::json DecisionTree::to_json() const {
     label.push_back(n.label);
     probability.push_back(n.probability);
   }
-  return {{"feature_count", feature_count_}, {"feature", feature}, {"threshold", threshold}, {"left", left},
-          {"right", right},                 {"label", label},     {"probability", probability}};
+  return {{"feature_count", feature_count_},
+          {"feature", feature},
+          {"threshold", threshold},
+          {"left", left},
+          {"right", right},
+          {"label", label},
+          {"probability", probability}};
 }
 
 DecisionTree DecisionTree::from_json(const nlohmann::json& j) {
@@ -174,11 +182,12 @@ DecisionTree DecisionTree::from_json(const nlohmann::json& j) {
   tree.feature_count_ = j["feature_count"].get<int>();
   if (tree.feature_count_ < 1) throw std::invalid_argument("tree: 'feature_count' must be positive");
   auto column = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_array()) throw std::invalid_argument(std::string("tree: missing array '") + key + "'");
+    if (!j.contains(key) || !j[key].is_array())
+      throw std::invalid_argument(std::string("tree: missing array '") + key + "'");
     return j[key];
   };
-  const auto feature = column("feature"), threshold = column("threshold"), left = column("left"), right = column("right"),
-             label = column("label"), probability = column("probability");
+  const auto feature = column("feature"), threshold = column("threshold"), left = column("left"),
+             right = column("right"), label = column("label"), probability = column("probability");
   const std::size_t n = feature.size();
   if (n == 0) throw std::invalid_argument("tree: no nodes");
   for (const auto* c : {&threshold, &left, &right, &label, &probability}) {
@@ -188,8 +197,8 @@ DecisionTree DecisionTree::from_json(const nlohmann::json& j) {
   for (std::size_t i = 0; i < n; ++i) {
     Node& node = tree.nodes_[i];
     try {
-      node = {feature[i].get<int>(), threshold[i].get<double>(), left[i].get<int>(), right[i].get<int>(), label[i].get<int>(),
-              probability[i].get<double>()};
+      node = {feature[i].get<int>(), threshold[i].get<double>(), left[i].get<int>(),
+              right[i].get<int>(),   label[i].get<int>(),        probability[i].get<double>()};
     } catch (const nlohmann::json::exception&) {
       throw std::invalid_argument("tree: node " + std::to_string(i) + " holds a value of the wrong type");
     }

@@ -11,9 +11,9 @@
 namespace pdr {
 
 struct DecisionTreeSettings {
-  int max_depth = 6;          // levels of splits below the root (0: a single leaf)
-  int min_samples_leaf = 5;   // no split may leave fewer samples on a side
-  int min_samples_split = 10; // nodes with fewer samples become leaves
+  int max_depth = 6;           // levels of splits below the root (0: a single leaf)
+  int min_samples_leaf = 5;    // no split may leave fewer samples on a side
+  int min_samples_split = 10;  // nodes with fewer samples become leaves
 };
 
 class DecisionTree {
@@ -24,7 +24,8 @@ class DecisionTree {
   /// Deterministic: among equally pure splits the one with the widest gap between the
   /// samples either side (in standard deviations of the feature at that node) wins, then the
   /// lower feature index and the lower threshold.
-  static DecisionTree train(const SampleMatrix& samples, const LabelVector& labels, const DecisionTreeSettings& settings);
+  static DecisionTree train(const SampleMatrix& samples, const LabelVector& labels,
+                            const DecisionTreeSettings& settings);
 
   /// The leaf's majority class and its share of the leaf's training samples. A NaN feature
   /// goes right (as "not <= threshold").

@@ -14,7 +14,8 @@ Eigen::VectorXd finite_vector(const nlohmann::json& j, const char* what) {
   for (std::size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number()) throw std::invalid_argument(std::string("scaler: '") + what + "' holds a non-number");
     v[Eigen::Index(i)] = j[i].get<double>();
-    if (!std::isfinite(v[Eigen::Index(i)])) throw std::invalid_argument(std::string("scaler: '") + what + "' is not finite");
+    if (!std::isfinite(v[Eigen::Index(i)]))
+      throw std::invalid_argument(std::string("scaler: '") + what + "' is not finite");
   }
   return v;
 }
@@ -52,7 +53,8 @@ FeatureScaler FeatureScaler::from_json(const nlohmann::json& j) {
   FeatureScaler s;
   s.mean_ = finite_vector(j["mean"], "mean");
   s.inverse_std_ = finite_vector(j["inverse_std"], "inverse_std");
-  if (s.mean_.size() != s.inverse_std_.size()) throw std::invalid_argument("scaler: 'mean' and 'inverse_std' differ in length");
+  if (s.mean_.size() != s.inverse_std_.size())
+    throw std::invalid_argument("scaler: 'mean' and 'inverse_std' differ in length");
   return s;
 }
 

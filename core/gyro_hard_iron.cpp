@@ -32,12 +32,11 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0; }
 }  // namespace
 
 GyroHardIron::GyroHardIron(const GyroHardIronSettings& settings)
-    : settings_(settings),
-      history_(static_cast<std::size_t>(std::ceil(settings.lag_s * kMaxFrameRate_hz)) + 2) {
+    : settings_(settings), history_(static_cast<std::size_t>(std::ceil(settings.lag_s * kMaxFrameRate_hz)) + 2) {
   if (!finite_positive(settings.lag_s) || !finite_positive(settings.min_pair_rotation_rad) ||
-      !finite_positive(settings.memory_s) || !finite_positive(settings.max_gap_s) || !finite_positive(settings.prior_sigma_ut) ||
-      !finite_positive(settings.converged_sigma_ut) || !finite_positive(settings.max_pair_residual_ut) ||
-      settings.lag_s > 5) {
+      !finite_positive(settings.memory_s) || !finite_positive(settings.max_gap_s) ||
+      !finite_positive(settings.prior_sigma_ut) || !finite_positive(settings.converged_sigma_ut) ||
+      !finite_positive(settings.max_pair_residual_ut) || settings.lag_s > 5) {
     throw std::invalid_argument("gyro hard iron settings must be positive and finite (lag at most 5 s)");
   }
 }

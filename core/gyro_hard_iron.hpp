@@ -30,20 +30,20 @@
 namespace pdr {
 
 struct GyroHardIronSettings {
-  double lag_s = 0.5;               // seconds between the two readings of a pair
+  double lag_s = 0.5;                   // seconds between the two readings of a pair
   double min_pair_rotation_rad = 0.05;  // a pair that turned less says little: left out
-  double memory_s = 300;            // seconds: time constant of the fading memory (a phone's
-                                    // hard iron moves over hours, not within a walk)
-  double max_gap_s = 0.1;           // a longer gap between frames restarts the integration
-  double prior_sigma_ut = 1000;     // microtesla, per axis: what is known of the hard iron before
-                                    // any turn (phones ship with offsets of hundreds); a direction
-                                    // no turn has pinned stays at zero with that uncertainty
-  double converged_sigma_ut = 3;    // a direction counts as pinned when b's standard error along
-                                    // it is under this, microtesla
-  double max_pair_residual_ut = 6;  // once converged, a pair whose residual exceeds this and
-                                    // 4 times the typical one is a disturbance: left out
-  double max_variance_ratio = 0.5;  // the offset is used only while it makes the variance of the
-                                    // squared field strength this much smaller
+  double memory_s = 300;                // seconds: time constant of the fading memory (a phone's
+                                        // hard iron moves over hours, not within a walk)
+  double max_gap_s = 0.1;               // a longer gap between frames restarts the integration
+  double prior_sigma_ut = 1000;         // microtesla, per axis: what is known of the hard iron before
+                                        // any turn (phones ship with offsets of hundreds); a direction
+                                        // no turn has pinned stays at zero with that uncertainty
+  double converged_sigma_ut = 3;        // a direction counts as pinned when b's standard error along
+                                        // it is under this, microtesla
+  double max_pair_residual_ut = 6;      // once converged, a pair whose residual exceeds this and
+                                        // 4 times the typical one is a disturbance: left out
+  double max_variance_ratio = 0.5;      // the offset is used only while it makes the variance of the
+                                        // squared field strength this much smaller
 };
 
 inline constexpr GyroHardIronSettings kDefaultGyroHardIronSettings{};
@@ -60,13 +60,13 @@ class GyroHardIron {
     // Variance of |h - b|^2 over the memory against that of |h|^2: under 1, the offset makes
     // the field's strength steadier.
     double variance_ratio = 1;
-    bool steadier = false;               // variance_ratio under max_variance_ratio
-    bool converged = false;              // see converged()
+    bool steadier = false;   // variance_ratio under max_variance_ratio
+    bool converged = false;  // see converged()
 
     template <class A>
     void visit_state(A& a) {
-      a(offset_ut, pinned_directions, rotation_seen_deg, residual_ut, pairs, pairs_left_out, variance_ratio,
-        steadier, converged);
+      a(offset_ut, pinned_directions, rotation_seen_deg, residual_ut, pairs, pairs_left_out, variance_ratio, steadier,
+        converged);
     }
   };
 

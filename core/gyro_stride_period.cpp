@@ -40,7 +40,9 @@ std::optional<double> GyroStridePeriod::period_s() const {
   if (count_ < used) return std::nullopt;
   // The main axis: the largest variance over the window (the newest window_samples_).
   const auto n = static_cast<double>(window_samples_);
-  const auto sample = [&](std::size_t age) -> const Eigen::Vector3d& { return samples_[(count_ - 1 - age) % kCapacity]; };
+  const auto sample = [&](std::size_t age) -> const Eigen::Vector3d& {
+    return samples_[(count_ - 1 - age) % kCapacity];
+  };
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), squares = Eigen::Vector3d::Zero();
   for (std::size_t age = 0; age < window_samples_; ++age) {
     sum += sample(age);

@@ -20,13 +20,13 @@
 namespace pdr {
 
 struct GyroStridePeriodSettings {
-  double sample_rate_hz = 100;    // Hz: the conditioned grid (core/conditioning)
-  double window_s = 2.0;          // seconds: the stretch correlated with its lagged copy
-  double min_period_s = 0.8;      // seconds: shorter periods are steps, or running strides,
-                                  // which have a peak per step anyway
-  double max_period_s = 2.4;      // seconds: two of the step detector's longest steps
-  double min_correlation = 0.6;   // normalised. On tyrex-attitude's walks a stride is found
-                                  // nearly all along the swinging ones, mostly in a pocket
+  double sample_rate_hz = 100;       // Hz: the conditioned grid (core/conditioning)
+  double window_s = 2.0;             // seconds: the stretch correlated with its lagged copy
+  double min_period_s = 0.8;         // seconds: shorter periods are steps, or running strides,
+                                     // which have a peak per step anyway
+  double max_period_s = 2.4;         // seconds: two of the step detector's longest steps
+  double min_correlation = 0.6;      // normalised. On tyrex-attitude's walks a stride is found
+                                     // nearly all along the swinging ones, mostly in a pocket
   double min_deviation_rad_s = 0.3;  // rad/s: the main axis must swing (a phone at rest or
                                      // carried without swinging has no stride period)
 };

@@ -10,10 +10,10 @@ namespace pdr {
 HardIronRefiner::HardIronRefiner(const HardIronRefinerSettings& settings) : settings_(settings) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!(settings.memory_readings >= 1) || !std::isfinite(settings.memory_readings) || settings.min_readings < 1 ||
-      settings.refit_interval < 1 || !positive(settings.min_sweep_ut) || !positive(settings.ridge) || !positive(settings.max_offset_ut) ||
-      !positive(settings.min_field_ut) || !(settings.max_field_ut > settings.min_field_ut) ||
-      !std::isfinite(settings.max_field_ut) || !positive(settings.max_deviation) ||
-      !positive(settings.max_residual)) {
+      settings.refit_interval < 1 || !positive(settings.min_sweep_ut) || !positive(settings.ridge) ||
+      !positive(settings.max_offset_ut) || !positive(settings.min_field_ut) ||
+      !(settings.max_field_ut > settings.min_field_ut) || !std::isfinite(settings.max_field_ut) ||
+      !positive(settings.max_deviation) || !positive(settings.max_residual)) {
     throw std::invalid_argument("hard iron refiner settings must be positive and finite (max field above min)");
   }
   fade_ = 1.0 - 1.0 / settings.memory_readings;

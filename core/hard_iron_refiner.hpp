@@ -18,26 +18,26 @@
 namespace pdr {
 
 struct HardIronRefinerSettings {
-  double memory_readings = 6000;  // readings: time constant of the fit's fading memory (1 min
-                                  // of the pipeline's 100 Hz frames). A phone's hard iron moves
-                                  // over hours or days; a walk turns through every heading
-                                  // within tens of seconds
+  double memory_readings = 6000;     // readings: time constant of the fit's fading memory (1 min
+                                     // of the pipeline's 100 Hz frames). A phone's hard iron moves
+                                     // over hours or days; a walk turns through every heading
+                                     // within tens of seconds
   std::size_t min_readings = 500;    // readings before the first fit (5 s)
   std::size_t refit_interval = 250;  // readings between fits (2.5 s)
   double min_sweep_ut = 10;          // microtesla: the readings in memory must spread at least
                                      // this far (standard deviation x sqrt 2) in two directions,
                                      // i.e. the phone turned: a walk facing one way pins nothing
-  double ridge = 0.001;                // the ridges' weight (offset towards the calibration's,
-                                       // field towards its field), relative to the readings' own
-                                       // (one per reading): any turned-through direction outweighs it
-  double max_offset_ut = 40;           // microtesla: a larger correction is a fit to something
-                                       // else (a disturbance), not a moved hard iron
-  double min_field_ut = 15;            // microtesla: the fitted field must be an Earth field
+  double ridge = 0.001;              // the ridges' weight (offset towards the calibration's,
+                                     // field towards its field), relative to the readings' own
+                                     // (one per reading): any turned-through direction outweighs it
+  double max_offset_ut = 40;         // microtesla: a larger correction is a fit to something
+                                     // else (a disturbance), not a moved hard iron
+  double min_field_ut = 15;          // microtesla: the fitted field must be an Earth field
   double max_field_ut = 80;
-  double max_deviation = 0.25;         // once a fit is accepted, a reading this far (relative)
-                                       // from its field is a disturbance (a magnet, a steel
-                                       // door): left out
-  double max_residual = 0.1;           // RMS of (|refined|^2 - field^2) / field^2 over the memory
+  double max_deviation = 0.25;  // once a fit is accepted, a reading this far (relative)
+                                // from its field is a disturbance (a magnet, a steel
+                                // door): left out
+  double max_residual = 0.1;    // RMS of (|refined|^2 - field^2) / field^2 over the memory
 };
 
 inline constexpr HardIronRefinerSettings kDefaultHardIronRefinerSettings{};
@@ -45,9 +45,9 @@ inline constexpr HardIronRefinerSettings kDefaultHardIronRefinerSettings{};
 class HardIronRefiner {
  public:
   struct Diagnostics {
-    std::size_t readings = 0;       // given
-    std::size_t left_out = 0;       // non-finite, or off the field by more than max_deviation
-    std::size_t fits = 0;           // tried
+    std::size_t readings = 0;  // given
+    std::size_t left_out = 0;  // non-finite, or off the field by more than max_deviation
+    std::size_t fits = 0;      // tried
     std::size_t accepted_fits = 0;
 
     template <class A>

@@ -69,8 +69,8 @@ void HeadingEstimator::for_each_buffered(double t0_s, double t1_s, F&& f) const 
 std::optional<EarthAxes> HeadingEstimator::stride_axes(std::span<const ImuFrame> stride) const {
   const double t0 = stride.front().t_s, t1 = stride.back().t_s;
   if (settings_.gravity != GravitySource::Filter) {
-    auto up = settings_.gravity == GravitySource::GyroStabilisedMean ? up_from_gyro_stabilised_mean(stride)
-                                                                     : std::nullopt;
+    auto up =
+        settings_.gravity == GravitySource::GyroStabilisedMean ? up_from_gyro_stabilised_mean(stride) : std::nullopt;
     if (!up) up = up_from_mean_acc(stride);
     Eigen::Vector3d mag = Eigen::Vector3d::Zero();
     int n = 0;
@@ -145,9 +145,8 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
   if (stride.empty()) return e;
   for (const auto& f : stride) feed(f);
   e.t_s = stride.back().t_s;
-  const auto recent = std::find_if(stride.begin(), stride.end(), [&](const ImuFrame& f) {
-    return f.t_s >= e.t_s - settings_.max_stride_s;
-  });
+  const auto recent = std::find_if(stride.begin(), stride.end(),
+                                   [&](const ImuFrame& f) { return f.t_s >= e.t_s - settings_.max_stride_s; });
   stride = stride.subspan(static_cast<std::size_t>(recent - stride.begin()));
 
   if (attitude_.initialised()) {
@@ -211,7 +210,8 @@ HeadingEstimate HeadingEstimator::update(std::span<const ImuFrame> stride, Pose 
     if (std::isfinite(variance_rad2_) && variance_rad2_ < square(settings_.reference_flip_max_sigma_rad)) {
       carried = wrap_angle(heading_rad_ + e.gyro_heading_change_rad);
     }
-    if (reference && pose != Pose::Calling && carried && std::abs(wrap_angle(*reference - *carried)) > std::numbers::pi / 2) {
+    if (reference && pose != Pose::Calling && carried &&
+        std::abs(wrap_angle(*reference - *carried)) > std::numbers::pi / 2) {
       reference = wrap_angle(*reference + std::numbers::pi);
     }
     if (const auto h = offset_.update(pose, *axes, reference, carried)) offset = *h;

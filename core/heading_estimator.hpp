@@ -40,17 +40,17 @@ namespace pdr {
 
 /// Where a stride's gravity (and so its horizontal plane) comes from.
 enum class GravitySource {
-  StrideMean,            // the mean acceleration over the stride (the paper's eq. 5)
-  GyroStabilisedMean,    // the same mean in a frame the gyroscope holds still (eq. 5 where the
-                         // phone turns within the stride); the plain mean without a gyroscope
-  Filter,                // the gyro+accelerometer attitude filter, frame by frame
+  StrideMean,          // the mean acceleration over the stride (the paper's eq. 5)
+  GyroStabilisedMean,  // the same mean in a frame the gyroscope holds still (eq. 5 where the
+                       // phone turns within the stride); the plain mean without a gyroscope
+  Filter,              // the gyro+accelerometer attitude filter, frame by frame
 };
 
 struct HeadingEstimate {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 
-  double t_s = 0;               // end of the stride, sensor clock, seconds
-  double heading_rad = kNone;   // robust heading, clockwise from true north, (-pi, pi]
+  double t_s = 0;                  // end of the stride, sensor clock, seconds
+  double heading_rad = kNone;      // robust heading, clockwise from true north, (-pi, pi]
   double uncertainty_rad = kNone;  // one standard deviation of heading_rad
   bool magnetically_disturbed = false;
   // The compass turns with the gyroscope, or nothing has shown otherwise (CompassCheck), and
@@ -60,17 +60,17 @@ struct HeadingEstimate {
 
   // Each method's heading for this stride alone, clockwise from true north; NaN when it
   // had none (e.g. the offset is not learnt yet, the right vector was vertical).
-  double offset_rad = kNone;    // heading-offset method
-  double pca_rad = kNone;       // traditional PCA, ambiguity resolved towards PCA-GA
-  double pca_ga_rad = kNone;    // PCA-GA, sign by the pose's ambiguity cue voted over the pose
+  double offset_rad = kNone;      // heading-offset method
+  double pca_rad = kNone;         // traditional PCA, ambiguity resolved towards PCA-GA
+  double pca_ga_rad = kNone;      // PCA-GA, sign by the pose's ambiguity cue voted over the pose
   double swing_axis_rad = kNone;  // Swinging only: the arm's rotation axis (swing_axis_heading)
-  double magnetic_rad = kNone;  // the robust heading's input: offset once learnt, else the
-                                // pose's walking reference (PCA-GA; in Swinging the swing axis)
+  double magnetic_rad = kNone;    // the robust heading's input: offset once learnt, else the
+                                  // pose's walking reference (PCA-GA; in Swinging the swing axis)
 
-  double gyro_heading_change_rad = 0;  // clockwise rotation since the previous stride
-  std::optional<PcaGaResult> pca_ga;   // PCA-GA details (right vector, cue margin)
+  double gyro_heading_change_rad = 0;     // clockwise rotation since the previous stride
+  std::optional<PcaGaResult> pca_ga;      // PCA-GA details (right vector, cue margin)
   std::optional<PcaGaResult> swing_axis;  // the swing axis's, in Swinging
-  std::optional<FieldGeometry> field;  // stride's mean field strength and dip
+  std::optional<FieldGeometry> field;     // stride's mean field strength and dip
   MagneticDisturbance::Assessment disturbance;
 };
 
@@ -176,8 +176,7 @@ class HeadingEstimator {
   std::optional<FieldGeometry> stride_field(std::span<const ImuFrame> stride) const;
   // Direction of the stride's mean horizontal field in the attitude filter's frame, radians.
   double stride_north_in_gyro_frame(std::span<const ImuFrame> stride) const;
-  std::optional<double> stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes,
-                                   double reference_rad);
+  std::optional<double> stride_pca(std::span<const ImuFrame> stride, const EarthAxes& axes, double reference_rad);
   // Kalman predict with the gyro, correct with the magnetic heading (magnetic north).
   void fuse(const HeadingEstimate& e, double magnetic_rad, Pose pose);
 
@@ -189,13 +188,13 @@ class HeadingEstimator {
   MagneticDisturbance disturbance_;
   MagneticReferenceTracker reference_tracker_;  // used when no reference is given
   CompassCheck compass_;
-  RingBuffer<Buffered> buffer_;  // the latest kBufferFrames frames
+  RingBuffer<Buffered> buffer_;              // the latest kBufferFrames frames
   std::vector<Eigen::Vector2d> horizontal_;  // scratch for PCA, capacity kBufferFrames
   // The filter's vertical rotation averaged over the previous stride: the magnetic headings
   // describe a whole stride, so the gyro carries the heading from stride mean to stride mean.
   double last_vertical_rotation_rad_ = 0;
   double last_stride_end_s_ = std::numeric_limits<double>::quiet_NaN();
-  double heading_rad_ = 0;   // Kalman state: robust heading, magnetic north
+  double heading_rad_ = 0;  // Kalman state: robust heading, magnetic north
   double variance_rad2_ = std::numeric_limits<double>::infinity();
 };
 

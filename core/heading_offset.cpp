@@ -15,7 +15,8 @@ Eigen::Vector3d horizontal_direction(const EarthAxes& axes, double heading_rad) 
 }
 
 // The pose's prior forward direction, device axes, horizontal; nullopt for none (see the header).
-std::optional<Eigen::Vector3d> prior_forward(Pose pose, const EarthAxes& axes, std::optional<double> carried_heading_rad) {
+std::optional<Eigen::Vector3d> prior_forward(Pose pose, const EarthAxes& axes,
+                                             std::optional<double> carried_heading_rad) {
   if (pose != Pose::Holding && pose != Pose::Calling) {
     if (!carried_heading_rad || !std::isfinite(*carried_heading_rad)) return std::nullopt;
     return horizontal_direction(axes, *carried_heading_rad);

@@ -34,7 +34,7 @@ namespace pdr {
 
 struct HeadingOffsetSettings {
   int window_strides = 100;  // strides: the forward vector averages about this many latest ones
-  int prior_strides = 10;   // strides: weight of the pose's prior (Holding, Calling)
+  int prior_strides = 10;    // strides: weight of the pose's prior (Holding, Calling)
 };
 inline constexpr HeadingOffsetSettings kDefaultHeadingOffsetSettings{};
 
@@ -50,8 +50,7 @@ class HeadingOffset {
   /// nullopt: it seeds a Swinging or Pocket pose that starts with this stride. Returns the
   /// heading of the learnt forward vector, radians clockwise from the axes' north, or nullopt
   /// while nothing has been learnt in this pose or the forward vector is vertical.
-  std::optional<double> update(Pose pose, const EarthAxes& axes,
-                               std::optional<double> walking_reference_rad,
+  std::optional<double> update(Pose pose, const EarthAxes& axes, std::optional<double> walking_reference_rad,
                                std::optional<double> carried_heading_rad = std::nullopt);
 
   struct State {

@@ -27,7 +27,8 @@ Radii radii_at(double lat_deg) {
 
 Eigen::Vector2d to_local(const GeoPoint& origin, const GeoPoint& p) {
   const Radii r = radii_at(origin.lat_deg);
-  const double east = deg_to_rad(p.lon_deg - origin.lon_deg) * r.prime_vertical_m * std::cos(deg_to_rad(origin.lat_deg));
+  const double east =
+      deg_to_rad(p.lon_deg - origin.lon_deg) * r.prime_vertical_m * std::cos(deg_to_rad(origin.lat_deg));
   const double north = deg_to_rad(p.lat_deg - origin.lat_deg) * r.meridian_m;
   return {east, north};
 }

@@ -10,8 +10,8 @@ namespace pdr {
 LowpassFilter::LowpassFilter(const LowpassSettings& settings) { set_settings(settings); }
 
 void LowpassFilter::set_settings(const LowpassSettings& settings) {
-  if (!std::isfinite(settings.sample_rate_hz) || !(settings.sample_rate_hz > 0) ||
-      !std::isfinite(settings.cutoff_hz) || !(settings.cutoff_hz > 0)) {
+  if (!std::isfinite(settings.sample_rate_hz) || !(settings.sample_rate_hz > 0) || !std::isfinite(settings.cutoff_hz) ||
+      !(settings.cutoff_hz > 0)) {
     throw std::invalid_argument("low-pass rate and cutoff must be positive and finite");
   }
   if (!(settings.cutoff_hz < settings.sample_rate_hz / 2)) {

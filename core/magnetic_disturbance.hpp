@@ -42,7 +42,6 @@ inline constexpr MagneticDisturbanceSettings kDefaultMagneticDisturbanceSettings
 
 class MagneticDisturbance {
  public:
-
   struct Assessment {
     double field_deviation_ut = 0;  // |field - reference|, microtesla
     double dip_deviation_rad = 0;   // |dip - reference|, radians

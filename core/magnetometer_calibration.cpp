@@ -132,8 +132,8 @@ MagFitIssue judge(const std::optional<Quadric>& quadric, MagModel model, std::sp
   cal.model = model;
   cal.offset_ut = quadric->centre_ut;
   cal.field_ut = std::cbrt(radii.prod());
-  cal.soft_iron = cal.field_ut * eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().asDiagonal() *
-                  eig.eigenvectors().transpose();
+  cal.soft_iron =
+      cal.field_ut * eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
   cal.samples = raw.size();
   cal.coverage = direction_coverage(raw, cal.offset_ut, settings.direction_bins);
   double sum_sq = 0;

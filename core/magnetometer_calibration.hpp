@@ -38,7 +38,7 @@ enum class MagModel { None, Sphere, Ellipsoid };
 
 /// Why a model was not accepted.
 enum class MagFitIssue {
-  None,              // accepted (or not tried because a better model was)
+  None,  // accepted (or not tried because a better model was)
   TooFewSamples,
   PoorCoverage,      // the readings span too few directions for this model
   Degenerate,        // the least-squares system or the quadric is not an ellipsoid
@@ -53,13 +53,13 @@ std::string_view to_string(MagFitIssue issue);
 /// With model None, the other fields describe the rejected sphere fit (when there was one),
 /// for diagnostics; apply() ignores them.
 struct MagCalibration {
-  MagModel model = MagModel::None;  // None: apply() returns the raw reading
-  Eigen::Vector3d offset_ut{0, 0, 0};                           // hard iron, microtesla
-  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();      // symmetric, determinant 1
-  double field_ut = 0;     // fitted field strength, microtesla
-  double residual = 0;     // RMS of (|calibrated| - field) / field over the fitted readings
-  double coverage = 0;     // fraction of direction cells hit, about the fitted centre
-  std::size_t samples = 0;  // finite readings fitted
+  MagModel model = MagModel::None;                          // None: apply() returns the raw reading
+  Eigen::Vector3d offset_ut{0, 0, 0};                       // hard iron, microtesla
+  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  // symmetric, determinant 1
+  double field_ut = 0;                                      // fitted field strength, microtesla
+  double residual = 0;                              // RMS of (|calibrated| - field) / field over the fitted readings
+  double coverage = 0;                              // fraction of direction cells hit, about the fitted centre
+  std::size_t samples = 0;                          // finite readings fitted
   MagFitIssue ellipsoid_issue = MagFitIssue::None;  // why the ellipsoid was not used
   MagFitIssue sphere_issue = MagFitIssue::None;     // why the sphere was not used (model None)
 
@@ -87,7 +87,7 @@ double direction_coverage(std::span<const Eigen::Vector3d> raw_ut, const Eigen::
 
 struct OnlineMagCalibrationSettings {
   MagCalibrationSettings fit = kDefaultMagCalibrationSettings;
-  int refit_new_cells = 5;               // refit when this many more direction cells are filled
+  int refit_new_cells = 5;                    // refit when this many more direction cells are filled
   std::size_t refit_interval_samples = 3000;  // and at least this often (60 s at 50 Hz), to
                                               // follow a slowly changing hard iron
 };

@@ -40,7 +40,8 @@ constexpr const char* kFields[] = {"model",    "offset_ut", "soft_iron",       "
 
 double number_within(const nlohmann::json& j, const std::string& field, double lo, double hi) {
   const double x = number(j, field);
-  if (!(x >= lo && x <= hi)) fail(field, "must be within " + std::to_string(std::lround(lo)) + " and " + std::to_string(std::lround(hi)));
+  if (!(x >= lo && x <= hi))
+    fail(field, "must be within " + std::to_string(std::lround(lo)) + " and " + std::to_string(std::lround(hi)));
   return x;
 }
 
@@ -54,9 +55,12 @@ Enum parse_enum(const nlohmann::json& j, const std::string& field, const Enum (&
 }
 
 constexpr MagModel kModels[] = {MagModel::None, MagModel::Sphere, MagModel::Ellipsoid};
-constexpr MagFitIssue kIssues[] = {MagFitIssue::None,           MagFitIssue::TooFewSamples,
-                                   MagFitIssue::PoorCoverage,   MagFitIssue::Degenerate,
-                                   MagFitIssue::FieldOutOfRange, MagFitIssue::ShapeTooStrong,
+constexpr MagFitIssue kIssues[] = {MagFitIssue::None,
+                                   MagFitIssue::TooFewSamples,
+                                   MagFitIssue::PoorCoverage,
+                                   MagFitIssue::Degenerate,
+                                   MagFitIssue::FieldOutOfRange,
+                                   MagFitIssue::ShapeTooStrong,
                                    MagFitIssue::ResidualTooLarge};
 
 }  // namespace
@@ -66,8 +70,7 @@ void to_json(nlohmann::json& j, const MagCalibration& c) {
   j = nlohmann::json{
       {"model", to_string(c.model)},
       {"offset_ut", {c.offset_ut.x(), c.offset_ut.y(), c.offset_ut.z()}},
-      {"soft_iron",
-       {{w(0, 0), w(0, 1), w(0, 2)}, {w(1, 0), w(1, 1), w(1, 2)}, {w(2, 0), w(2, 1), w(2, 2)}}},
+      {"soft_iron", {{w(0, 0), w(0, 1), w(0, 2)}, {w(1, 0), w(1, 1), w(1, 2)}, {w(2, 0), w(2, 1), w(2, 2)}}},
       {"field_ut", c.field_ut},
       {"residual", c.residual},
       {"coverage", c.coverage},
@@ -115,7 +118,8 @@ void from_json(const nlohmann::json& j, MagCalibration& out) {
     if (!j.at("samples").is_number_unsigned()) fail("samples", "must be a count");
     c.samples = j.at("samples").get<std::size_t>();
   }
-  if (j.contains("ellipsoid_issue")) c.ellipsoid_issue = parse_enum(j.at("ellipsoid_issue"), "ellipsoid_issue", kIssues);
+  if (j.contains("ellipsoid_issue"))
+    c.ellipsoid_issue = parse_enum(j.at("ellipsoid_issue"), "ellipsoid_issue", kIssues);
   if (j.contains("sphere_issue")) c.sphere_issue = parse_enum(j.at("sphere_issue"), "sphere_issue", kIssues);
   out = c;
 }

@@ -1,11 +1,11 @@
 #include "core/mode_features.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <complex>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -37,7 +37,8 @@ constexpr Channel kSpectrumChannels[] = {AccX, AccY, AccZ, AccNorm, GyroX, GyroY
 constexpr std::size_t kSpectrumFeatures = 1 + kBands;
 constexpr std::size_t kSpectra = std::size(kSpectrumChannels) + 1;  // + the gyro total
 constexpr std::size_t kGravityFeatures = 3;
-static_assert(kModeFeatureCount == kChannels * 3 + kGravityFeatures + 1 + kSpectra * kSpectrumFeatures + kModeGeometryFeatureCount);
+static_assert(kModeFeatureCount ==
+              kChannels * 3 + kGravityFeatures + 1 + kSpectra * kSpectrumFeatures + kModeGeometryFeatureCount);
 // Keeps the shares and the spread finite for a phone that does not move at all.
 constexpr double kShareFloor = 1e-9;    // (unit)^2
 constexpr double kMaxStrideRatio = 10;  // gyro peak at 10 Hz over |acc| peak at 1 Hz: noise
@@ -139,12 +140,12 @@ struct FeatureTable {
     for (Channel c : kSpectrumChannels) spectrum(kChannelNames[c], is_gyro(c));
     spectrum("gyro_total", true);
     // In the order compute_mode_features fills them; the gyro ones last.
-    const ModeFeatureInfo geometry[] = {
-        {"gravity_y_abs_cos", true, false},  {"gravity_z_abs_cos", true, false}, {"gravity_log_spread", true, false},
-        {"acc_vertical_share", true, false}, {"gyro_vertical_share", true, true}, {"gyro_x_share", true, true},
-        {"gyro_y_share", true, true},        {"gyro_z_share", true, true},        {"gyro_stride_ratio", false, true},
-        {"swing_radius_m", true, true},      {"swing_explained_share", true, true},
-        {"gyro_tilt_log_power", true, true}};
+    const ModeFeatureInfo geometry[] = {{"gravity_y_abs_cos", true, false},    {"gravity_z_abs_cos", true, false},
+                                        {"gravity_log_spread", true, false},   {"acc_vertical_share", true, false},
+                                        {"gyro_vertical_share", true, true},   {"gyro_x_share", true, true},
+                                        {"gyro_y_share", true, true},          {"gyro_z_share", true, true},
+                                        {"gyro_stride_ratio", false, true},    {"swing_radius_m", true, true},
+                                        {"swing_explained_share", true, true}, {"gyro_tilt_log_power", true, true}};
     static_assert(std::size(geometry) == kModeGeometryFeatureCount);
     for (const ModeFeatureInfo& g : geometry) {
       names[i] = g.name;

@@ -21,9 +21,9 @@
 
 namespace pdr {
 
-inline constexpr std::size_t kModeWindowFrames = 256;  // frames per window (2.56 s at 100 Hz)
+inline constexpr std::size_t kModeWindowFrames = 256;     // frames per window (2.56 s at 100 Hz)
 inline constexpr std::size_t kModeWindowHopFrames = 128;  // 50% overlap
-inline constexpr double kModeSampleRateHz = 100;        // the conditioned grid
+inline constexpr double kModeSampleRateHz = 100;          // the conditioned grid
 
 struct ModeFeatureInfo {
   std::string_view name;  // e.g. "acc_norm_log_var", "gyro_z_log_band_1.5_2.5"

@@ -24,7 +24,8 @@ std::vector<std::size_t> feature_indices(const nlohmann::json& names, bool uses_
   for (const auto& n : names) {
     if (!n.is_string()) throw ModeModelError(where + ": feature name is not a string");
     const auto index = mode_feature_index(n.get<std::string>());
-    if (!index) throw ModeModelError(where + ": unknown feature '" + n.get<std::string>() + "' (model from another version?)");
+    if (!index)
+      throw ModeModelError(where + ": unknown feature '" + n.get<std::string>() + "' (model from another version?)");
     if (mode_feature_table()[*index].needs_gyro && !uses_gyro) {
       throw ModeModelError(where + ": accelerometer-only set uses gyro feature '" + n.get<std::string>() + "'");
     }
@@ -61,11 +62,12 @@ ModeClassifierSet set_from_json(const nlohmann::json& j, const std::string& wher
     throw ModeModelError(where + ".state_svm: " + e.what());
   }
   if (set.state_svm.feature_count() != int(set.state_features.size())) {
-    throw ModeModelError(where + ": state SVM expects " + std::to_string(set.state_svm.feature_count()) + " features, list has " +
-                         std::to_string(set.state_features.size()));
+    throw ModeModelError(where + ": state SVM expects " + std::to_string(set.state_svm.feature_count()) +
+                         " features, list has " + std::to_string(set.state_features.size()));
   }
   for (int label : set.state_svm.labels()) {
-    if (label < 0 || label >= int(std::size(kAllStates))) throw ModeModelError(where + ": state SVM has an unknown class");
+    if (label < 0 || label >= int(std::size(kAllStates)))
+      throw ModeModelError(where + ": state SVM has an unknown class");
   }
   const auto& trees = field(j, "pose_trees", where);
   if (!trees.is_object()) throw ModeModelError(where + ": 'pose_trees' is not an object");
@@ -78,7 +80,8 @@ ModeClassifierSet set_from_json(const nlohmann::json& j, const std::string& wher
     } catch (const std::invalid_argument& e) {
       throw ModeModelError(where + ".pose_trees." + name + ": " + e.what());
     }
-    if (tree.feature_count() != int(set.pose_features.size())) throw ModeModelError(where + ".pose_trees." + name + ": wrong feature count");
+    if (tree.feature_count() != int(set.pose_features.size()))
+      throw ModeModelError(where + ".pose_trees." + name + ": wrong feature count");
     set.pose_trees.emplace(*state, std::move(tree));
   }
   return set;
@@ -134,16 +137,19 @@ ModeModel parse_mode_model(std::string_view text) {
     throw ModeModelError(std::string("model is not valid JSON (truncated or corrupt?): ") + e.what());
   }
   const std::string top = "model";
-  if (!j.is_object() || j.value("kind", "") != kModeModelKind) throw ModeModelError("not a motion-mode model (kind must be 'pdr-motion-mode-model')");
+  if (!j.is_object() || j.value("kind", "") != kModeModelKind)
+    throw ModeModelError("not a motion-mode model (kind must be 'pdr-motion-mode-model')");
   const auto& version = field(j, "format_version", top);
   if (!version.is_number_integer() || version.get<int>() != kModeModelFormatVersion) {
-    throw ModeModelError("model format version " + version.dump() + ", this build reads version " + std::to_string(kModeModelFormatVersion));
+    throw ModeModelError("model format version " + version.dump() + ", this build reads version " +
+                         std::to_string(kModeModelFormatVersion));
   }
   const auto& frames = field(j, "window_frames", top);
   const auto& hop = field(j, "hop_frames", top);
   const auto& rate = field(j, "sample_rate_hz", top);
-  if (!frames.is_number() || !hop.is_number() || !rate.is_number() || frames.get<double>() != double(kModeWindowFrames) ||
-      hop.get<double>() != double(kModeWindowHopFrames) || rate.get<double>() != kModeSampleRateHz) {
+  if (!frames.is_number() || !hop.is_number() || !rate.is_number() ||
+      frames.get<double>() != double(kModeWindowFrames) || hop.get<double>() != double(kModeWindowHopFrames) ||
+      rate.get<double>() != kModeSampleRateHz) {
     throw ModeModelError("model windows (" + frames.dump() + " frames, hop " + hop.dump() + ", " + rate.dump() +
                          " Hz) differ from this build's");
   }
@@ -152,7 +158,8 @@ ModeModel parse_mode_model(std::string_view text) {
   const auto& combos = field(j, "combinations_seen", top);
   if (!combos.is_array()) throw ModeModelError("model: 'combinations_seen' is not an array");
   for (const auto& c : combos) {
-    if (!c.is_array() || c.size() != 2 || !c[0].is_string() || !c[1].is_string()) throw ModeModelError("model: bad entry in 'combinations_seen'");
+    if (!c.is_array() || c.size() != 2 || !c[0].is_string() || !c[1].is_string())
+      throw ModeModelError("model: bad entry in 'combinations_seen'");
     const auto state = parse_movement_state(c[0].get<std::string>());
     const auto pose = parse_pose(c[1].get<std::string>());
     if (!state || !pose) throw ModeModelError("model: unknown mode " + c.dump() + " in 'combinations_seen'");

@@ -45,7 +45,7 @@ struct ModeModel {
   std::optional<ModeClassifierSet> with_gyro;
   ModeClassifierSet acc_only;
   std::vector<MotionMode> combinations_seen;  // every (state, pose) in the training labels
-  nlohmann::json training;  // free-form description: sources, window counts, settings
+  nlohmann::json training;                    // free-form description: sources, window counts, settings
 };
 
 struct ModeClassification {

@@ -62,7 +62,8 @@ std::optional<ModeDecision> ModeRecognizer::update(const ImuFrame& frame) {
   const auto c = classify_mode_window(*model_, features, has_gyro);
   ++counters_.windows;
   const MotionMode smoothed = vote_.add(c.mode, c.pose_prob);
-  return ModeDecision{frame.t_s, c.mode, smoothed, c.state_prob, c.pose_prob, has_gyro && model_->with_gyro.has_value()};
+  return ModeDecision{frame.t_s,    c.mode,      smoothed,
+                      c.state_prob, c.pose_prob, has_gyro && model_->with_gyro.has_value()};
 }
 
 }  // namespace pdr

@@ -17,17 +17,17 @@
 namespace pdr {
 
 struct ModeDecision {
-  double t_s = 0;        // time of the window's last frame (when the decision is available)
-  MotionMode raw;        // this window's own classification
-  MotionMode smoothed;   // majority of the last vote_windows raw decisions (ModeVote)
-  double state_prob = 0; // of the raw state, 0..1
-  double pose_prob = 0;  // of the raw pose, 0..1
+  double t_s = 0;         // time of the window's last frame (when the decision is available)
+  MotionMode raw;         // this window's own classification
+  MotionMode smoothed;    // majority of the last vote_windows raw decisions (ModeVote)
+  double state_prob = 0;  // of the raw state, 0..1
+  double pose_prob = 0;   // of the raw pose, 0..1
   bool used_gyro = false;
 };
 
 struct ModeRecognizerSettings {
-  int vote_windows = 3;      // raw decisions in the majority vote (1: no smoothing): a new mode
-                             // shows at the second window that sees it, a hop (1.28 s) after the first
+  int vote_windows = 3;  // raw decisions in the majority vote (1: no smoothing): a new mode
+                         // shows at the second window that sees it, a hop (1.28 s) after the first
   // A window whose pose comes from a tree leaf less pure than this votes for the pose in force
   // (ModeVote): on tyrex-attitude a pocket walk's misreads as Holding come in runs from one
   // impure leaf, and each run turned the heading (a Holding prior for a pocket phone).
@@ -43,8 +43,8 @@ inline constexpr ModeRecognizerSettings kDefaultModeRecognizerSettings{};
 struct ModeRecognizerCounters {
   std::size_t frames = 0;
   std::size_t windows = 0;
-  std::size_t restarts = 0;           // gaps, time going backwards, non-finite frames
-  std::size_t rejected_frames = 0;    // non-finite values
+  std::size_t restarts = 0;         // gaps, time going backwards, non-finite frames
+  std::size_t rejected_frames = 0;  // non-finite values
 
   template <class A>
   void visit_state(A& a) {
@@ -76,11 +76,11 @@ class ModeRecognizer {
 
   std::shared_ptr<const ModeModel> model_;
   ModeRecognizerSettings settings_;
-  std::array<ImuFrame, kModeWindowFrames> ring_{};  // frames, oldest at next_
+  std::array<ImuFrame, kModeWindowFrames> ring_{};    // frames, oldest at next_
   std::array<ImuFrame, kModeWindowFrames> window_{};  // the ring unrolled for feature extraction
   std::size_t next_ = 0;
-  std::size_t filled_ = 0;           // frames in the ring, up to kModeWindowFrames
-  std::size_t since_decision_ = 0;   // frames since the last window
+  std::size_t filled_ = 0;          // frames in the ring, up to kModeWindowFrames
+  std::size_t since_decision_ = 0;  // frames since the last window
   std::optional<double> last_t_s_;
   ModeVote vote_;
   ModeRecognizerCounters counters_;

@@ -21,9 +21,8 @@ struct MotionMode {
   }
 };
 
-inline constexpr MovementState kAllStates[] = {MovementState::Still, MovementState::Walking,
-                                               MovementState::Running, MovementState::Upstairs,
-                                               MovementState::Downstairs};
+inline constexpr MovementState kAllStates[] = {MovementState::Still, MovementState::Walking, MovementState::Running,
+                                               MovementState::Upstairs, MovementState::Downstairs};
 inline constexpr Pose kAllPoses[] = {Pose::Holding, Pose::Calling, Pose::Swinging, Pose::Pocket};
 
 std::string_view to_string(MovementState state);

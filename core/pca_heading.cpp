@@ -11,8 +11,8 @@ namespace pdr {
 namespace {
 
 bool usable(std::span<const ImuFrame> frames) {
-  return frames.size() >= 3 && std::all_of(frames.begin(), frames.end(),
-                                            [](const ImuFrame& f) { return f.acc.allFinite(); });
+  return frames.size() >= 3 &&
+         std::all_of(frames.begin(), frames.end(), [](const ImuFrame& f) { return f.acc.allFinite(); });
 }
 
 // Sign (+1 keeps, -1 reverses the right vector) and its margin in [0, 1].
@@ -22,8 +22,7 @@ struct Sign {
 };
 
 // Holding and Calling: a device axis known to point roughly forward.
-Sign forward_axis_sign(const Eigen::Vector3d& right, const EarthAxes& axes,
-                       const Eigen::Vector3d& forward_axis) {
+Sign forward_axis_sign(const Eigen::Vector3d& right, const EarthAxes& axes, const Eigen::Vector3d& forward_axis) {
   const Eigen::Vector3d forward = axes.up.cross(right);
   const double d = forward.dot(forward_axis);
   return {d < 0 ? -1.0 : 1.0, std::min(1.0, std::abs(d))};
@@ -102,8 +101,7 @@ std::optional<PcaGaResult> signed_right_heading(const Eigen::Vector3d& raw, cons
 
 }  // namespace
 
-std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en,
-                                  double reference_heading_rad) {
+std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en, double reference_heading_rad) {
   if (horizontal_acc_en.size() < 3 || !std::isfinite(reference_heading_rad)) return std::nullopt;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& h : horizontal_acc_en) {
@@ -119,8 +117,7 @@ std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_ac
   const Eigen::Vector2d axis = eig.eigenvectors().col(1);
   const double heading = std::atan2(axis.x(), axis.y());
   const double opposite = wrap_angle(heading + std::numbers::pi);
-  return std::abs(wrap_angle(heading - reference_heading_rad)) <=
-                 std::abs(wrap_angle(opposite - reference_heading_rad))
+  return std::abs(wrap_angle(heading - reference_heading_rad)) <= std::abs(wrap_angle(opposite - reference_heading_rad))
              ? heading
              : opposite;
 }
@@ -135,8 +132,7 @@ AmbiguityCue ambiguity_cue(Pose pose) {
   return AmbiguityCue::ScreenForward;
 }
 
-std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes,
-                                          Pose pose) {
+std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes, Pose pose) {
   if (!usable(frames)) return std::nullopt;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& f : frames) mean += f.acc;

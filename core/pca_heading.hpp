@@ -26,8 +26,7 @@ namespace pdr {
 /// heading in radians clockwise from north: of the two opposite headings, the one nearer
 /// `reference_heading_rad`. nullopt for fewer than 3 samples, non-finite values, or an
 /// isotropic horizontal spread (no axis).
-std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en,
-                                  double reference_heading_rad);
+std::optional<double> pca_heading(std::span<const Eigen::Vector2d> horizontal_acc_en, double reference_heading_rad);
 
 /// How PCA-GA's right vector got its sign.
 enum class AmbiguityCue {
@@ -39,8 +38,8 @@ enum class AmbiguityCue {
 AmbiguityCue ambiguity_cue(Pose pose);
 
 struct PcaGaResult {
-  Eigen::Vector3d right{1, 0, 0};  // unit right vector, device axes, sign resolved
-  double heading_rad = 0;           // walking heading, clockwise from the axes' north
+  Eigen::Vector3d right{1, 0, 0};        // unit right vector, device axes, sign resolved
+  double heading_rad = 0;                // walking heading, clockwise from the axes' north
   Eigen::Vector3d eigenvalues{0, 0, 0};  // (m/s^2)^2, descending
   AmbiguityCue cue = AmbiguityCue::ScreenForward;
   bool flipped = false;   // the raw third eigenvector was reversed by the cue
@@ -57,8 +56,7 @@ struct PcaGaResult {
 /// nullopt for fewer than 3 frames, non-finite readings, or a right vector nearly vertical.
 /// The ArmSwing and ThighFlexion cues need gyroscope frames; without them the sign is left as
 /// computed.
-std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes,
-                                          Pose pose);
+std::optional<PcaGaResult> pca_ga_heading(std::span<const ImuFrame> frames, const EarthAxes& axes, Pose pose);
 
 /// Swinging, beyond the paper: the arm swings like a pendulum about the walker's right axis
 /// through the shoulder, so the principal axis of the gyroscope's rate over a stride (of its

@@ -169,8 +169,7 @@ void Pipeline::on_frame(ImuFrame frame) {
 
 // Missing sensors: say so once, after a while, and again when they come back.
 void Pipeline::watch_sensors(const ImuFrame& frame) {
-  auto track_missing = [&](bool present, std::optional<double>& since, bool& sent, const char* code,
-                           const char* what) {
+  auto track_missing = [&](bool present, std::optional<double>& since, bool& sent, const char* code, const char* what) {
     if (present) {
       if (sent) notice(frame.t_s, std::string(code) + "_back", std::string(what) + " is streaming again");
       since.reset();
@@ -180,9 +179,10 @@ void Pipeline::watch_sensors(const ImuFrame& frame) {
     if (!since) since = frame.t_s;
     if (!sent && frame.t_s - *since >= settings_.missing_sensor_notice_s) {
       sent = true;
-      notice(frame.t_s, code, std::string("no ") + what + ": " +
-                                  (std::string(what) == "gyroscope" ? "heading changes come from the magnetometer alone"
-                                                                    : "heading is relative, from the gyroscope"));
+      notice(frame.t_s, code,
+             std::string("no ") + what + ": " +
+                 (std::string(what) == "gyroscope" ? "heading changes come from the magnetometer alone"
+                                                   : "heading is relative, from the gyroscope"));
     }
   };
   track_missing(frame.has_gyro, gyro_missing_since_s_, gyro_notice_sent_, "no_gyroscope", "gyroscope");
@@ -202,7 +202,7 @@ void Pipeline::calibrate_magnetometer(ImuFrame& frame) {
       notice(frame.t_s, "mag_calibrated",
              std::string(to_string(c.model)) + " fit, field " + std::to_string(c.field_ut) + " uT, coverage " +
                  std::to_string(c.coverage));
-      hard_iron_.reset(c.field_ut);  // a new fit leaves something else over
+      hard_iron_.reset(c.field_ut);          // a new fit leaves something else over
       heading_.forget_magnetic_reference();  // the field's strength and dip change with the fit
     }
     const bool fitted = online_mag_.calibration().model != MagModel::None;
@@ -216,8 +216,8 @@ void Pipeline::calibrate_magnetometer(ImuFrame& frame) {
         gyro_iron_announced_ = true;
         const auto& s = gyro_iron_.state();
         notice(frame.t_s, "mag_calibrated",
-               "hard iron from the gyroscope's turns: offset " + std::to_string(s.offset_ut.norm()) +
-                   " uT after " + std::to_string(s.rotation_seen_deg) + " degrees of rotation");
+               "hard iron from the gyroscope's turns: offset " + std::to_string(s.offset_ut.norm()) + " uT after " +
+                   std::to_string(s.rotation_seen_deg) + " degrees of rotation");
       }
     }
     frame.mag = fitted ? apply(online_mag_.calibration(), raw) : gyro_iron_in_use_ ? gyro_iron_.apply(raw) : raw;
@@ -273,7 +273,8 @@ double Pipeline::walk_heading_deg(const HeadingEstimate& h) {
     heading_offset_rad_ = deg_to_rad(start_.heading_deg - heading_deg);
     heading_offset_pending_ = false;
   }
-  heading_deg = std::isfinite(heading_deg) ? wrap_degrees(heading_deg + rad_to_deg(heading_offset_rad_)) : last_heading_deg_;
+  heading_deg =
+      std::isfinite(heading_deg) ? wrap_degrees(heading_deg + rad_to_deg(heading_offset_rad_)) : last_heading_deg_;
   last_heading_deg_ = heading_deg;
   return heading_deg;
 }
@@ -316,8 +317,8 @@ void Pipeline::advance(const StepEvent& step, double length_m, double direction_
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);
   const double heading_sigma = std::isfinite(h.uncertainty_rad) ? h.uncertainty_rad : M_PI;
-  position_variance_m2_ += std::pow(length_m * std::min(heading_sigma, 1.0), 2) +
-                           std::pow(kLengthSigmaFraction * length_m, 2);
+  position_variance_m2_ +=
+      std::pow(length_m * std::min(heading_sigma, 1.0), 2) + std::pow(kLengthSigmaFraction * length_m, 2);
   e.east_m = east_m_;
   e.north_m = north_m_;
   e.length_m = length_m;
@@ -378,7 +379,7 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
   d.mode = mode_;
   d.mag_model = calibration_.magnetometer ? calibration_.magnetometer->model : online_mag_.calibration().model;
   d.mag_refinement_ut = hard_iron_.offset_ut().norm();
-  d.mag_source = calibration_.magnetometer                                ? "uploaded"
+  d.mag_source = calibration_.magnetometer                           ? "uploaded"
                  : online_mag_.calibration().model != MagModel::None ? "online fit"
                  : gyro_iron_in_use_                                 ? "gyroscope"
                                                                      : "none";
@@ -390,15 +391,18 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
 nlohmann::json Pipeline::snapshot() const {
   const auto learnt = learnt_hard_iron();
   return {{"version", 1},
-          {"start", {{"east_m", start_.east_m}, {"north_m", start_.north_m}, {"heading_deg", start_.heading_deg},
-                     {"heading_known", start_.heading_known}}},
+          {"start",
+           {{"east_m", start_.east_m},
+            {"north_m", start_.north_m},
+            {"heading_deg", start_.heading_deg},
+            {"heading_known", start_.heading_known}}},
           {"position", {{"east_m", east_m_}, {"north_m", north_m_}, {"variance_m2", position_variance_m2_}}},
           {"heading_offset_rad", heading_offset_rad_},
           {"heading_offset_pending", heading_offset_pending_},
           {"last_heading_deg", last_heading_deg_},
           {"mode", {{"state", to_string(mode_.state)}, {"pose", to_string(mode_.pose)}}},
-          {"counters", {{"positions", counters_.positions_out}, {"steps", counters_.steps},
-                        {"distance_m", counters_.distance_m}}},
+          {"counters",
+           {{"positions", counters_.positions_out}, {"steps", counters_.steps}, {"distance_m", counters_.distance_m}}},
           {"calibration", to_json(calibration_)},
           {"learnt_hard_iron_ut",
            learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)}};
@@ -435,10 +439,11 @@ void Pipeline::restore(const nlohmann::json& snapshot) {
     // Absent in snapshots from before it was kept.
     std::optional<Eigen::Vector3d> learnt_hard_iron;
     if (const auto learnt = snapshot.find("learnt_hard_iron_ut"); learnt != snapshot.end() && !learnt->is_null()) {
-      learnt_hard_iron = Eigen::Vector3d(learnt->at(0).get<double>(), learnt->at(1).get<double>(),
-                                         learnt->at(2).get<double>());
+      learnt_hard_iron =
+          Eigen::Vector3d(learnt->at(0).get<double>(), learnt->at(1).get<double>(), learnt->at(2).get<double>());
       if (learnt->size() != 3 || !(learnt_hard_iron->norm() <= kMaxLearntHardIron_ut)) {
-        throw std::invalid_argument("snapshot: learnt_hard_iron_ut: three microtesla values within a magnetometer's range");
+        throw std::invalid_argument(
+            "snapshot: learnt_hard_iron_ut: three microtesla values within a magnetometer's range");
       }
     }
     calibration_ = std::move(calibration);
@@ -467,7 +472,8 @@ template <class A>
 void Pipeline::visit_state(A& a) {
   bool recognising = recognizer_.has_value();
   a(recognising);
-  if (recognising != recognizer_.has_value()) throw std::invalid_argument("pipeline state of another mode model setting");
+  if (recognising != recognizer_.has_value())
+    throw std::invalid_argument("pipeline state of another mode model setting");
   if (recognizer_) a(*recognizer_);
   a(start_, conditioner_, online_mag_, gyro_iron_, gyro_iron_in_use_, gyro_iron_announced_, hard_iron_, step_detector_,
     heading_, step_sway_, recent_frames_, mode_, east_m_, north_m_, position_variance_m2_, heading_offset_rad_,

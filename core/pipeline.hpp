@@ -69,7 +69,7 @@ struct PositionEvent {
   MotionMode mode;
   double position_sigma_m = 0;   // 1-sigma horizontal position uncertainty
   double heading_sigma_deg = 0;  // 1-sigma heading uncertainty
-  double height_m = 0;     // barometric height above the start (0 without a barometer)
+  double height_m = 0;           // barometric height above the start (0 without a barometer)
 };
 
 struct ModeChangeEvent {
@@ -197,7 +197,7 @@ class Pipeline {
     std::size_t samples_in = 0;
     std::size_t samples_dropped = 0;  // invalid, out of order, or unknown (conditioner's counts included)
     std::size_t frames = 0;
-    std::size_t clock_jumps = 0;      // the sensor clock went back: stages restarted
+    std::size_t clock_jumps = 0;  // the sensor clock went back: stages restarted
     std::size_t positions_out = 0;
     std::size_t steps = 0;
     double distance_m = 0;
@@ -256,7 +256,7 @@ class Pipeline {
   StepDetector step_detector_;
   HeadingEstimator heading_;
   StepSwayFilter step_sway_;
-  RingBuffer<ImuFrame> recent_frames_;  // the last few seconds, for the stride's heading
+  RingBuffer<ImuFrame> recent_frames_;    // the last few seconds, for the stride's heading
   std::vector<ImuFrame> stride_scratch_;  // reserved once
 
   MotionMode mode_;
@@ -264,7 +264,7 @@ class Pipeline {
   double position_variance_m2_ = 0;
   double heading_offset_rad_ = 0;  // added to the estimated heading (known start heading)
   bool heading_offset_pending_ = false;
-  double last_heading_deg_ = 0;  // held while no heading estimate is usable
+  double last_heading_deg_ = 0;       // held while no heading estimate is usable
   std::optional<double> newest_t_s_;  // newest sample time seen, any sensor
   std::optional<double> last_step_t_s_;
   bool disturbed_ = false;

@@ -15,7 +15,7 @@ namespace pdr {
 /// One reading of a three-axis sensor in device axes as Android defines them
 /// (x right, y up the screen, z out of the screen).
 struct Vec3Sample {
-  double t_s = 0;               // sensor clock, seconds
+  double t_s = 0;                  // sensor clock, seconds
   Eigen::Vector3d value{0, 0, 0};  // unit given by the stream
 };
 
@@ -58,7 +58,7 @@ struct Recording {
   // Android's own hard-iron estimate at each magnetometer sample (same times), microtesla;
   // Android's calibrated field is magnetometer - magnetometer_bias. Empty where unknown.
   std::vector<Vec3Sample> magnetometer_bias;
-  std::vector<ScalarSample> pressure;     // hPa (= mbar)
+  std::vector<ScalarSample> pressure;  // hPa (= mbar)
   std::vector<OrientationSample> orientation;
 
   // The recording's common clock (IPIN AppTimestamp, tyrex first column) minus the sensor

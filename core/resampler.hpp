@@ -61,9 +61,7 @@ class Resampler {
   double output_rate_hz() const { return rate_hz_; }
   double grid_time_s(std::int64_t index) const { return static_cast<double>(index) / rate_hz_; }
   /// Time of the last accepted sample; grid points up to it have all been emitted.
-  std::optional<double> last_time_s() const {
-    return last_ ? std::optional<double>(last_->t_s) : std::nullopt;
-  }
+  std::optional<double> last_time_s() const { return last_ ? std::optional<double>(last_->t_s) : std::nullopt; }
 
   /// Every member that changes, for core/state_archive.
   template <class A>

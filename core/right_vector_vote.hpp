@@ -53,8 +53,8 @@ class RightVectorVote {
   RightVectorVoteSettings settings_;
   std::optional<Pose> pose_;
   Eigen::Vector3d vote_{0, 0, 0};  // decayed sum of margin-weighted right vectors, device axes
-  int strides_ = 0;          // in the pose, up to window_strides
-  double disagreement_ = 0;  // share of them whose two pocket cues disagreed
+  int strides_ = 0;                // in the pose, up to window_strides
+  double disagreement_ = 0;        // share of them whose two pocket cues disagreed
 };
 
 }  // namespace pdr

@@ -34,17 +34,37 @@ namespace state_archive {
 template <class T>
 concept Scalar = std::is_arithmetic_v<T> || std::is_enum_v<T>;
 template <class T>
-concept Optional = requires(T& x) { x.has_value(); *x; x.reset(); };
+concept Optional = requires(T& x) {
+  x.has_value();
+  *x;
+  x.reset();
+};
 template <class T>
-concept Quaternion = requires(T& x) { x.coeffs(); };
+concept Quaternion = requires(T& x) {
+  x.coeffs();
+};
 template <class T>
-concept FixedMatrix = requires(T& x) { T::SizeAtCompileTime; x.data(); } && (T::SizeAtCompileTime > 0);
+concept FixedMatrix = requires(T& x) {
+  T::SizeAtCompileTime;
+  x.data();
+}
+&&(T::SizeAtCompileTime > 0);
 template <class T>
-concept Ring = requires(T& x) { x.capacity(); x.front(); x.pop_front(); };
+concept Ring = requires(T& x) {
+  x.capacity();
+  x.front();
+  x.pop_front();
+};
 template <class T>
-concept Array = std::is_array_v<T> || requires { std::tuple_size<T>::value; };
+concept Array = std::is_array_v<T> || requires {
+  std::tuple_size<T>::value;
+};
 template <class T>
-concept Vector = requires(T& x) { x.size(); x.data(); x.resize(0); };
+concept Vector = requires(T& x) {
+  x.size();
+  x.data();
+  x.resize(0);
+};
 }  // namespace state_archive
 
 // FNV-1a over the names of the types visited.

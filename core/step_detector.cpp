@@ -16,9 +16,8 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0; }
 StepDetector::StepDetector(const StepDetectorSettings& settings) { set_settings(settings); }
 
 void StepDetector::set_settings(const StepDetectorSettings& settings) {
-  const double all[] = {settings.sample_rate_hz,        settings.smoothing_window_s,
-                        settings.stats_time_constant_s, settings.min_step_interval_s,
-                        settings.max_step_period_s,     settings.nominal_step_period_s,
+  const double all[] = {settings.sample_rate_hz,      settings.smoothing_window_s, settings.stats_time_constant_s,
+                        settings.min_step_interval_s, settings.max_step_period_s,  settings.nominal_step_period_s,
                         settings.max_frame_gap_s};
   for (double x : all) {
     if (!positive_finite(x)) throw std::invalid_argument("step detector settings must be positive");
@@ -240,7 +239,8 @@ void StepDetector::give_out(const Piece& piece) {
     const auto gyro_stride_s = gyro_stride_.period_s();
     stride.steps = gyro_stride_s && stride.period_s < 0.75 * *gyro_stride_s ? 1 : 2;
     stride.acc_variance = (a.samples * (a.event.acc_variance + std::pow(a.acc_mean - mean, 2)) +
-                           piece.samples * (piece.event.acc_variance + std::pow(piece.acc_mean - mean, 2))) / n;
+                           piece.samples * (piece.event.acc_variance + std::pow(piece.acc_mean - mean, 2))) /
+                          n;
     half_stride_.reset();
     queue(stride);
     return;
@@ -300,7 +300,8 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
   time_s_[count_ % kHistory] = frame.t_s;
   ++count_;
   // A half stride whose second step is overdue was the walk's last step.
-  if (half_stride_ && frame.t_s - half_stride_->event.t_s > settings_.max_step_period_s + settings_.smoothing_window_s) {
+  if (half_stride_ &&
+      frame.t_s - half_stride_->event.t_s > settings_.max_step_period_s + settings_.smoothing_window_s) {
     flush_half_stride();
   }
   if (count_ - history_start_ < window_samples_) return next_out();
@@ -329,8 +330,7 @@ std::optional<StepEvent> StepDetector::update(const ImuFrame& frame) {
 
   // Is the previous smoothed sample a local maximum?
   ++smoothed_count_;
-  if (smoothed_count_ >= 3 && previous_ > before_previous_ &&
-      previous_ >= smoothed) {
+  if (smoothed_count_ >= 3 && previous_ > before_previous_ && previous_ >= smoothed) {
     const Peak candidate{previous_t_s_, previous_, centre - 1, peak_is_stride(mode_.pose)};
     if (pending_ && candidate.t_s - pending_->t_s < interval_for(*pending_)) {
       if (candidate.value_mps2 > pending_->value_mps2) pending_ = candidate;  // keep the larger

@@ -54,31 +54,31 @@ enum class StrideRule {
 };
 
 struct StepDetectorSettings {
-  double sample_rate_hz = 100;        // Hz: the conditioned grid (core/conditioning)
-  double smoothing_window_s = 0.2;    // seconds: centred moving average of |acc| before the peak
-                                      // search (compensated in t_s). Its first null is at 5 Hz,
-                                      // the fastest steps: it merges a heel strike's sub-peaks
-  double stats_time_constant_s = 1.0;  // seconds: running mean and deviation of the smoothed
-                                       // |acc|; short enough to follow a pose change
-  double threshold_deviations = 0.5;  // a peak must rise this many running deviations above
-                                      // the running mean ...
-  double min_peak_rise_mps2 = 0.3;    // m/s^2: ... and at least this much (sensor noise of a
-                                      // phone at rest is below 0.05 after conditioning)
-  double min_step_interval_s = 0.2;   // seconds: steps are below 5 Hz. Also the adjacent-peak
-                                      // window: of two peaks closer than this keep the larger
-  double max_step_period_s = 1.2;     // seconds per step: a longer gap between peaks is a pause,
-                                      // and the period falls back to the last one (or nominal)
+  double sample_rate_hz = 100;          // Hz: the conditioned grid (core/conditioning)
+  double smoothing_window_s = 0.2;      // seconds: centred moving average of |acc| before the peak
+                                        // search (compensated in t_s). Its first null is at 5 Hz,
+                                        // the fastest steps: it merges a heel strike's sub-peaks
+  double stats_time_constant_s = 1.0;   // seconds: running mean and deviation of the smoothed
+                                        // |acc|; short enough to follow a pose change
+  double threshold_deviations = 0.5;    // a peak must rise this many running deviations above
+                                        // the running mean ...
+  double min_peak_rise_mps2 = 0.3;      // m/s^2: ... and at least this much (sensor noise of a
+                                        // phone at rest is below 0.05 after conditioning)
+  double min_step_interval_s = 0.2;     // seconds: steps are below 5 Hz. Also the adjacent-peak
+                                        // window: of two peaks closer than this keep the larger
+  double max_step_period_s = 1.2;       // seconds per step: a longer gap between peaks is a pause,
+                                        // and the period falls back to the last one (or nominal)
   double nominal_step_period_s = 0.55;  // seconds per step: period of a walk's first step
-  double max_frame_gap_s = 0.5;       // seconds: a longer gap in the frames, or time going
-                                      // backwards, restarts the signal history
-  int min_walk_peaks = 5;             // a walk (re)starts only after this many peaks in a
-                                      // regular row (1 = off); the row's peaks, and the held ones
-                                      // before it that keep its cadence, are then all given out
-  double max_interval_ratio = 1.3;    // "regular": every interval spanning two peaks (one
-                                      // stride) is within this factor of the row's mean. Single
-                                      // intervals are not compared: a phone in a back pocket
-                                      // peaks early in one step and late in the other (a short
-                                      // interval, then a long one)
+  double max_frame_gap_s = 0.5;         // seconds: a longer gap in the frames, or time going
+                                        // backwards, restarts the signal history
+  int min_walk_peaks = 5;               // a walk (re)starts only after this many peaks in a
+                                        // regular row (1 = off); the row's peaks, and the held ones
+                                        // before it that keep its cadence, are then all given out
+  double max_interval_ratio = 1.3;      // "regular": every interval spanning two peaks (one
+                                        // stride) is within this factor of the row's mean. Single
+                                        // intervals are not compared: a phone in a back pocket
+                                        // peaks early in one step and late in the other (a short
+                                        // interval, then a long one)
   double min_stride_correlation = 0.5;  // ... and the smoothed |acc| over the row repeats itself
                                         // one stride (two steps) later: normalised correlation at
                                         // least this (-1 = off). oxford-steps: rows of walking
@@ -153,7 +153,7 @@ class StepDetector {
   struct Peak {
     double t_s = 0;
     double value_mps2 = 0;
-    std::size_t index = 0;  // sample index of the peak in the ring buffer's numbering
+    std::size_t index = 0;     // sample index of the peak in the ring buffer's numbering
     bool stride_pose = false;  // the pose at the peak makes events strides
 
     template <class A>
@@ -233,7 +233,7 @@ class StepDetector {
   std::array<Piece, kMaxHeldPeaks> provisional_{};
   int provisional_count_ = 0;
 
-  std::optional<Piece> half_stride_;  // the first step of a stride being paired
+  std::optional<Piece> half_stride_;                // the first step of a stride being paired
   std::array<StepEvent, kMaxHeldPeaks + 2> out_{};  // ring of events ready to give out
   std::size_t out_head_ = 0, out_count_ = 0;
 

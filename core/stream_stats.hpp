@@ -16,14 +16,14 @@ inline constexpr StreamStatsSettings kDefaultStreamStatsSettings{};
 
 struct StreamStats {
   std::size_t count = 0;
-  double start_s = 0;          // first sample time, seconds (stream's clock)
-  double duration_s = 0;       // last minus first sample time, seconds
-  double rate_hz = 0;          // 1 / median interval: the nominal rate, robust to gaps
-  double mean_rate_hz = 0;     // (count - 1) / duration, lowered by gaps and drops
-  double jitter_s = 0;         // standard deviation of the intervals that are not gaps, seconds
-  double max_interval_s = 0;   // longest interval, seconds
-  std::size_t gap_count = 0;   // intervals longer than the gap threshold
-  double gap_total_s = 0;      // summed length of those intervals, seconds
+  double start_s = 0;         // first sample time, seconds (stream's clock)
+  double duration_s = 0;      // last minus first sample time, seconds
+  double rate_hz = 0;         // 1 / median interval: the nominal rate, robust to gaps
+  double mean_rate_hz = 0;    // (count - 1) / duration, lowered by gaps and drops
+  double jitter_s = 0;        // standard deviation of the intervals that are not gaps, seconds
+  double max_interval_s = 0;  // longest interval, seconds
+  std::size_t gap_count = 0;  // intervals longer than the gap threshold
+  double gap_total_s = 0;     // summed length of those intervals, seconds
 };
 
 /// Statistics of sample times in increasing order (seconds). Zero rates for fewer than two.

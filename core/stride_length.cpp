@@ -59,8 +59,8 @@ void StrideModel::apply_json(const nlohmann::json& json) {
       }
     }
     StrideParams p;
-    for (auto [key, field, bound] : {std::tuple{"a", &p.a, kMaxAbsA}, std::tuple{"b", &p.b, kMaxAbsB},
-                                     std::tuple{"c", &p.c, kMaxAbsC}}) {
+    for (auto [key, field, bound] :
+         {std::tuple{"a", &p.a, kMaxAbsA}, std::tuple{"b", &p.b, kMaxAbsB}, std::tuple{"c", &p.c, kMaxAbsC}}) {
       const auto it = value.find(key);
       if (it == value.end() || !it->is_number() || !(std::abs(it->get<double>()) <= bound)) {
         throw std::invalid_argument("stride parameters: " + name + "." + key + " must be a number within +-" +
@@ -166,11 +166,13 @@ StrideFit fit_stride_params(const std::vector<WalkSegment>& segments, const Stri
   // applied to a walk whose |acc| varies more); so b waits for a.
   bool fit_b = fit_a && rows.size() >= 3 && fit.variance_spread >= settings.min_variance_spread;
   std::vector<std::string> notes;
-  if (!fit_a) notes.push_back("a and b kept at their defaults: one speed only (step frequency spread " +
-                              std::to_string(fit.frequency_spread_hz) + " Hz over " + std::to_string(rows.size()) +
-                              " segment(s))");
-  else if (!fit_b) notes.push_back("b kept at its default: acceleration variance spread " +
-                                   std::to_string(fit.variance_spread) + " too small or too few segments");
+  if (!fit_a)
+    notes.push_back("a and b kept at their defaults: one speed only (step frequency spread " +
+                    std::to_string(fit.frequency_spread_hz) + " Hz over " + std::to_string(rows.size()) +
+                    " segment(s))");
+  else if (!fit_b)
+    notes.push_back("b kept at its default: acceleration variance spread " + std::to_string(fit.variance_spread) +
+                    " too small or too few segments");
   StrideParams p = solve(rows, defaults, fit_a, fit_b);
   // Implausible or rank-deficient: fewer free parameters, b first.
   if (fit_b && !plausible(p, rows)) {

@@ -15,12 +15,12 @@ struct SvmClassifier::Impl {
   FeatureScaler scaler;
   double gamma = 0;
   bool probability = false;
-  std::vector<int> labels;               // class labels, libsvm's order
-  std::vector<int> support_counts;       // per class
-  std::vector<double> rho;               // k(k-1)/2
-  std::vector<double> prob_a, prob_b;    // k(k-1)/2 each, when probability
-  std::vector<std::vector<double>> coef; // (k-1) x l
-  Eigen::MatrixXd support_vectors;       // l x features, scaled
+  std::vector<int> labels;                // class labels, libsvm's order
+  std::vector<int> support_counts;        // per class
+  std::vector<double> rho;                // k(k-1)/2
+  std::vector<double> prob_a, prob_b;     // k(k-1)/2 each, when probability
+  std::vector<std::vector<double>> coef;  // (k-1) x l
+  Eigen::MatrixXd support_vectors;        // l x features, scaled
 
   std::vector<std::vector<svm_node>> nodes;
   std::vector<svm_node*> node_ptrs;
@@ -84,11 +84,12 @@ std::vector<double> compact(std::vector<double> v) {
 
 template <class T>
 std::vector<T> json_vector(const nlohmann::json& j, const char* key, std::size_t expected) {
-  if (!j.contains(key) || !j[key].is_array()) throw std::invalid_argument(std::string("svm: missing array '") + key + "'");
+  if (!j.contains(key) || !j[key].is_array())
+    throw std::invalid_argument(std::string("svm: missing array '") + key + "'");
   auto v = j[key].get<std::vector<T>>();
   if (v.size() != expected) {
-    throw std::invalid_argument(std::string("svm: '") + key + "' has " + std::to_string(v.size()) + " entries, expected " +
-                                std::to_string(expected));
+    throw std::invalid_argument(std::string("svm: '") + key + "' has " + std::to_string(v.size()) +
+                                " entries, expected " + std::to_string(expected));
   }
   for (const T& x : v) {
     if (!std::isfinite(double(x))) throw std::invalid_argument(std::string("svm: '") + key + "' is not finite");
@@ -98,9 +99,11 @@ std::vector<T> json_vector(const nlohmann::json& j, const char* key, std::size_t
 
 }  // namespace
 
-SvmClassifier SvmClassifier::train(const SampleMatrix& samples, const LabelVector& labels, const SvmSettings& settings) {
+SvmClassifier SvmClassifier::train(const SampleMatrix& samples, const LabelVector& labels,
+                                   const SvmSettings& settings) {
   if (samples.rows() == 0 || samples.cols() == 0) throw std::invalid_argument("svm: no training samples");
-  if (std::size_t(samples.rows()) != labels.size()) throw std::invalid_argument("svm: samples and labels differ in count");
+  if (std::size_t(samples.rows()) != labels.size())
+    throw std::invalid_argument("svm: samples and labels differ in count");
   if (!samples.allFinite()) throw std::invalid_argument("svm: non-finite training sample");
   if (settings.c <= 0 || settings.gamma < 0) throw std::invalid_argument("svm: C must be > 0 and gamma >= 0");
 
@@ -129,7 +132,8 @@ SvmClassifier SvmClassifier::train(const SampleMatrix& samples, const LabelVecto
   param.eps = 1e-3;
   param.shrinking = 1;
   param.probability = settings.probability ? 1 : 0;
-  if (const char* error = svm_check_parameter(&problem, &param)) throw std::invalid_argument(std::string("svm: ") + error);
+  if (const char* error = svm_check_parameter(&problem, &param))
+    throw std::invalid_argument(std::string("svm: ") + error);
 
   svm_set_print_string_function(&discard_libsvm_output);
   std::srand(settings.seed);
@@ -146,10 +150,12 @@ SvmClassifier SvmClassifier::train(const SampleMatrix& samples, const LabelVecto
     impl->prob_b.assign(trained->probB, trained->probB + pair_count(k));
   }
   impl->coef.resize(k > 1 ? k - 1 : 0);
-  for (std::size_t c = 0; c < impl->coef.size(); ++c) impl->coef[c].assign(trained->sv_coef[c], trained->sv_coef[c] + l);
+  for (std::size_t c = 0; c < impl->coef.size(); ++c)
+    impl->coef[c].assign(trained->sv_coef[c], trained->sv_coef[c] + l);
   impl->support_vectors.resize(l, d);
   for (int i = 0; i < l; ++i) {
-    for (const svm_node* node = trained->SV[i]; node->index != -1; ++node) impl->support_vectors(i, node->index - 1) = node->value;
+    for (const svm_node* node = trained->SV[i]; node->index != -1; ++node)
+      impl->support_vectors(i, node->index - 1) = node->value;
   }
   svm_free_and_destroy_model(&trained);
   impl->build_view();
@@ -193,9 +199,14 @@ nlohmann::json SvmClassifier::to_json() const {
   }
   nlohmann::json coef = nlohmann::json::array();
   for (const auto& row : m.coef) coef.push_back(compact(row));
-  nlohmann::json j{{"kernel", "rbf"},    {"gamma", m.gamma}, {"scaler", m.scaler.to_json()},
-                   {"labels", m.labels}, {"support_counts", m.support_counts},
-                   {"rho", m.rho},       {"coef", coef},     {"support_vectors", sv}};
+  nlohmann::json j{{"kernel", "rbf"},
+                   {"gamma", m.gamma},
+                   {"scaler", m.scaler.to_json()},
+                   {"labels", m.labels},
+                   {"support_counts", m.support_counts},
+                   {"rho", m.rho},
+                   {"coef", coef},
+                   {"support_vectors", sv}};
   if (m.probability) {
     j["prob_a"] = m.prob_a;
     j["prob_b"] = m.prob_b;
@@ -213,7 +224,8 @@ SvmClassifier SvmClassifier::from_json(const nlohmann::json& j) {
   auto impl = std::make_shared<Impl>();
   impl->gamma = j["gamma"].get<double>();
   impl->scaler = FeatureScaler::from_json(j["scaler"]);
-  if (!j.contains("labels") || !j["labels"].is_array() || j["labels"].empty()) throw std::invalid_argument("svm: missing 'labels'");
+  if (!j.contains("labels") || !j["labels"].is_array() || j["labels"].empty())
+    throw std::invalid_argument("svm: missing 'labels'");
   const std::size_t k = j["labels"].size();
   impl->labels = json_vector<int>(j, "labels", k);
   impl->support_counts = json_vector<int>(j, "support_counts", k);
@@ -223,13 +235,15 @@ SvmClassifier SvmClassifier::from_json(const nlohmann::json& j) {
     total += c;
   }
   const auto d = impl->scaler.size();
-  if (!j.contains("support_vectors") || !j["support_vectors"].is_array() || long(j["support_vectors"].size()) != total) {
+  if (!j.contains("support_vectors") || !j["support_vectors"].is_array() ||
+      long(j["support_vectors"].size()) != total) {
     throw std::invalid_argument("svm: 'support_vectors' does not match 'support_counts'");
   }
   impl->support_vectors.resize(total, d);
   for (long i = 0; i < total; ++i) {
     const auto& row = j["support_vectors"][std::size_t(i)];
-    if (!row.is_array() || Eigen::Index(row.size()) != d) throw std::invalid_argument("svm: support vector of the wrong length");
+    if (!row.is_array() || Eigen::Index(row.size()) != d)
+      throw std::invalid_argument("svm: support vector of the wrong length");
     for (Eigen::Index f = 0; f < d; ++f) {
       if (!row[std::size_t(f)].is_number()) throw std::invalid_argument("svm: support vector holds a non-number");
       impl->support_vectors(i, f) = row[std::size_t(f)].get<double>();
@@ -237,9 +251,11 @@ SvmClassifier SvmClassifier::from_json(const nlohmann::json& j) {
   }
   if (!impl->support_vectors.allFinite()) throw std::invalid_argument("svm: support vector is not finite");
   impl->rho = json_vector<double>(j, "rho", pair_count(k));
-  if (!j.contains("coef") || !j["coef"].is_array() || j["coef"].size() != k - 1) throw std::invalid_argument("svm: 'coef' needs k-1 rows");
+  if (!j.contains("coef") || !j["coef"].is_array() || j["coef"].size() != k - 1)
+    throw std::invalid_argument("svm: 'coef' needs k-1 rows");
   for (const auto& row : j["coef"]) {
-    if (!row.is_array() || long(row.size()) != total) throw std::invalid_argument("svm: 'coef' row of the wrong length");
+    if (!row.is_array() || long(row.size()) != total)
+      throw std::invalid_argument("svm: 'coef' row of the wrong length");
     impl->coef.push_back(row.get<std::vector<double>>());
   }
   impl->probability = j.contains("prob_a");

@@ -15,10 +15,10 @@
 namespace pdr {
 
 struct SvmSettings {
-  double c = 10;       // soft-margin cost C (dimensionless)
-  double gamma = 0;    // RBF width on standardised features, 1/feature^2; 0: 1/feature count
+  double c = 10;            // soft-margin cost C (dimensionless)
+  double gamma = 0;         // RBF width on standardised features, 1/feature^2; 0: 1/feature count
   bool probability = true;  // fit Platt scaling (5-fold inside libsvm); false: probability 1
-  unsigned seed = 1;   // libsvm's internal cross-validation shuffle, for reproducible models
+  unsigned seed = 1;        // libsvm's internal cross-validation shuffle, for reproducible models
 };
 
 class SvmClassifier {

@@ -17,8 +17,13 @@ constexpr double kMaxQuaternionVectorNormSquared = 1.0 + 1e-6;
 
 struct Counters {
   explicit Counters(const std::string& file)
-      : lines(file), acce(file, "ACCE"), gyro(file, "GYRO"), magn(file, "MAGN"), ahrs(file, "AHRS"),
-        pres(file, "PRES"), posi(file, "POSI") {}
+      : lines(file),
+        acce(file, "ACCE"),
+        gyro(file, "GYRO"),
+        magn(file, "MAGN"),
+        ahrs(file, "AHRS"),
+        pres(file, "PRES"),
+        posi(file, "POSI") {}
   SkipCounter lines;  // lines that are neither a header nor a 'TYPE;...' reading
   SkipCounter acce, gyro, magn, ahrs, pres, posi;
 };
@@ -31,8 +36,7 @@ struct Posi {
 
 // Parses fields[i] for each i in `indices` into `out`; false if any is not a finite number.
 template <std::size_t N>
-bool numbers_at(const std::vector<std::string_view>& fields, const std::size_t (&indices)[N],
-                double (&out)[N]) {
+bool numbers_at(const std::vector<std::string_view>& fields, const std::size_t (&indices)[N], double (&out)[N]) {
   for (std::size_t k = 0; k < N; ++k) {
     const auto value = parse_double(fields[indices[k]]);
     if (!value) return false;
@@ -41,8 +45,7 @@ bool numbers_at(const std::vector<std::string_view>& fields, const std::size_t (
   return true;
 }
 
-void read_header_line(std::string_view line, Recording& r, std::string& manufacturer,
-                      std::string& model) {
+void read_header_line(std::string_view line, Recording& r, std::string& manufacturer, std::string& model) {
   const auto colon = line.find(':');
   if (colon == std::string_view::npos) return;
   const std::string_view key = trim(line.substr(1, colon - 1));
@@ -114,8 +117,8 @@ class Parser {
     r_.device = manufacturer.empty() || model.empty() ? manufacturer + model : manufacturer + " " + model;
     r_.common_minus_sensor_s = median(std::move(app_minus_sensor_s_));
     to_landmarks(posi_, r_);
-    for (SkipCounter* c : {&counters_.lines, &counters_.acce, &counters_.gyro, &counters_.magn,
-                           &counters_.ahrs, &counters_.pres, &counters_.posi}) {
+    for (SkipCounter* c : {&counters_.lines, &counters_.acce, &counters_.gyro, &counters_.magn, &counters_.ahrs,
+                           &counters_.pres, &counters_.posi}) {
       c->report(r_.problems);
     }
     return std::move(r_);
@@ -149,8 +152,7 @@ class Parser {
   }
 
   // TYPE;App;Sensor;x;y;z;Accuracy
-  void read_vec3(const TextLine& line, SkipCounter& counter, std::vector<Vec3Sample>& out,
-                 bool is_clock_reference) {
+  void read_vec3(const TextLine& line, SkipCounter& counter, std::vector<Vec3Sample>& out, bool is_clock_reference) {
     double v[5];
     if (!expect_fields(line, counter, 7)) return;
     if (!numbers_at(fields_, {1, 2, 3, 4, 5}, v)) {
@@ -227,9 +229,8 @@ class Parser {
 
 bool is_ipin_reading_line(std::string_view line) {
   if (line.size() < 5 || line[4] != ';') return false;
-  return std::all_of(line.begin(), line.begin() + 4, [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-  });
+  return std::all_of(line.begin(), line.begin() + 4,
+                     [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); });
 }
 
 Recording parse_ipin_logfile(const SourceFile& file) { return Parser(file).run(); }

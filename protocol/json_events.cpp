@@ -220,7 +220,8 @@ class Reader {
     p_ += 2;
     const int low = code_unit();
     if (low < 0xDC00 || low > 0xDFFF) return false;
-    append_utf8(0x10000 + ((static_cast<std::uint32_t>(unit) - 0xD800) << 10) + (static_cast<std::uint32_t>(low) - 0xDC00));
+    append_utf8(0x10000 + ((static_cast<std::uint32_t>(unit) - 0xD800) << 10) +
+                (static_cast<std::uint32_t>(low) - 0xDC00));
     return true;
   }
 

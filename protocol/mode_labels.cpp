@@ -35,7 +35,8 @@ std::vector<ModeLabelSpan> parse_mode_labels(std::string_view text, const std::s
   }
   std::vector<std::size_t> order(spans.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return spans[a].start_s < spans[b].start_s; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return spans[a].start_s < spans[b].start_s; });
   std::vector<ModeLabelSpan> sorted;
   for (std::size_t i : order) {
     if (!sorted.empty() && spans[i].start_s < sorted.back().end_s) {

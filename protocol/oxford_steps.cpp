@@ -19,16 +19,13 @@ constexpr double kMaxAccuracy = 3;
 
 void read_accelerometer(const SourceFile& file, Recording& r) {
   SkipCounter counter(file.name);
-  for_each_number_row(file.content, ',', 5, false, counter,
-                      [&](const TextLine& line, const std::vector<double>& v) {
-                        if (!(v[1] >= kMinAccuracy && v[1] <= kMaxAccuracy) || v[1] != std::floor(v[1])) {
-                          counter.skip(line, skip_reason::kOutOfRange, line.text);
-                          return;
-                        }
-                        push_in_order(r.accelerometer,
-                                      Vec3Sample{v[0] * kSecondsPerNanosecond, {v[2], v[3], v[4]}},
-                                      line, counter);
-                      });
+  for_each_number_row(file.content, ',', 5, false, counter, [&](const TextLine& line, const std::vector<double>& v) {
+    if (!(v[1] >= kMinAccuracy && v[1] <= kMaxAccuracy) || v[1] != std::floor(v[1])) {
+      counter.skip(line, skip_reason::kOutOfRange, line.text);
+      return;
+    }
+    push_in_order(r.accelerometer, Vec3Sample{v[0] * kSecondsPerNanosecond, {v[2], v[3], v[4]}}, line, counter);
+  });
   counter.report(r.problems);
 }
 
@@ -38,26 +35,25 @@ void read_stepcounter(const SourceFile& file, Recording& r) {
   bool have_state = false;
   double last_t_s = 0;
   bool foot_down[2] = {false, false};
-  for_each_number_row(file.content, ',', 3, false, counter,
-                      [&](const TextLine& line, const std::vector<double>& v) {
-                        const double t_s = v[0] * kSecondsPerNanosecond;
-                        if ((v[1] != 0 && v[1] != 1) || (v[2] != 0 && v[2] != 1)) {
-                          counter.skip(line, skip_reason::kOutOfRange, line.text);
-                          return;
-                        }
-                        if (have_state && !(t_s > last_t_s)) {
-                          counter.skip(line, skip_reason::kTimeBackwards);
-                          return;
-                        }
-                        counter.accept();
-                        for (int foot = 0; foot < 2; ++foot) {
-                          const bool down = v[1 + foot] == 1;
-                          if (have_state && down && !foot_down[foot]) r.true_step_times_s.push_back(t_s);
-                          foot_down[foot] = down;
-                        }
-                        have_state = true;
-                        last_t_s = t_s;
-                      });
+  for_each_number_row(file.content, ',', 3, false, counter, [&](const TextLine& line, const std::vector<double>& v) {
+    const double t_s = v[0] * kSecondsPerNanosecond;
+    if ((v[1] != 0 && v[1] != 1) || (v[2] != 0 && v[2] != 1)) {
+      counter.skip(line, skip_reason::kOutOfRange, line.text);
+      return;
+    }
+    if (have_state && !(t_s > last_t_s)) {
+      counter.skip(line, skip_reason::kTimeBackwards);
+      return;
+    }
+    counter.accept();
+    for (int foot = 0; foot < 2; ++foot) {
+      const bool down = v[1 + foot] == 1;
+      if (have_state && down && !foot_down[foot]) r.true_step_times_s.push_back(t_s);
+      foot_down[foot] = down;
+    }
+    have_state = true;
+    last_t_s = t_s;
+  });
   counter.report(r.problems);
 }
 

@@ -67,9 +67,9 @@ class Parser {
       if (text.empty()) continue;
       if (!header_seen) {
         if (text != kHeader) {
-          throw FormatError(file_.name, line->number,
-                            "unsupported header '" + std::string(text.substr(0, 40)) + "' (expected '" +
-                                std::string(kHeader) + "')");
+          throw FormatError(
+              file_.name, line->number,
+              "unsupported header '" + std::string(text.substr(0, 40)) + "' (expected '" + std::string(kHeader) + "')");
         }
         header_seen = true;
         continue;
@@ -146,8 +146,7 @@ class Parser {
       case 'A': return push_in_order(r_.accelerometer, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
       case 'G': return push_in_order(r_.gyroscope, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
       case 'M': return push_in_order(r_.magnetometer, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
-      case 'B':
-        return push_in_order(r_.magnetometer_bias, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
+      case 'B': return push_in_order(r_.magnetometer_bias, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
       case 'P': return push_in_order(r_.pressure, ScalarSample{v[0], v[1]}, line, counter);
       case 'Q': {
         const Eigen::Quaterniond q(v[1], v[2], v[3], v[4]);
@@ -183,7 +182,7 @@ class Parser {
 
   const SourceFile& file_;
   Recording r_;
-  SkipCounter other_;  // reading lines by code: known, or skipped as unknown
+  SkipCounter other_;                  // reading lines by code: known, or skipped as unknown
   std::vector<SkipCounter> counters_;  // one per kCodes entry
   std::vector<std::string_view> fields_;
 };

@@ -81,8 +81,8 @@ void SampleAssembler::release(double cut, std::vector<IngestBatch>& out) {
 std::string sanitize_id(std::string_view name) {
   std::string out;
   for (char c : name.substr(0, kMaxIdBytes)) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
-                    c == '_' || c == '-';
+    const bool ok =
+        (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
     out += ok ? c : '_';
   }
   return out.empty() ? "unnamed" : out;

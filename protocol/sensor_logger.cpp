@@ -19,8 +19,8 @@ using nlohmann::json;
 
 // The entries of one push, by the sensor names pdrd reads (lower case, as the app sends them).
 struct Entries {
-  std::vector<const json*> total_acceleration, accelerometer, gravity, gyroscope, gyroscope_uncalibrated,
-      magnetometer, magnetometer_uncalibrated, barometer;
+  std::vector<const json*> total_acceleration, accelerometer, gravity, gyroscope, gyroscope_uncalibrated, magnetometer,
+      magnetometer_uncalibrated, barometer;
   std::vector<const json*>* of(std::string name) {
     std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
     if (name == "totalacceleration") return &total_acceleration;

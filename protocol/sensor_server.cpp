@@ -77,8 +77,8 @@ Parsed<std::optional<AppReading>> parse_sensor_server_message(std::string_view t
   if (values == doc.end()) return failure(WireError::missing_field, "values: required");
   if (timestamp == doc.end()) return failure(WireError::missing_field, "timestamp: required");
   if (!values->is_array() || values->size() < known->values) {
-    return failure(WireError::wrong_type, "values: must be an array of at least " + std::to_string(known->values) +
-                                              " numbers");
+    return failure(WireError::wrong_type,
+                   "values: must be an array of at least " + std::to_string(known->values) + " numbers");
   }
   // Timestamps beyond int64 are not a clock; the parser has turned them into doubles.
   if (!timestamp->is_number_integer() || timestamp->get<std::int64_t>() < 0) {

@@ -79,8 +79,7 @@ std::optional<std::int64_t> parse_int64(std::string_view field) {
   return value;
 }
 
-SkipCounter::SkipCounter(std::string file, std::string stream)
-    : file_(std::move(file)), stream_(std::move(stream)) {}
+SkipCounter::SkipCounter(std::string file, std::string stream) : file_(std::move(file)), stream_(std::move(stream)) {}
 
 void SkipCounter::skip(const TextLine& line, const char* reason, std::string_view detail) {
   ++lines_;
@@ -105,8 +104,7 @@ void SkipCounter::report(std::vector<std::string>& problems) const {
   for (const auto& [reason, o] : by_reason_) {
     if (!first) summary += "; ";
     first = false;
-    summary += std::to_string(o.count) + " " + std::string(reason) + ", first at line " +
-               std::to_string(o.first_line);
+    summary += std::to_string(o.count) + " " + std::string(reason) + ", first at line " + std::to_string(o.first_line);
     if (!o.first_detail.empty()) summary += ": " + o.first_detail;
   }
   summary += ")";

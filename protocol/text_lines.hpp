@@ -87,7 +87,7 @@ class SkipCounter {
   };
   std::string file_;
   std::string stream_;
-  std::size_t lines_ = 0;    // all data lines, accepted or skipped
+  std::size_t lines_ = 0;  // all data lines, accepted or skipped
   std::size_t skipped_ = 0;
   std::size_t first_skipped_line_ = 0;
   std::map<std::string_view, Occurrence> by_reason_;
@@ -96,8 +96,7 @@ class SkipCounter {
 /// Appends `sample` unless its time is not after the last one's (then counts the skip):
 /// a stream is never reordered or shifted.
 template <class Sample>
-void push_in_order(std::vector<Sample>& stream, const Sample& sample, const TextLine& line,
-                   SkipCounter& counter) {
+void push_in_order(std::vector<Sample>& stream, const Sample& sample, const TextLine& line, SkipCounter& counter) {
   if (!stream.empty() && !(sample.t_s > stream.back().t_s)) {
     counter.skip(line, skip_reason::kTimeBackwards);
     return;
@@ -111,8 +110,8 @@ void push_in_order(std::vector<Sample>& stream, const Sample& sample, const Text
 /// counts the others. With `has_header`, the first non-blank line is passed over.
 /// on_row decides whether to accept() or skip() the line.
 template <class OnRow>
-void for_each_number_row(std::string_view content, char separator, std::size_t columns,
-                         bool has_header, SkipCounter& counter, OnRow&& on_row) {
+void for_each_number_row(std::string_view content, char separator, std::size_t columns, bool has_header,
+                         SkipCounter& counter, OnRow&& on_row) {
   LineReader reader(content);
   std::vector<std::string_view> fields;
   std::vector<double> numbers(columns);

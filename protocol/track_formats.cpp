@@ -8,16 +8,15 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
   std::string out = std::string(kTrackCsvHeader) + "\n";
   char line[256];
   for (const PositionEvent& e : track) {
-    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s\n", e.t_s + clock_offset_s, e.east_m,
-                  e.north_m, e.heading_deg, e.length_m, e.steps, std::string(to_string(e.mode.state)).c_str(),
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s\n", e.t_s + clock_offset_s, e.east_m, e.north_m,
+                  e.heading_deg, e.length_m, e.steps, std::string(to_string(e.mode.state)).c_str(),
                   std::string(to_string(e.mode.pose)).c_str());
     out += line;
   }
   return out;
 }
 
-nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin,
-                             double clock_offset_s) {
+nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin, double clock_offset_s) {
   nlohmann::json line = nlohmann::json::array();
   nlohmann::json features = nlohmann::json::array();
   for (const PositionEvent& e : track) {

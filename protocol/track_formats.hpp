@@ -19,7 +19,6 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
 
 /// A FeatureCollection: one LineString of the whole track plus one Point per step or stride
 /// with its properties. East/north metres are placed around `origin` (WGS-84).
-nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin,
-                             double clock_offset_s);
+nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin, double clock_offset_s);
 
 }  // namespace pdr::protocol

@@ -13,39 +13,35 @@ void read_vec3_file(const Source& folder, const char* file_name, std::vector<Vec
   const SourceFile* file = folder.find(file_name);
   if (!file) return;
   SkipCounter counter(file->name);
-  for_each_number_row(file->content, ' ', 4, false, counter,
-                      [&](const TextLine& line, const std::vector<double>& v) {
-                        push_in_order(out, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
-                      });
+  for_each_number_row(file->content, ' ', 4, false, counter, [&](const TextLine& line, const std::vector<double>& v) {
+    push_in_order(out, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
+  });
   counter.report(problems);
 }
 
 // magnetometer.txt: t mx my mz bx by bz (uncalibrated field and Android's hard-iron estimate).
 void read_magnetometer(const SourceFile& file, Recording& r) {
   SkipCounter counter(file.name);
-  for_each_number_row(file.content, ' ', 7, false, counter,
-                      [&](const TextLine& line, const std::vector<double>& v) {
-                        const std::size_t before = r.magnetometer.size();
-                        push_in_order(r.magnetometer, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line,
-                                      counter);
-                        if (r.magnetometer.size() > before) {
-                          r.magnetometer_bias.push_back(Vec3Sample{v[0], {v[4], v[5], v[6]}});
-                        }
-                      });
+  for_each_number_row(file.content, ' ', 7, false, counter, [&](const TextLine& line, const std::vector<double>& v) {
+    const std::size_t before = r.magnetometer.size();
+    push_in_order(r.magnetometer, Vec3Sample{v[0], {v[1], v[2], v[3]}}, line, counter);
+    if (r.magnetometer.size() > before) {
+      r.magnetometer_bias.push_back(Vec3Sample{v[0], {v[4], v[5], v[6]}});
+    }
+  });
   counter.report(r.problems);
 }
 
 // groundtruth.csv: header, then t_s,x_m,y_m,z_m,r11..r33.
 void read_groundtruth(const SourceFile& file, Recording& r) {
   SkipCounter counter(file.name);
-  for_each_number_row(file.content, ',', 13, true, counter,
-                      [&](const TextLine& line, const std::vector<double>& v) {
-                        MocapPose pose;
-                        pose.t_s = v[0];
-                        pose.position_m = {v[1], v[2], v[3]};
-                        for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = v[4 + i];
-                        push_in_order(r.mocap, pose, line, counter);
-                      });
+  for_each_number_row(file.content, ',', 13, true, counter, [&](const TextLine& line, const std::vector<double>& v) {
+    MocapPose pose;
+    pose.t_s = v[0];
+    pose.position_m = {v[1], v[2], v[3]};
+    for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = v[4 + i];
+    push_in_order(r.mocap, pose, line, counter);
+  });
   counter.report(r.problems);
 }
 

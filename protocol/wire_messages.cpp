@@ -51,8 +51,7 @@ std::optional<ParseError> check_id(const char* key, bool required, bool present,
   return std::nullopt;
 }
 
-std::optional<ParseError> read_id(const json& object, const char* key, bool required,
-                                  std::string& out) {
+std::optional<ParseError> read_id(const json& object, const char* key, bool required, std::string& out) {
   const json* v = find(object, key);
   const bool is_string = v && v->is_string();
   if (is_string) out = v->get<std::string>();
@@ -128,7 +127,8 @@ class BatchReader : public JsonHandler {
       }
       total += stream.rows;
       if (total > kMaxSamplesPerBatch) {
-        return fail(WireError::too_large, "samples: more than " + std::to_string(kMaxSamplesPerBatch) + " in one batch");
+        return fail(WireError::too_large,
+                    "samples: more than " + std::to_string(kMaxSamplesPerBatch) + " in one batch");
       }
       if (stream.error) return {std::nullopt, *stream.error};
     }
@@ -315,7 +315,10 @@ class BatchReader : public JsonHandler {
       case Level::top: level_ = Level::none; break;
       case Level::samples: level_ = Level::top; break;
       case Level::stream: level_ = Level::samples; break;
-      case Level::row: end_row(); level_ = Level::stream; break;
+      case Level::row:
+        end_row();
+        level_ = Level::stream;
+        break;
     }
   }
 
@@ -330,8 +333,10 @@ class BatchReader : public JsonHandler {
     } else if (!(std::abs(row_values_[0]) <= kMaxSampleTime_s)) {
       if (!s.error) s.error = ParseError{WireError::out_of_range, where(row) + "[0]: t_s beyond 1e10 s"};
     } else if (!s.error && s.rows <= kMaxSamplesPerBatch) {
-      s.samples.push_back({name.sensor, row_values_[0], {row_values_[1], name.values == 3 ? row_values_[2] : 0,
-                                                        name.values == 3 ? row_values_[3] : 0}});
+      s.samples.push_back(
+          {name.sensor,
+           row_values_[0],
+           {row_values_[1], name.values == 3 ? row_values_[2] : 0, name.values == 3 ? row_values_[3] : 0}});
     }
   }
 
@@ -349,9 +354,9 @@ class BatchReader : public JsonHandler {
   std::uint64_t seq_ = 0;
   bool samples_seen_ = false, samples_is_object_ = false;
   std::array<Id, 4> ids_{{{"user", true, false, false, {}},
-                           {"device", true, false, false, {}},
-                           {"session", true, false, false, {}},
-                           {"token", false, false, false, {}}}};
+                          {"device", true, false, false, {}},
+                          {"session", true, false, false, {}},
+                          {"token", false, false, false, {}}}};
 
   std::array<Stream, kStreams.size()> streams_{};
   std::size_t stream_ = 0;
@@ -410,8 +415,8 @@ std::string_view error_name(WireError error) {
 bool valid_id(std::string_view id) {
   if (id.empty() || id.size() > kMaxIdBytes) return false;
   return std::all_of(id.begin(), id.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+           c == '-';
   });
 }
 
@@ -438,9 +443,9 @@ std::string serialize_batch(const IngestBatch& batch) {
     }
     samples[stream.key].push_back(std::move(row));
   }
-  json doc = {{"type", "batch"},       {"v", kProtocolVersion},     {"user", batch.user},
-              {"device", batch.device}, {"session", batch.session}, {"seq", batch.seq},
-              {"samples", std::move(samples)}};
+  json doc = {
+      {"type", "batch"},          {"v", kProtocolVersion}, {"user", batch.user},           {"device", batch.device},
+      {"session", batch.session}, {"seq", batch.seq},      {"samples", std::move(samples)}};
   if (!batch.token.empty()) doc["token"] = batch.token;
   return doc.dump();
 }
@@ -511,7 +516,8 @@ std::string serialize_reply(const Reply& reply) {
 
 Parsed<Reply> parse_reply(std::string_view text) {
   const json doc = parse_object(text);
-  if (doc.is_discarded() || !doc.is_object()) return failure<Reply>(WireError::malformed_json, "reply: not a JSON object");
+  if (doc.is_discarded() || !doc.is_object())
+    return failure<Reply>(WireError::malformed_json, "reply: not a JSON object");
   const json* type = find(doc, "type");
   if (type && *type == "ack") {
     Ack ack;
@@ -539,12 +545,17 @@ Parsed<Reply> parse_reply(std::string_view text) {
 std::string serialize_event(std::string_view user, const PipelineEvent& event) {
   json doc;
   if (const auto* p = std::get_if<PositionEvent>(&event)) {
-    doc = {{"type", "position"},      {"t_s", p->t_s},
-           {"east_m", p->east_m},     {"north_m", p->north_m},
-           {"heading_deg", p->heading_deg}, {"length_m", p->length_m},
-           {"steps", p->steps},       {"state", std::string(to_string(p->mode.state))},
+    doc = {{"type", "position"},
+           {"t_s", p->t_s},
+           {"east_m", p->east_m},
+           {"north_m", p->north_m},
+           {"heading_deg", p->heading_deg},
+           {"length_m", p->length_m},
+           {"steps", p->steps},
+           {"state", std::string(to_string(p->mode.state))},
            {"pose", std::string(to_string(p->mode.pose))},
-           {"position_sigma_m", p->position_sigma_m}, {"heading_sigma_deg", p->heading_sigma_deg}};
+           {"position_sigma_m", p->position_sigma_m},
+           {"heading_sigma_deg", p->heading_sigma_deg}};
   } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
     doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
   } else {
@@ -565,7 +576,8 @@ Parsed<PushEvent> event_from(const json& doc) {
   const json* type = find(doc, "type");
   double t_s = 0;
   const json* t = find(doc, "t_s");
-  if (!type || !t || read_number(*t, "t_s", t_s)) return failure<PushEvent>(WireError::wrong_type, "event: needs type and t_s");
+  if (!type || !t || read_number(*t, "t_s", t_s))
+    return failure<PushEvent>(WireError::wrong_type, "event: needs type and t_s");
   // Each numeric field of a position, in one place, so that a missing one is named.
   auto number = [&](const char* key, double& v) {
     const json* f = find(doc, key);
@@ -580,9 +592,8 @@ Parsed<PushEvent> event_from(const json& doc) {
     const auto s = state && state->is_string() ? parse_movement_state(state->get<std::string>()) : std::nullopt;
     const auto ps = pose && pose->is_string() ? parse_pose(pose->get<std::string>()) : std::nullopt;
     if (!number("east_m", p.east_m) || !number("north_m", p.north_m) || !number("heading_deg", p.heading_deg) ||
-        !number("length_m", p.length_m) || !number("steps", steps) ||
-        !number("position_sigma_m", p.position_sigma_m) || !number("heading_sigma_deg", p.heading_sigma_deg) ||
-        !s || !ps) {
+        !number("length_m", p.length_m) || !number("steps", steps) || !number("position_sigma_m", p.position_sigma_m) ||
+        !number("heading_sigma_deg", p.heading_sigma_deg) || !s || !ps) {
       return failure<PushEvent>(WireError::wrong_type, "position: missing or mistyped field");
     }
     // A position is one step or one stride: a count that must fit an int, and be whole.
@@ -614,7 +625,8 @@ Parsed<PushEvent> event_from(const json& doc) {
 
 Parsed<PushEvent> parse_event(std::string_view text) {
   const json doc = parse_object(text);
-  if (doc.is_discarded() || !doc.is_object()) return failure<PushEvent>(WireError::malformed_json, "event: not a JSON object");
+  if (doc.is_discarded() || !doc.is_object())
+    return failure<PushEvent>(WireError::malformed_json, "event: not a JSON object");
   return event_from(doc);
 }
 

@@ -16,11 +16,11 @@
 namespace pdr::protocol {
 
 // Limits. Anything larger is rejected before it is parsed.
-inline constexpr std::size_t kMaxBatchBytes = 256 * 1024;    // one WebSocket message
-inline constexpr std::size_t kMaxDatagramBytes = 65507;      // one UDP datagram (IPv4 maximum)
-inline constexpr std::size_t kMaxSamplesPerBatch = 8192;     // all streams together
-inline constexpr std::size_t kMaxIdBytes = 64;               // user, device, session, token
-inline constexpr std::size_t kDatagramHeaderBytes = 8;       // magic + CRC-32
+inline constexpr std::size_t kMaxBatchBytes = 256 * 1024;  // one WebSocket message
+inline constexpr std::size_t kMaxDatagramBytes = 65507;    // one UDP datagram (IPv4 maximum)
+inline constexpr std::size_t kMaxSamplesPerBatch = 8192;   // all streams together
+inline constexpr std::size_t kMaxIdBytes = 64;             // user, device, session, token
+inline constexpr std::size_t kDatagramHeaderBytes = 8;     // magic + CRC-32
 inline constexpr char kDatagramMagic[4] = {'P', 'D', 'R', '1'};
 inline constexpr int kProtocolVersion = 1;
 // The largest seq: the largest integer a JSON number carries exactly in every language
@@ -65,8 +65,8 @@ struct IngestBatch {
   std::string device;   // which phone (informational)
   std::string session;  // the phone's recording session; seq counts within it
   std::uint64_t seq = 0;
-  std::string token;    // UDP only (WebSocket authenticates at the upgrade); empty if absent.
-                        // pdrd sets it to the token that let the batch in, for every transport.
+  std::string token;  // UDP only (WebSocket authenticates at the upgrade); empty if absent.
+                      // pdrd sets it to the token that let the batch in, for every transport.
   /// Every sample, in the order the pipeline gets them: each stream in the order the phone
   /// sent it, the streams merged by sensor time (ties: accelerometer, gyroscope,
   /// magnetometer, pressure), exactly as pdr::interleave_samples orders a recording.
@@ -126,7 +126,6 @@ Parsed<std::vector<PushEvent>> parse_events(std::string_view json);
 
 /// Cuts a time-ordered sample stream into consecutive batches covering `period_s` of sensor
 /// time each (the last may be shorter), at most kMaxSamplesPerBatch samples each.
-std::vector<std::span<const RawSample>> split_by_time(std::span<const RawSample> samples,
-                                                      double period_s);
+std::vector<std::span<const RawSample>> split_by_time(std::span<const RawSample> samples, double period_s);
 
 }  // namespace pdr::protocol

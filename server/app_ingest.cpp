@@ -12,9 +12,9 @@ namespace {
 // a continuing app session (numbered from 0 again by a new assembler) is not taken for
 // batches already seen (the user's session resumes its sequence from its snapshot).
 std::string batch_session(const std::string& app_session) {
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                      std::chrono::system_clock::now().time_since_epoch())
-                      .count();
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   return app_session.substr(0, protocol::kMaxIdBytes - 15) + "-" + std::to_string(ms);
 }
 
@@ -46,8 +46,8 @@ AppIngest::Outcome AppIngest::ingest(const AppInput& input) {
     if (!device.session) return Outcome::refused;
   }
   if (!device.assembler) {
-    device.assembler = std::make_unique<protocol::SampleAssembler>(input.user, input.device,
-                                                                   batch_session(input.app_session));
+    device.assembler =
+        std::make_unique<protocol::SampleAssembler>(input.user, input.device, batch_session(input.app_session));
     device.app_session = input.app_session;
     device.last_message_id.reset();
   }

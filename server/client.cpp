@@ -70,7 +70,8 @@ struct WebSocketClient::Impl {
   std::optional<beast::error_code> read_result;
 
   void run_until(const bool& done, std::chrono::milliseconds timeout, const char* what) {
-    if (!client::run_until(io, [&done] { return done; }, timeout)) {
+    if (!client::run_until(
+            io, [&done] { return done; }, timeout)) {
       throw std::runtime_error(std::string("websocket ") + what + ": timed out");
     }
   }
@@ -117,7 +118,9 @@ std::optional<std::string> WebSocketClient::receive(std::chrono::milliseconds ti
     m.read_result.reset();
     m.ws.async_read(m.buffer, [&m](beast::error_code ec, std::size_t) { m.read_result = ec; });
   }
-  if (!run_until(m.io, [&m] { return m.read_result.has_value(); }, timeout)) return std::nullopt;
+  if (!run_until(
+          m.io, [&m] { return m.read_result.has_value(); }, timeout))
+    return std::nullopt;
   m.reading = false;
   if (*m.read_result) throw_error(*m.read_result, "websocket receive");
   std::string text = beast::buffers_to_string(m.buffer.data());
@@ -166,7 +169,9 @@ std::optional<std::vector<std::byte>> UdpClient::receive(std::chrono::millisecon
     m.socket.async_receive_from(net::buffer(m.buffer), m.sender,
                                 [&m](beast::error_code ec, std::size_t bytes) { m.received.emplace(ec, bytes); });
   }
-  if (!run_until(m.io, [&m] { return m.received.has_value(); }, timeout)) return std::nullopt;
+  if (!run_until(
+          m.io, [&m] { return m.received.has_value(); }, timeout))
+    return std::nullopt;
   m.receiving = false;
   if (m.received->first) throw_error(m.received->first, "udp receive");
   return std::vector<std::byte>(m.buffer.begin(), m.buffer.begin() + static_cast<std::ptrdiff_t>(m.received->second));

@@ -91,18 +91,15 @@ std::string format_geo_point(const std::optional<GeoPoint>& p) {
   return out.str();
 }
 
-#define PDR_UINT(field, max)                                                             \
+#define PDR_UINT(field, max)                                                                   \
   [](Config& c, const std::string& v) { c.field = parse_integer<decltype(c.field)>(v, max); }, \
       [](const Config& c) { return std::to_string(c.field); }
-#define PDR_SECONDS(field)                                                  \
+#define PDR_SECONDS(field)                                             \
   [](Config& c, const std::string& v) { c.field = parse_seconds(v); }, \
       [](const Config& c) { return format_number(c.field); }
-#define PDR_STRING(field)                                      \
-  [](Config& c, const std::string& v) { c.field = v; }, \
-      [](const Config& c) { return c.field; }
-#define PDR_LIST(field)                                                    \
-  [](Config& c, const std::string& v) { c.field = split_list(v); }, \
-      [](const Config& c) { return join_list(c.field); }
+#define PDR_STRING(field) [](Config& c, const std::string& v) { c.field = v; }, [](const Config& c) { return c.field; }
+#define PDR_LIST(field) \
+  [](Config& c, const std::string& v) { c.field = split_list(v); }, [](const Config& c) { return join_list(c.field); }
 
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table{
@@ -113,8 +110,7 @@ const std::vector<Setting>& settings() {
       {"port-file", "write 'http=<port> udp=<port> hyperimu=<port or 0>' to this file once listening (empty: don't)",
        PDR_STRING(port_file)},
       {"threads", "I/O and pipeline threads; 0 = one per core", PDR_UINT(threads, 1024)},
-      {"phone-tokens", "comma-separated tokens phones present to send samples (empty: anyone)",
-       PDR_LIST(phone_tokens)},
+      {"phone-tokens", "comma-separated tokens phones present to send samples (empty: anyone)", PDR_LIST(phone_tokens)},
       {"dashboard-tokens", "comma-separated tokens for subscribing and REST reads (empty: anyone)",
        PDR_LIST(dashboard_tokens)},
       {"admin-token", "token for REST writes: calibration, reset (empty: anyone)", PDR_STRING(admin_token)},
@@ -135,8 +131,7 @@ const std::vector<Setting>& settings() {
        PDR_SECONDS(session_idle_timeout_s)},
       {"reorder-window", "UDP batches held while waiting for a missing one before it counts as lost",
        PDR_UINT(reorder_window, 4096)},
-      {"max-seq-jump",
-       "batches a phone session's seq may jump ahead of the next expected one; further ahead: refused",
+      {"max-seq-jump", "batches a phone session's seq may jump ahead of the next expected one; further ahead: refused",
        PDR_UINT(max_seq_jump, 1000000000)},
       {"phone-takeover-s",
        "seconds a user's phone session must be quiet before another phone's session may take the user over",
@@ -148,12 +143,12 @@ const std::vector<Setting>& settings() {
        PDR_UINT(max_users_per_token, 10000000)},
       {"max-known-users", "distinct users pdrd keeps a session for since it started, at most",
        PDR_UINT(max_known_users, 100000000)},
-      {"read-timeout-s", "HTTP request read timeout and WebSocket idle timeout, seconds",
-       PDR_SECONDS(read_timeout_s)},
+      {"read-timeout-s", "HTTP request read timeout and WebSocket idle timeout, seconds", PDR_SECONDS(read_timeout_s)},
       {"http-body-limit-bytes", "largest REST request body", PDR_UINT(http_body_limit_bytes, 16u << 20)},
       {"ack-queue-limit", "unacknowledged batches per phone connection before pdrd stops reading it",
        PDR_UINT(ack_queue_limit, 100000)},
-      {"subscriber-queue-limit", "messages queued per dashboard before its positions coalesce per user and old events drop",
+      {"subscriber-queue-limit",
+       "messages queued per dashboard before its positions coalesce per user and old events drop",
        PDR_UINT(subscriber_queue_limit, 100000)},
       {"track-page-limit", "points per GET /v1/users/{id}/track response", PDR_UINT(track_page_limit, 1000000)},
       {"geo-origin",
@@ -325,7 +320,8 @@ SensorServerPhone parse_sensor_server_phone(const std::string& entry) {
     const std::string port = entry.substr(colon + 1);
     unsigned long v = 0;
     const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), v);
-    if (ec == std::errc() && end == port.data() + port.size() && v > 0 && v <= 65535 && protocol::valid_id(phone.user)) {
+    if (ec == std::errc() && end == port.data() + port.size() && v > 0 && v <= 65535 &&
+        protocol::valid_id(phone.user)) {
       phone.port = static_cast<std::uint16_t>(v);
       return phone;
     }
@@ -372,12 +368,14 @@ void validate(const Config& config) {
   }
   static constexpr const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
   if (std::find(std::begin(levels), std::end(levels), config.log_level) == std::end(levels)) {
-    throw ConfigError("log-level: '" + config.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
+    throw ConfigError("log-level: '" + config.log_level +
+                      "' is not one of trace, debug, info, warn, error, critical, off");
   }
   if (config.data_dir.empty()) throw ConfigError("data-dir: must not be empty");
   for (const auto& entry : config.phone_token_users) {
     const auto eq = entry.find('=');
-    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || !protocol::valid_id(entry.substr(eq + 1))) {
+    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) ||
+        !protocol::valid_id(entry.substr(eq + 1))) {
       throw ConfigError("phone-token-users: '" + entry + "' is not TOKEN=USER (ids: 1 to 64 of A-Z a-z 0-9 . _ -)");
     }
   }
@@ -386,7 +384,8 @@ void validate(const Config& config) {
   }
   for (const auto& entry : config.device_users) {
     const auto eq = entry.find('=');
-    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || !protocol::valid_id(entry.substr(eq + 1))) {
+    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) ||
+        !protocol::valid_id(entry.substr(eq + 1))) {
       throw ConfigError("device-users: '" + entry + "' is not DEVICE=USER (ids: 1 to 64 of A-Z a-z 0-9 . _ -)");
     }
   }
@@ -399,7 +398,8 @@ void validate(const Config& config) {
     const auto eq = entry.find('=');
     const std::string device = entry.substr(0, eq);
     try {
-      if (eq == std::string::npos || !protocol::valid_id(device)) throw std::invalid_argument("expected DEVICE=FIELD;FIELD;...");
+      if (eq == std::string::npos || !protocol::valid_id(device))
+        throw std::invalid_argument("expected DEVICE=FIELD;FIELD;...");
       protocol::parse_hyperimu_format(hyperimu_format_for(config, device));
     } catch (const std::invalid_argument& e) {
       throw ConfigError("hyperimu-device-formats: '" + entry + "': " + e.what());

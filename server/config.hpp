@@ -17,8 +17,8 @@ struct Config {
   std::string listen_address = "127.0.0.1";
   std::uint16_t port = 8780;      // HTTP: REST, /metrics, WebSocket ingest and subscribe; 0 = any free port
   std::uint16_t udp_port = 8781;  // UDP ingest; 0 = any free port
-  std::string port_file;          // if set, "http=<port> udp=<port> hyperimu=<port or 0>" is written there once listening
-  unsigned threads = 0;           // I/O and pipeline threads; 0 = one per core
+  std::string port_file;  // if set, "http=<port> udp=<port> hyperimu=<port or 0>" is written there once listening
+  unsigned threads = 0;   // I/O and pipeline threads; 0 = one per core
 
   // Authentication. Empty lists allow anyone, which pdrd accepts only on a loopback address.
   std::vector<std::string> phone_tokens;      // may send samples
@@ -51,14 +51,14 @@ struct Config {
   // Of those, how many one phone token may have live (0: max-users). With a token per phone,
   // a leaked one cannot take every slot; one token shared by every phone needs max-users.
   unsigned max_users_per_token = 0;
-  unsigned max_known_users = 100000;    // users pdrd keeps a (small) session for since it started
+  unsigned max_known_users = 100000;  // users pdrd keeps a (small) session for since it started
 
   // Limits on every connection.
-  double read_timeout_s = 30;               // HTTP request read; WebSocket handshake and idle ping
-  unsigned http_body_limit_bytes = 65536;   // REST request bodies
-  unsigned ack_queue_limit = 64;            // unacknowledged batches per phone before reading pauses
-  unsigned subscriber_queue_limit = 256;    // queued per dashboard; beyond: latest position per user only
-  unsigned track_page_limit = 10000;        // points per GET .../track response
+  double read_timeout_s = 30;              // HTTP request read; WebSocket handshake and idle ping
+  unsigned http_body_limit_bytes = 65536;  // REST request bodies
+  unsigned ack_queue_limit = 64;           // unacknowledged batches per phone before reading pauses
+  unsigned subscriber_queue_limit = 256;   // queued per dashboard; beyond: latest position per user only
+  unsigned track_page_limit = 10000;       // points per GET .../track response
 
   // Where the site's local frame (east/north metres, the frame resets are given in) sits on
   // the globe, for GeoJSON tracks in WGS-84. Unset: tracks are served as JSON only.
@@ -68,7 +68,7 @@ struct Config {
   std::vector<std::string> device_users;  // DEVICE=USER: the user an app's device walks as (default: its device id)
   std::uint16_t hyperimu_port = 0;        // HyperIMU over TCP (unauthenticated); 0 = off
   std::string hyperimu_format = "timestamp,accelerometer,gyroscope,magnetometer";  // fields of one line
-  unsigned hyperimu_sampling_ms = 10;     // line spacing when the format has no timestamp
+  unsigned hyperimu_sampling_ms = 10;  // line spacing when the format has no timestamp
   // Per phone: "hyperimu-<address>=FIELD;FIELD;..." (';' between fields, the list being
   // comma-separated), for phones whose app sends other sensors than hyperimu-format says.
   std::vector<std::string> hyperimu_device_formats;
@@ -76,7 +76,7 @@ struct Config {
   // Asked of each phone; one the phone lacks makes SensorServer refuse the connection.
   std::vector<std::string> sensorserver_types{"android.sensor.accelerometer", "android.sensor.gyroscope",
                                               "android.sensor.magnetic_field_uncalibrated"};
-  double sensorserver_max_backoff_s = 30;        // reconnect delay doubles from 0.5 s up to this
+  double sensorserver_max_backoff_s = 30;  // reconnect delay doubles from 0.5 s up to this
 
   // Motion-mode model file (written by `pdr train`; the project ships deploy/models/modes-default.json).
   // Empty: no recognition, every walk is taken as Walking with the phone held in front.

@@ -74,10 +74,9 @@ int run_daemon(const Config& config) {
   auto udp_listener = std::make_shared<UdpListener>(state, net::ip::udp::endpoint(address, config.udp_port));
   std::shared_ptr<Listener> hyperimu_listener;  // off unless a port is set: HyperIMU has no token
   if (config.hyperimu_port != 0) {
-    hyperimu_listener =
-        std::make_shared<Listener>(state, tcp::endpoint(address, config.hyperimu_port), [&state](tcp::socket socket) {
-          std::make_shared<HyperImuConnection>(state, std::move(socket))->run();
-        });
+    hyperimu_listener = std::make_shared<Listener>(
+        state, tcp::endpoint(address, config.hyperimu_port),
+        [&state](tcp::socket socket) { std::make_shared<HyperImuConnection>(state, std::move(socket))->run(); });
   }
   std::vector<std::shared_ptr<SensorServerConnector>> sensor_server_phones;
   for (const auto& entry : config.sensorserver_phones) {
@@ -94,8 +93,8 @@ int run_daemon(const Config& config) {
   const unsigned short hyperimu_port = hyperimu_listener ? hyperimu_listener->local_endpoint().port() : 0;
   if (!config.port_file.empty()) write_port_file(config.port_file, http_port, udp_port, hyperimu_port);
   spdlog::info("pdrd listening on {} http/ws {} udp {} hyperimu {}, {} sensorserver phones, data in {}, {} threads",
-               config.listen_address, http_port, udp_port, hyperimu_port, sensor_server_phones.size(),
-               config.data_dir, threads);
+               config.listen_address, http_port, udp_port, hyperimu_port, sensor_server_phones.size(), config.data_dir,
+               threads);
 
   // Shutdown: stop taking input, save every session, commit everything, then stop.
   auto signals = std::make_unique<net::signal_set>(io.control(), SIGINT, SIGTERM);
@@ -110,7 +109,8 @@ int run_daemon(const Config& config) {
     state.park_all([&] {
       store.flush();  // every ack is now queued on its connection
       if (state.shut_down_connections() == 0) return io.stop();
-      wait_for_closes(state, std::make_shared<net::steady_timer>(io.control()), std::chrono::steady_clock::now() + kCloseGrace);
+      wait_for_closes(state, std::make_shared<net::steady_timer>(io.control()),
+                      std::chrono::steady_clock::now() + kCloseGrace);
     });
   });
 

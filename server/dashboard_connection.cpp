@@ -43,7 +43,8 @@ void DashboardConnection::on_closed() {
 
 bool DashboardConnection::wants(const std::string& user) const { return users_.empty() || users_.count(user) > 0; }
 
-void DashboardConnection::deliver(const std::string& user, bool is_position, std::shared_ptr<const std::string> message) {
+void DashboardConnection::deliver(const std::string& user, bool is_position,
+                                  std::shared_ptr<const std::string> message) {
   net::post(ws_.get_executor(), [self = self(), user, is_position, message = std::move(message)] {
     if (self->closed_) return;
     if (is_position) {
@@ -80,7 +81,9 @@ void DashboardConnection::shrink_queue() {
   }
 }
 
-void DashboardConnection::on_queued() { state_.metrics().subscriber_queue_depth.fetch_add(1, std::memory_order_relaxed); }
+void DashboardConnection::on_queued() {
+  state_.metrics().subscriber_queue_depth.fetch_add(1, std::memory_order_relaxed);
+}
 
 std::string_view DashboardConnection::compose(std::size_t& slots) {
   // One message at a time, or, for a dashboard that asked for arrays, everything queued in

@@ -28,8 +28,8 @@ void HttpSession::do_read() {
   parser_.emplace();
   // Beast checks a Content-Length against the limit as the header completes: the largest
   // limit here, the one of the request's path in on_header.
-  parser_->body_limit(std::max<std::uint64_t>(state_.config().http_body_limit_bytes,
-                                              protocol::kMaxSensorLoggerBodyBytes));
+  parser_->body_limit(
+      std::max<std::uint64_t>(state_.config().http_body_limit_bytes, protocol::kMaxSensorLoggerBodyBytes));
   parser_->header_limit(16 * 1024);
   stream_.expires_after(seconds(state_.config().read_timeout_s));
   http::async_read_header(stream_, buffer_, *parser_,
@@ -70,16 +70,17 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   const std::string target(req.target());
   if (const auto* file = find_static_file(target.substr(0, target.find('?')))) {
     response_ = static_response(req, *file);
-    return http::async_write(stream_, *response_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(),
-                                                                           response_->keep_alive()));
+    return http::async_write(
+        stream_, *response_,
+        beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), response_->keep_alive()));
   }
   HttpRequest request{std::string(req.method_string()), std::string(req.target()), req.body(),
                       std::string(req[http::field::authorization])};
   const bool push = request.target.substr(0, request.target.find('?')) == kSensorLoggerPath;
   HttpResponse answer = push ? handle_sensor_logger_push(state_, request) : handle_request(state_, request);
   if (!push && answer.status == 400) state_.metrics().drop(DropReason::bad_request);  // pushes count their own
-  response_ = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(answer.status),
-                                                                  req.version());
+  response_ =
+      std::make_shared<http::response<http::string_body>>(static_cast<http::status>(answer.status), req.version());
   response_->set(http::field::server, "pdrd");
   response_->set(http::field::content_type, answer.content_type);
   response_->keep_alive(req.keep_alive());
@@ -95,8 +96,7 @@ void HttpSession::upgrade() {
   const std::string path = target.substr(0, target.find('?'));
   const auto tokens = request_tokens(std::string(req[http::field::authorization]), target);
   const bool phone = path == "/v1/ingest";
-  if ((!phone && path != "/v1/subscribe") ||
-      !state_.authorized(phone ? Role::phone : Role::dashboard, tokens)) {
+  if ((!phone && path != "/v1/subscribe") || !state_.authorized(phone ? Role::phone : Role::dashboard, tokens)) {
     // Refuse before the handshake: an HTTP error the client can read.
     const bool found = phone || path == "/v1/subscribe";
     if (found) state_.metrics().drop(DropReason::unauthorized);

@@ -62,9 +62,8 @@ void HyperImuConnection::on_read(beast::error_code ec, std::size_t bytes) {
   });
   bad += lines_.overlong() - overlong_before;
   if (bad) state_.metrics().drop(DropReason::bad_reading, bad);
-  if (!readings_.empty() &&
-      state_.app_ingest().ingest({Transport::hyperimu, user_, device_, app_session_, readings_, std::nullopt, ""}) ==
-          AppIngest::Outcome::refused) {
+  if (!readings_.empty() && state_.app_ingest().ingest({Transport::hyperimu, user_, device_, app_session_, readings_,
+                                                        std::nullopt, ""}) == AppIngest::Outcome::refused) {
     return;  // max-users: the connection is closed
   }
   do_read();

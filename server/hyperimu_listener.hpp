@@ -26,7 +26,7 @@ class HyperImuConnection : public std::enable_shared_from_this<HyperImuConnectio
 
   SharedState& state_;
   beast::tcp_stream stream_;
-  const std::string device_;  // "hyperimu-" + the peer's address
+  const std::string device_;               // "hyperimu-" + the peer's address
   const protocol::HyperImuFormat format_;  // hyperimu-device-formats for device_, else hyperimu-format
   std::string user_;
   std::string app_session_;

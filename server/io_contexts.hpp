@@ -5,10 +5,10 @@
 // io_context run by every thread made them wake each other for each posted handler: a tenth
 // of pdrd's CPU at 200 phones went to futex calls.
 
+#include <atomic>
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
-#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <vector>

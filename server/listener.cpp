@@ -44,7 +44,8 @@ void Listener::stop() {
 void Listener::do_accept() {
   // Each connection gets its own strand (its handlers never run concurrently), on the next
   // thread's io_context.
-  acceptor_.async_accept(net::make_strand(state_.io().next()), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
+  acceptor_.async_accept(net::make_strand(state_.io().next()),
+                         beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
 }
 
 void Listener::on_accept(beast::error_code ec, tcp::socket socket) {

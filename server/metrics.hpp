@@ -25,19 +25,19 @@ enum class DropReason {
   bad_magic,
   bad_checksum,
   out_of_range,
-  unauthorized,        // missing or wrong token
-  too_many_users,      // max-users reached
-  duplicate,           // batch already received
-  lost,                // sequence numbers never received (UDP)
-  store_failed,        // the database refused a commit: not acknowledged
-  subscriber_replaced, // a slow dashboard's queued position replaced by a newer one
-  subscriber_overflow, // a slow dashboard's oldest queued mode/notice event dropped
-  ack_not_sent,        // a UDP ack not sent: too many in flight, or the send failed
-  bad_reading,         // a phone app's reading or CSV line that could not be used (fields, numbers)
-  seq_jump,            // a batch whose seq jumps further ahead than max-seq-jump: refused
-  phone_conflict,      // a batch from a second phone session while another streams for the user
-  bad_utf8,            // a WebSocket text frame that is not UTF-8 (closed with 1007)
-  bad_request,         // a REST request refused as malformed (400, 413, 431)
+  unauthorized,         // missing or wrong token
+  too_many_users,       // max-users reached
+  duplicate,            // batch already received
+  lost,                 // sequence numbers never received (UDP)
+  store_failed,         // the database refused a commit: not acknowledged
+  subscriber_replaced,  // a slow dashboard's queued position replaced by a newer one
+  subscriber_overflow,  // a slow dashboard's oldest queued mode/notice event dropped
+  ack_not_sent,         // a UDP ack not sent: too many in flight, or the send failed
+  bad_reading,          // a phone app's reading or CSV line that could not be used (fields, numbers)
+  seq_jump,             // a batch whose seq jumps further ahead than max-seq-jump: refused
+  phone_conflict,       // a batch from a second phone session while another streams for the user
+  bad_utf8,             // a WebSocket text frame that is not UTF-8 (closed with 1007)
+  bad_request,          // a REST request refused as malformed (400, 413, 431)
   count_
 };
 std::string_view drop_name(DropReason reason);
@@ -46,8 +46,7 @@ DropReason drop_reason(protocol::WireError error);
 /// Cumulative histogram with fixed buckets, in seconds.
 class LatencyHistogram {
  public:
-  static constexpr std::array<double, 12> kBoundsS{0.0005, 0.001, 0.002, 0.005, 0.01, 0.02,
-                                                   0.05,   0.1,   0.2,   0.5,   1,    5};
+  static constexpr std::array<double, 12> kBoundsS{0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 5};
   void record(std::chrono::steady_clock::duration d);
   /// Appends `name`_bucket/_sum/_count lines.
   void render(std::string& out, std::string_view name, std::string_view help) const;
@@ -61,7 +60,7 @@ struct Metrics {
   std::atomic<std::uint64_t> samples_in{0};
   std::atomic<std::uint64_t> batches_websocket{0};
   std::atomic<std::uint64_t> batches_udp{0};
-  std::atomic<std::uint64_t> batches_app{0};  // made by the phone-app adapters (Sensor Logger, ...)
+  std::atomic<std::uint64_t> batches_app{0};      // made by the phone-app adapters (Sensor Logger, ...)
   std::atomic<std::uint64_t> events_out{0};       // produced by pipelines
   std::atomic<std::uint64_t> events_pushed{0};    // written to subscribers
   std::atomic<std::uint64_t> messages_pushed{0};  // carrying them (array=1: several events each)

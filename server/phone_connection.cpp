@@ -29,7 +29,8 @@ void PhoneConnection::on_message(std::string_view text) {
   auto token = state_.phone_token_for(tokens_, batch.user);
   if (!token) {
     state_.metrics().drop(DropReason::unauthorized);
-    return send_error(protocol::serialize_error("unauthorized", "this token may not stream for " + batch.user, batch.seq));
+    return send_error(
+        protocol::serialize_error("unauthorized", "this token may not stream for " + batch.user, batch.seq));
   }
   if (!session_ || session_->user() != batch.user) session_ = state_.session(batch.user, true, &home_);
   if (!session_) return send_error(protocol::serialize_error("too_many_users", "max-known-users reached", batch.seq));

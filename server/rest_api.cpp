@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <map>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "core/magnetometer_calibration_json.hpp"
@@ -125,8 +125,10 @@ HttpResponse start_calibration_turn(SharedState& state, const std::string& user)
   session->start_calibration_turn();
   return ok({{"user", user},
              {"collecting", true},
-             {"detail", "turn the phone slowly through every direction, away from metal, then POST "
-                        "/v1/users/" + user + "/calibration/magnetometer:finish"}});
+             {"detail",
+              "turn the phone slowly through every direction, away from metal, then POST "
+              "/v1/users/" +
+                  user + "/calibration/magnetometer:finish"}});
 }
 
 // Fits `pdr magcal`'s model to the readings of the turn; stored with the user's other
@@ -173,7 +175,8 @@ HttpResponse get_calibration(SharedState& state, const std::string& user) {
 HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {
   StartState start;
   if (!body.empty()) {
-    const json doc = protocol::json_depth_at_most(body) ? json::parse(body, nullptr, false) : json(json::value_t::discarded);
+    const json doc =
+        protocol::json_depth_at_most(body) ? json::parse(body, nullptr, false) : json(json::value_t::discarded);
     if (doc.is_discarded() || !doc.is_object()) return error(400, "malformed_json", "body: must be a JSON object");
     for (auto [key, field] : {std::pair{"east_m", &start.east_m}, std::pair{"north_m", &start.north_m},
                               std::pair{"heading_deg", &start.heading_deg}}) {
@@ -190,8 +193,11 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
   if (!session) return error(503, "too_many_users", "max-known-users reached");
   session->reset(start);
   return ok({{"user", user},
-             {"start", {{"east_m", start.east_m}, {"north_m", start.north_m},
-                        {"heading_deg", start.heading_deg}, {"heading_known", start.heading_known}}}});
+             {"start",
+              {{"east_m", start.east_m},
+               {"north_m", start.north_m},
+               {"heading_deg", start.heading_deg},
+               {"heading_known", start.heading_known}}}});
 }
 
 HttpResponse get_track(SharedState& state, const std::string& user, const std::string& target) {
@@ -263,10 +269,14 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
     auto& m = state.metrics();
     std::string body = m.render();
     const auto store = state.store().stats();
-    body += "# HELP pdrd_store_queue_depth Writes waiting for the next group commit.\n"
-            "# TYPE pdrd_store_queue_depth gauge\npdrd_store_queue_depth " + std::to_string(store.queued) + "\n";
-    body += "# HELP pdrd_store_commits_total Group commits.\n# TYPE pdrd_store_commits_total counter\n"
-            "pdrd_store_commits_total " + std::to_string(store.commits) + "\n";
+    body +=
+        "# HELP pdrd_store_queue_depth Writes waiting for the next group commit.\n"
+        "# TYPE pdrd_store_queue_depth gauge\npdrd_store_queue_depth " +
+        std::to_string(store.queued) + "\n";
+    body +=
+        "# HELP pdrd_store_commits_total Group commits.\n# TYPE pdrd_store_commits_total counter\n"
+        "pdrd_store_commits_total " +
+        std::to_string(store.commits) + "\n";
     return {200, "text/plain; version=0.0.4", std::move(body)};
   }
   const auto parts = split_path(path);
@@ -308,7 +318,8 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (leaf == "calibration" && is_get) return get_calibration(state, user);
   if (leaf == "reset" && request.method == "POST") return post_reset(state, user, request.body);
   if (leaf == "calibration/magnetometer:start" && request.method == "POST") return start_calibration_turn(state, user);
-  if (leaf == "calibration/magnetometer:finish" && request.method == "POST") return finish_calibration_turn(state, user);
+  if (leaf == "calibration/magnetometer:finish" && request.method == "POST")
+    return finish_calibration_turn(state, user);
   if (leaf == "track" && is_get) return get_track(state, user, request.target);
   if (leaf.empty() || leaf == "calibration" || leaf == "reset" || leaf == "track" ||
       leaf == "calibration/magnetometer:start" || leaf == "calibration/magnetometer:finish") {

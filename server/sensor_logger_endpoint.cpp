@@ -42,9 +42,9 @@ HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& re
     state.metrics().drop(DropReason::unauthorized);
     return error(403, "unauthorized", "this token may not stream for " + user);
   }
-  const auto outcome = state.app_ingest().ingest({Transport::sensor_logger, user, device,
-                                                  protocol::sanitize_id(push.session_id), push.readings,
-                                                  push.message_id, *token});
+  const auto outcome =
+      state.app_ingest().ingest({Transport::sensor_logger, user, device, protocol::sanitize_id(push.session_id),
+                                 push.readings, push.message_id, *token});
   if (outcome == AppIngest::Outcome::refused) return error(503, "too_many_users", "the server's user limit is reached");
   const bool duplicate = outcome == AppIngest::Outcome::duplicate;
   return {200, "application/json",

@@ -82,9 +82,13 @@ void SensorServerConnector::on_read(beast::error_code ec, std::size_t) {
     state_.metrics().drop(drop_reason(parsed.error.code));
   } else if (*parsed.value) {
     const protocol::AppReading reading = **parsed.value;
-    const auto outcome = state_.app_ingest().ingest({Transport::sensor_server, phone_.user, device_,
-                                                     "ws-" + std::to_string(connections_), {&reading, 1},
-                                                     std::nullopt, ""});
+    const auto outcome = state_.app_ingest().ingest({Transport::sensor_server,
+                                                     phone_.user,
+                                                     device_,
+                                                     "ws-" + std::to_string(connections_),
+                                                     {&reading, 1},
+                                                     std::nullopt,
+                                                     ""});
     if (outcome == AppIngest::Outcome::refused) return retry_later({}, "max-users reached");
   }
   do_read();

@@ -16,11 +16,11 @@ template <class Batch>
 class Sequencer {
  public:
   enum class Verdict {
-    released,   // this batch (and maybe held ones after it) is in `ready`
-    held,       // arrived early; kept until the gap before it fills or is given up
-    duplicate,  // already released, or older than a gap already given up
-    held_again, // a copy of a batch held: the held one is answered when it is released
-    refused,    // more than max_jump ahead of the next expected seq: not taken
+    released,    // this batch (and maybe held ones after it) is in `ready`
+    held,        // arrived early; kept until the gap before it fills or is given up
+    duplicate,   // already released, or older than a gap already given up
+    held_again,  // a copy of a batch held: the held one is answered when it is released
+    refused,     // more than max_jump ahead of the next expected seq: not taken
   };
 
   struct Counters {
@@ -30,8 +30,7 @@ class Sequencer {
     std::uint64_t reordered = 0;  // released after being held
   };
 
-  Sequencer(std::size_t window, std::uint64_t max_jump)
-      : window_(window == 0 ? 1 : window), max_jump_(max_jump) {}
+  Sequencer(std::size_t window, std::uint64_t max_jump) : window_(window == 0 ? 1 : window), max_jump_(max_jump) {}
 
   /// Offers batch `seq`; appends whatever can now be processed, in order, to `ready`.
   /// `reliable` (WebSocket): nothing is in flight behind it, so a gap is lost at once.

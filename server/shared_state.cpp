@@ -37,8 +37,7 @@ SharedState::SharedState(Config config, Store& store, IoContexts& io)
 
 SharedState::~SharedState() = default;
 
-std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create,
-                                                  boost::asio::io_context* home) {
+std::shared_ptr<UserSession> SharedState::session(const std::string& user, bool create, boost::asio::io_context* home) {
   std::lock_guard lock(sessions_mutex_);
   if (auto it = sessions_.find(user); it != sessions_.end()) return it->second;
   if (!create) return nullptr;
@@ -116,7 +115,8 @@ void SharedState::unsubscribe(const Subscriber* subscriber) {
   metrics_.subscribers.fetch_sub(1, std::memory_order_relaxed);
 }
 
-void SharedState::publish(const std::string& user, bool is_position, const std::shared_ptr<const std::string>& message) {
+void SharedState::publish(const std::string& user, bool is_position,
+                          const std::shared_ptr<const std::string>& message) {
   const auto list = subscribers_.load();
   for (const auto& w : *list) {
     if (auto s = w.lock(); s && s->wants(user)) s->deliver(user, is_position, message);
@@ -141,7 +141,7 @@ bool SharedState::authorized(Role role, const std::vector<std::string>& tokens) 
 }
 
 std::optional<std::string> SharedState::phone_token_for(const std::vector<std::string>& tokens,
-                                                       const std::string& user) const {
+                                                        const std::string& user) const {
   const auto& bound = config_.phone_token_users;
   const auto it = std::find_if(tokens.begin(), tokens.end(), [&](const std::string& token) {
     if (!authorized(Role::phone, token)) return false;
@@ -194,8 +194,8 @@ std::size_t SharedState::shut_down_connections() {
 
 std::size_t SharedState::open_connections() {
   std::lock_guard lock(connections_mutex_);
-  return static_cast<std::size_t>(std::count_if(connections_.begin(), connections_.end(),
-                                                 [](const auto& c) { return !c.expired(); }));
+  return static_cast<std::size_t>(
+      std::count_if(connections_.begin(), connections_.end(), [](const auto& c) { return !c.expired(); }));
 }
 
 void SharedState::drop_sessions() {

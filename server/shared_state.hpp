@@ -63,8 +63,7 @@ class SharedState {
   /// none, or when max-known-users is reached (counted as a drop). A session created runs on
   /// `home` (the asking connection's io_context: its batches stay on one thread), or on the
   /// next io_context when there is none.
-  std::shared_ptr<UserSession> session(const std::string& user, bool create,
-                                       boost::asio::io_context* home = nullptr);
+  std::shared_ptr<UserSession> session(const std::string& user, bool create, boost::asio::io_context* home = nullptr);
   std::vector<std::shared_ptr<UserSession>> sessions();
   /// Any thread. Counts one more user with a pipeline in memory, made live by a batch that
   /// came with `token`, unless max-users are live already, or max-users-per-token of that
@@ -114,8 +113,8 @@ class SharedState {
   std::mutex sessions_mutex_;  // session lookup and creation only, never per sample
   std::unordered_map<std::string, std::shared_ptr<UserSession>> sessions_;
 
-  std::mutex connections_mutex_;  // connect and shutdown only
-  std::mutex live_mutex_;         // a session made live or freed, never per batch
+  std::mutex connections_mutex_;                                // connect and shutdown only
+  std::mutex live_mutex_;                                       // a session made live or freed, never per batch
   std::unordered_map<std::string, std::size_t> live_by_token_;  // tokens with a live user only
   std::vector<std::weak_ptr<Connection>> connections_;
 

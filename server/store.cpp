@@ -1,9 +1,9 @@
 #include "server/store.hpp"
 
-#include <algorithm>
-#include <iterator>
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
+#include <algorithm>
+#include <iterator>
 
 #include "server/clock.hpp"
 
@@ -118,8 +118,7 @@ sqlite3* open_db(const std::filesystem::path& file, int extra_flags, Durability 
 
 }  // namespace
 
-Store::Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval,
-             Durability durability)
+Store::Store(const std::filesystem::path& data_dir, std::chrono::milliseconds commit_interval, Durability durability)
     : commit_interval_(commit_interval) {
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);
@@ -214,9 +213,10 @@ bool Store::commit(const std::vector<Write>& writes) {
     exec(writer_db_, "BEGIN IMMEDIATE");
     try {
       Statement insert(writer_db_, "INSERT INTO tracks(user, t_s, event) VALUES(?1, ?2, ?3)");
-      Statement snapshot(writer_db_,
-                         "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
-                         "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
+      Statement snapshot(
+          writer_db_,
+          "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
+          "ON CONFLICT(user) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
       Statement whole(writer_db_,
                       "INSERT INTO pipeline_states(user, state, calibration_revision, updated_unix_s) "
                       "VALUES(?1, ?2, ?3, ?4) ON CONFLICT(user) DO UPDATE SET state = excluded.state, "
@@ -255,15 +255,28 @@ bool Store::commit(const std::vector<Write>& writes) {
         if (const auto& c = w.cursor) {
           // seq is at most 2^53 - 1 (protocol::kMaxSeq) and counters stay below it: int64 holds them.
           auto i = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
-          cursor.bind(1, w.user).bind(2, c->phone_session).bind(3, c->device).bind(4, i(c->next_seq))
-              .bind(5, i(c->released)).bind(6, i(c->duplicates)).bind(7, i(c->lost)).bind(8, i(c->reordered))
-              .bind(9, i(c->positions)).bind(10, now).step();
+          cursor.bind(1, w.user)
+              .bind(2, c->phone_session)
+              .bind(3, c->device)
+              .bind(4, i(c->next_seq))
+              .bind(5, i(c->released))
+              .bind(6, i(c->duplicates))
+              .bind(7, i(c->lost))
+              .bind(8, i(c->reordered))
+              .bind(9, i(c->positions))
+              .bind(10, now)
+              .step();
           cursor.reset();
           ++rows;
         }
         if (const auto& l = w.learnt) {
-          learnt.bind(1, w.user).bind(2, l->device).bind(3, l->offset_ut[0]).bind(4, l->offset_ut[1])
-              .bind(5, l->offset_ut[2]).bind(6, now).step();
+          learnt.bind(1, w.user)
+              .bind(2, l->device)
+              .bind(3, l->offset_ut[0])
+              .bind(4, l->offset_ut[1])
+              .bind(5, l->offset_ut[2])
+              .bind(6, now)
+              .step();
           learnt.reset();
           ++rows;
         }

@@ -38,8 +38,8 @@ struct TrackPoint {
 };
 
 struct StoredCalibration {
-  std::string json;          // as uploaded (validated)
-  std::int64_t revision = 0; // 1 for the first upload of a user, +1 each time
+  std::string json;           // as uploaded (validated)
+  std::int64_t revision = 0;  // 1 for the first upload of a user, +1 each time
 };
 
 /// Where a user's phone session stands after a batch. Stored in the same transaction as the
@@ -49,12 +49,12 @@ struct PhoneCursor {
   std::string phone_session;
   std::string device;
   std::uint64_t next_seq = 0;
-  std::uint64_t released = 0;    // the sequencer's counters of this phone session
+  std::uint64_t released = 0;  // the sequencer's counters of this phone session
   std::uint64_t duplicates = 0;
   std::uint64_t lost = 0;
   std::uint64_t reordered = 0;
-  std::uint64_t positions = 0;   // positions stored for the user
-  double updated_unix_s = 0;     // when it was committed (set by the store)
+  std::uint64_t positions = 0;  // positions stored for the user
+  double updated_unix_s = 0;    // when it was committed (set by the store)
 };
 
 /// The hard iron one phone of a user taught the gyroscope estimate (core/gyro_hard_iron),
@@ -72,7 +72,7 @@ struct LearntHardIron {
 /// the very same track; any later snapshot deletes it, as it no longer is where the walk stands.
 struct StoredSnapshot {
   std::string json;
-  std::optional<std::string> state;  // bytes
+  std::optional<std::string> state;       // bytes
   std::int64_t calibration_revision = 0;  // of the calibration the state was made with
 };
 
@@ -102,8 +102,8 @@ class Store {
   struct Write {
     std::string user;
     std::vector<TrackPoint> track;
-    std::optional<StoredSnapshot> snapshot;    // replaces the user's snapshot when set
-    std::optional<PhoneCursor> cursor;         // replaces the user's cursor when set
+    std::optional<StoredSnapshot> snapshot;  // replaces the user's snapshot when set
+    std::optional<PhoneCursor> cursor;       // replaces the user's cursor when set
     /// Runs on the writer thread once the transaction committed (true), or at shutdown
     /// with the store still failing (false).
     std::function<void(bool committed)> on_commit;

@@ -54,13 +54,13 @@ void UdpListener::on_receive(beast::error_code ec, std::size_t bytes) {
   }
   // The ack comes from the store's thread: hop onto this socket's strand to send it.
   std::weak_ptr<UdpListener> weak = shared_from_this();
-  it->second->ingest({std::move(batch), Transport::udp, read_at,
-                      [weak, to = sender_](const protocol::Reply& reply) {
+  it->second->ingest({std::move(batch), Transport::udp, read_at, [weak, to = sender_](const protocol::Reply& reply) {
                         auto self = weak.lock();
                         if (!self) return;
                         std::string text = protocol::serialize_reply(reply);
-                        net::post(self->socket_.get_executor(),
-                                  [self, to, text = std::move(text)]() mutable { self->send_reply(to, std::move(text)); });
+                        net::post(self->socket_.get_executor(), [self, to, text = std::move(text)]() mutable {
+                          self->send_reply(to, std::move(text));
+                        });
                       }});
   do_receive();
 }

@@ -1,8 +1,8 @@
 #include "server/user_session.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
-#include <spdlog/spdlog.h>
 
 #include "server/clock.hpp"
 #include "server/shared_state.hpp"
@@ -90,9 +90,7 @@ void UserSession::on_ingest(Batch batch) {
   const bool reliable = batch->transport != Transport::udp;
   switch (sequencer_.offer(seq, batch, reliable, ready_)) {
     case Sequencer<Batch>::Verdict::released:
-    case Sequencer<Batch>::Verdict::held:
-      last_batch_at_ = now;
-      break;
+    case Sequencer<Batch>::Verdict::held: last_batch_at_ = now; break;
     case Sequencer<Batch>::Verdict::held_again: break;  // the copy held is answered once committed
     case Sequencer<Batch>::Verdict::duplicate: ack_duplicate(batch); break;
     case Sequencer<Batch>::Verdict::refused:
@@ -128,8 +126,8 @@ bool UserSession::admit_phone_session(const Batch& batch, Clock::time_point now)
   sequencer_.flush(leftover);
   for (const auto& old : leftover) process(old);
   if (!phone_session_.empty()) {
-    spdlog::info("session {}: phone session {} (device {}) takes over from {} (device {})", user_, b.session,
-                 b.device, phone_session_, device_);
+    spdlog::info("session {}: phone session {} (device {}) takes over from {} (device {})", user_, b.session, b.device,
+                 phone_session_, device_);
     previous_session_ = phone_session_;
     previous_next_seq_ = sequencer_.next_seq();
   }

@@ -12,10 +12,10 @@
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <vector>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/pipeline.hpp"
 #include "protocol/wire_messages.hpp"
@@ -48,7 +48,7 @@ struct SessionStatus {
   bool live = false;  // pipeline in memory (false: idle, saved in the store)
   std::string device;
   std::string phone_session;
-  std::string transport;      // of the last batch
+  std::string transport;  // of the last batch
   std::uint64_t next_seq = 0;
   Sequencer<int>::Counters sequence;  // of the current phone session
   std::uint64_t samples_in = 0;
@@ -56,7 +56,7 @@ struct SessionStatus {
   std::uint64_t positions = 0;
   std::optional<std::string> last_position;  // push event JSON
   std::optional<MotionMode> mode;
-  std::int64_t calibration_revision = 0;     // applied to the live pipeline; 0 = none
+  std::int64_t calibration_revision = 0;  // applied to the live pipeline; 0 = none
   double last_seen_unix_s = 0;
   // The magnetometer's calibration as the live pipeline has it (core/pipeline.hpp's
   // Diagnostics); unset while the session is idle.
@@ -126,7 +126,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   std::string live_token_;              // the phone token it was made live with (admit_live)
   std::string phone_session_;
   std::string device_;
-  Clock::time_point last_batch_at_;     // of the phone session streaming
+  Clock::time_point last_batch_at_;  // of the phone session streaming
   // The phone session taken over last, and where it ended: its re-sent batches are duplicates.
   std::string previous_session_;
   std::uint64_t previous_next_seq_ = 0;
@@ -139,9 +139,9 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   Clock::time_point last_activity_;
   double last_seen_unix_s_ = 0;
   Clock::time_point last_snapshot_;
-  bool whole_state_stored_ = false;  // the store holds this walk's whole state (not yet stale)
-  std::vector<Batch> ready_;             // scratch, reused
-  std::vector<PipelineEvent> events_;    // scratch, reused
+  bool whole_state_stored_ = false;    // the store holds this walk's whole state (not yet stale)
+  std::vector<Batch> ready_;           // scratch, reused
+  std::vector<PipelineEvent> events_;  // scratch, reused
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
 

@@ -8,8 +8,11 @@ namespace pdr::server {
 
 WebSocketConnection::WebSocketConnection(SharedState& state, tcp::socket&& socket, std::size_t max_message_bytes,
                                          const char* read_what)
-    : state_(state), ws_(std::move(socket)), home_(state.io().of(ws_.get_executor())),
-      max_message_bytes_(max_message_bytes), read_what_(read_what) {
+    : state_(state),
+      ws_(std::move(socket)),
+      home_(state.io().of(ws_.get_executor())),
+      max_message_bytes_(max_message_bytes),
+      read_what_(read_what) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -21,8 +24,8 @@ void WebSocketConnection::run(http::request<http::string_body> req) {
   timeout.idle_timeout = seconds(state_.config().read_timeout_s);  // pings at half of it keep a quiet peer alive
   ws_.set_option(timeout);
   ws_.read_message_max(max_message_bytes_);
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { res.set(http::field::server, "pdrd"); }));
+  ws_.set_option(
+      websocket::stream_base::decorator([](websocket::response_type& res) { res.set(http::field::server, "pdrd"); }));
   ws_.async_accept(req, beast::bind_front_handler(&WebSocketConnection::on_accept, shared_from_this()));
 }
 
@@ -106,8 +109,9 @@ void WebSocketConnection::close_now() {
   if (closed_) return;
   mark_closed();
   // A pending read completes with websocket::error::closed once the peer answers.
-  ws_.async_close(websocket::close_code::going_away,
-                  [self = shared_from_this()](beast::error_code ec) { if (ec) fail(ec, "websocket close"); });
+  ws_.async_close(websocket::close_code::going_away, [self = shared_from_this()](beast::error_code ec) {
+    if (ec) fail(ec, "websocket close");
+  });
 }
 
 }  // namespace pdr::server

@@ -43,18 +43,18 @@ class WebSocketConnection : public Connection, public std::enable_shared_from_th
 
   SharedState& state_;
   websocket::stream<beast::tcp_stream> ws_;
-  net::io_context& home_;  // the thread this connection runs on: a session it creates runs there too
+  net::io_context& home_;                    // the thread this connection runs on: a session it creates runs there too
   std::deque<std::shared_ptr<Slot>> queue_;  // its first writing_ slots are being written
   std::size_t writing_ = 0;
   bool closed_ = false;
 
  private:
   // What the two kinds of connection do differently, all on the strand.
-  virtual void on_open() {}                             // after the handshake
-  virtual void on_message(std::string_view text) = 0;  // a message from the peer
-  virtual bool read_paused() const { return false; }   // stop reading (the peer does not read)
-  virtual void on_closed() {}                           // once, when the connection closes
-  virtual void on_queued() {}                           // a slot joined the queue
+  virtual void on_open() {}                                    // after the handshake
+  virtual void on_message(std::string_view text) = 0;          // a message from the peer
+  virtual bool read_paused() const { return false; }           // stop reading (the peer does not read)
+  virtual void on_closed() {}                                  // once, when the connection closes
+  virtual void on_queued() {}                                  // a slot joined the queue
   virtual void on_written(std::size_t slots) { (void)slots; }  // a message of that many slots went out
   /// The next message to write, from the front of the queue, and in `slots` how many queued
   /// slots it carries: by default the first alone.

@@ -85,7 +85,8 @@ std::string render_svg(const Plot& plot) {
   auto py = [&](double y) { return top + plot_h - (y - yr.lo) * sy; };
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(plot.width_px) +
-                    "\" height=\"" + std::to_string(plot.height_px) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+                    "\" height=\"" + std::to_string(plot.height_px) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + number(left + plot_w / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">" +
          escape(plot.title) + "</text>\n";
@@ -97,8 +98,8 @@ std::string render_svg(const Plot& plot) {
            number(x) + "</text>\n";
   }
   for (double y = std::ceil(yr.lo / ystep) * ystep; y <= yr.hi + 1e-9; y += ystep) {
-    svg += "<line x1=\"" + number(left) + "\" y1=\"" + number(py(y)) + "\" x2=\"" + number(left + plot_w) +
-           "\" y2=\"" + number(py(y)) + "\" stroke=\"#e0e0e0\"/>\n";
+    svg += "<line x1=\"" + number(left) + "\" y1=\"" + number(py(y)) + "\" x2=\"" + number(left + plot_w) + "\" y2=\"" +
+           number(py(y)) + "\" stroke=\"#e0e0e0\"/>\n";
     svg += "<text x=\"" + number(left - 5) + "\" y=\"" + number(py(y) + 4) + "\" text-anchor=\"end\">" + number(y) +
            "</text>\n";
   }
@@ -120,8 +121,8 @@ std::string render_svg(const Plot& plot) {
     svg += "<line x1=\"" + number(left + plot_w + 10) + "\" y1=\"" + number(ly) + "\" x2=\"" +
            number(left + plot_w + 30) + "\" y2=\"" + number(ly) + "\" stroke=\"" + s.color + "\" stroke-width=\"2\"" +
            (s.dashed ? " stroke-dasharray=\"5,3\"" : "") + "/>\n";
-    svg += "<text x=\"" + number(left + plot_w + 35) + "\" y=\"" + number(ly + 4) + "\">" + escape(s.name) +
-           "</text>\n";
+    svg +=
+        "<text x=\"" + number(left + plot_w + 35) + "\" y=\"" + number(ly + 4) + "\">" + escape(s.name) + "</text>\n";
   }
   svg += "</svg>\n";
   return svg;

@@ -45,7 +45,8 @@ std::vector<TimedPoint> ahrs_baseline_track(const Recording& recording) {
     }
     if (!(high > low)) continue;
     const double length_m = step.steps * kWeinbergK * std::pow(high - low, 0.25);
-    const Eigen::Vector3d top = orientation_at(recording.orientation, step.t_s).device_to_world * Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d top =
+        orientation_at(recording.orientation, step.t_s).device_to_world * Eigen::Vector3d::UnitY();
     if (std::hypot(top.x(), top.y()) < 1e-6) continue;
     const double heading = std::atan2(top.x(), top.y());
     position += length_m * Eigen::Vector2d(std::sin(heading), std::cos(heading));

@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "core/recording.hpp"
 #include "core/offline/track_alignment.hpp"
+#include "core/recording.hpp"
 
 namespace pdr::cli {
 

@@ -58,16 +58,25 @@ json cross_summary_json(const json& cross) {
     after.push_back(std::abs(c["error_after_percent"].get<double>()));
   }
   const auto within = std::count_if(after.begin(), after.end(), [](double e) { return e <= kCrossWithin_percent; });
-  return {{"pairs", cross.size()}, {"within_percent", kCrossWithin_percent}, {"pairs_within", within},
+  return {{"pairs", cross.size()},
+          {"within_percent", kCrossWithin_percent},
+          {"pairs_within", within},
           {"median_abs_error_before_percent", percentile(before, 50)},
           {"median_abs_error_after_percent", percentile(after, 50)},
           {"max_abs_error_after_percent", after.empty() ? NAN : *std::max_element(after.begin(), after.end())}};
 }
 
 json fit_json(const StrideFit& fit) {
-  return {{"a", fit.params.a}, {"b", fit.params.b}, {"c", fit.params.c}, {"fitted_a", fit.fitted_a},
-          {"fitted_b", fit.fitted_b}, {"note", fit.note}, {"segments", fit.segments}, {"steps", fit.steps},
-          {"frequency_spread_hz", fit.frequency_spread_hz}, {"variance_spread", fit.variance_spread}};
+  return {{"a", fit.params.a},
+          {"b", fit.params.b},
+          {"c", fit.params.c},
+          {"fitted_a", fit.fitted_a},
+          {"fitted_b", fit.fitted_b},
+          {"note", fit.note},
+          {"segments", fit.segments},
+          {"steps", fit.steps},
+          {"frequency_spread_hz", fit.frequency_spread_hz},
+          {"variance_spread", fit.variance_spread}};
 }
 
 }  // namespace
@@ -103,7 +112,9 @@ int cmd_calibrate_stride(const Words& words) {
     model.set_params(pose, fit.params);
     poses[std::string(to_string(pose))] = fit_json(fit);
     for (const Walk* w : list) {
-      rows.push_back({{"recording", w->name}, {"pose", std::string(to_string(pose))}, {"distance_m", truth_distance_m(*w)},
+      rows.push_back({{"recording", w->name},
+                      {"pose", std::string(to_string(pose))},
+                      {"distance_m", truth_distance_m(*w)},
                       {"error_before_percent", distance_error_percent(defaults, *w)},
                       {"error_after_percent", distance_error_percent(fit.params, *w)}});
     }
@@ -113,8 +124,11 @@ int cmd_calibrate_stride(const Words& words) {
       const StrideFit one = fit_stride_params(train->segments, defaults);
       for (const Walk* test : list) {
         if (test == train || test->user != train->user) continue;
-        cross.push_back({{"calibrated_on", train->name}, {"tested_on", test->name},
-                         {"pose", std::string(to_string(pose))}, {"fitted_a", one.fitted_a}, {"fitted_b", one.fitted_b},
+        cross.push_back({{"calibrated_on", train->name},
+                         {"tested_on", test->name},
+                         {"pose", std::string(to_string(pose))},
+                         {"fitted_a", one.fitted_a},
+                         {"fitted_b", one.fitted_b},
                          {"error_before_percent", distance_error_percent(defaults, *test)},
                          {"error_after_percent", distance_error_percent(one.params, *test)}});
       }

@@ -58,7 +58,7 @@ enum Method { kOffset, kPca, kPcaGa, kSwingAxis, kRobust, kPipeline, kCaptured, 
 constexpr const char* kMethodNames[kMethods] = {"offset", "PCA",      "PCA-GA",  "swing axis",
                                                 "robust", "pipeline", "captured"};
 
-constexpr double kMocapMaxGap_s = 0.05;     // a stride end needs capture this close
+constexpr double kMocapMaxGap_s = 0.05;  // a stride end needs capture this close
 // A pipeline position belongs to a step event this close: both come from the same conditioner
 // and step detector, so their times are equal up to rounding.
 constexpr double kSameEvent_s = 1e-6;
@@ -96,8 +96,8 @@ void add_captured_floor(std::vector<StrideResult>& strides) {
   for (auto& s : strides) {
     const Eigen::Vector3d v = s.captured_device_to_room * forward_device;
     if (std::hypot(v.x(), v.y()) < 1e-6) continue;
-    s.field_north_error_rad[kCaptured] = wrap_angle(std::atan2(v.x(), v.y()) -
-                                                    std::atan2(s.true_direction_room.x(), s.true_direction_room.y()));
+    s.field_north_error_rad[kCaptured] =
+        wrap_angle(std::atan2(v.x(), v.y()) - std::atan2(s.true_direction_room.x(), s.true_direction_room.y()));
   }
 }
 
@@ -139,8 +139,8 @@ MagCalibration choose_calibration(const Recording& recording, std::vector<MagCal
 
 // The capture at t: linear position, nearest rotation; nullopt in a capture gap.
 std::optional<MocapPose> mocap_at(const std::vector<MocapPose>& mocap, double t_s) {
-  const auto hi = std::lower_bound(mocap.begin(), mocap.end(), t_s,
-                                   [](const MocapPose& p, double t) { return p.t_s < t; });
+  const auto hi =
+      std::lower_bound(mocap.begin(), mocap.end(), t_s, [](const MocapPose& p, double t) { return p.t_s < t; });
   if (hi == mocap.begin() || hi == mocap.end()) return std::nullopt;
   const auto lo = hi - 1;
   if (t_s - lo->t_s > kMocapMaxGap_s || hi->t_s - t_s > kMocapMaxGap_s) return std::nullopt;
@@ -155,10 +155,9 @@ std::optional<MocapPose> mocap_at(const std::vector<MocapPose>& mocap, double t_
 Eigen::Vector3d true_up_device(const MocapPose& p) { return p.rotation.col(2); }
 
 std::span<const ImuFrame> frames_between(const std::vector<ImuFrame>& frames, double t0_s, double t1_s) {
-  const auto first = std::lower_bound(frames.begin(), frames.end(), t0_s,
-                                      [](const ImuFrame& f, double t) { return f.t_s < t; });
-  const auto last = std::upper_bound(first, frames.end(), t1_s,
-                                     [](double t, const ImuFrame& f) { return t < f.t_s; });
+  const auto first =
+      std::lower_bound(frames.begin(), frames.end(), t0_s, [](const ImuFrame& f, double t) { return f.t_s < t; });
+  const auto last = std::upper_bound(first, frames.end(), t1_s, [](double t, const ImuFrame& f) { return t < f.t_s; });
   return {first, last};
 }
 
@@ -202,7 +201,8 @@ double stride_period_s(const std::vector<ImuFrame>& frames, const std::vector<St
   double best = -std::numeric_limits<double>::infinity(), best_lag_s = 2 * median;
   for (auto lag = static_cast<std::size_t>(1.5 * median / dt); lag * dt <= 2.5 * median; ++lag) {
     double sum = 0;
-    for (std::size_t i = 0; i + lag < frames.size(); ++i) sum += (frames[i].gyro - mean).dot(frames[i + lag].gyro - mean);
+    for (std::size_t i = 0; i + lag < frames.size(); ++i)
+      sum += (frames[i].gyro - mean).dot(frames[i + lag].gyro - mean);
     if (sum > best) {
       best = sum;
       best_lag_s = static_cast<double>(lag) * dt;
@@ -396,8 +396,8 @@ json method_stats_json(const std::vector<const StrideResult*>& strides, MethodEr
       if (const double e = (s->*errors)[m]; std::isfinite(e)) errors_deg.push_back(rad_to_deg(e));
     }
     const ErrorStats st = error_stats(errors_deg);
-    out[kMethodNames[m]] = {{"n", st.count}, {"p50_deg", st.p50}, {"p75_deg", st.p75},
-                            {"p95_deg", st.p95}, {"mean_deg", st.mean}};
+    out[kMethodNames[m]] = {
+        {"n", st.count}, {"p50_deg", st.p50}, {"p75_deg", st.p75}, {"p95_deg", st.p95}, {"mean_deg", st.mean}};
   }
   return out;
 }
@@ -422,7 +422,8 @@ json stats_json(const std::vector<const StrideResult*>& strides) {
     if (std::isfinite(s->uncertainty_rad)) sigma_deg.push_back(rad_to_deg(s->uncertainty_rad));
   }
   out["ambiguity_correct"] = pca_ga ? static_cast<double>(ok) / static_cast<double>(pca_ga) : 0.0;
-  out["disturbed_fraction"] = strides.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(strides.size());
+  out["disturbed_fraction"] =
+      strides.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(strides.size());
   out["gravity_tilt_error_p50_deg"] = percentile(tilt_deg, 50);
   out["gyro_stabilised_tilt_error_p50_deg"] = percentile(gyro_stabilised_tilt_deg, 50);
   out["robust_sigma_p50_deg"] = percentile(sigma_deg, 50);
@@ -448,8 +449,8 @@ const char* gravity_name(GravitySource source) {
 }
 
 bool is_walking_target(const io::TyrexName& t) {
-  return t.motion == "Texting" || t.motion == "Phoning" || t.motion == "Swinging" ||
-         t.motion == "FrontPocket" || t.motion == "BackPocket";
+  return t.motion == "Texting" || t.motion == "Phoning" || t.motion == "Swinging" || t.motion == "FrontPocket" ||
+         t.motion == "BackPocket";
 }
 
 }  // namespace
@@ -505,7 +506,8 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     j["stride_period_s"] = r.stride_period_s;
     j["room_north_deg"] = rad_to_deg(r.room_north_rad);
     for (int m = 0; m < kMethods; ++m) j["fitted_rotation_deg"][kMethodNames[m]] = rad_to_deg(r.fitted_rotation_rad[m]);
-    j["calibration_offset_ut"] = {r.calibration.offset_ut.x(), r.calibration.offset_ut.y(), r.calibration.offset_ut.z()};
+    j["calibration_offset_ut"] = {r.calibration.offset_ut.x(), r.calibration.offset_ut.y(),
+                                  r.calibration.offset_ut.z()};
     j["calibration_model"] = std::string(to_string(r.calibration.model));
     j["walking"] = is_walking_target(r.tyrex);
     out["recordings"].push_back(j);
@@ -530,7 +532,8 @@ json run_heading_eval(const EvalHeadingOptions& options) {
     json j = stats_json(strides);
     j["name"] = name;
     if (name.ends_with(" walking")) {
-      for (int m = 0; m < kMethods; ++m) j["sorted_abs_errors_deg"][kMethodNames[m]] = sorted_abs_errors_deg(strides, m);
+      for (int m = 0; m < kMethods; ++m)
+        j["sorted_abs_errors_deg"][kMethodNames[m]] = sorted_abs_errors_deg(strides, m);
       out["pooled"].push_back(j);
     } else if (name.find(" walking, ") != std::string::npos) {
       out["by_turn_rate"].push_back(j);
@@ -571,7 +574,8 @@ void print_table(const json& rows, const std::string& title, const std::string& 
   std::cout << "\n" << title << ": absolute heading error p50 / p75 / p95 (deg), PCA-GA ambiguity resolved\n";
   std::cout << std::left << std::setw(36) << "" << std::right << std::setw(6) << "n";
   for (const char* m : kMethodNames) std::cout << std::setw(22) << m;
-  std::cout << std::setw(8) << "ambig" << std::setw(7) << "dist" << "\n";
+  std::cout << std::setw(8) << "ambig" << std::setw(7) << "dist"
+            << "\n";
   for (const auto& r : rows) {
     std::cout << std::left << std::setw(36) << r.at("name").get<std::string>() << std::right << std::setw(6)
               << r.at("strides").get<int>();
@@ -620,9 +624,10 @@ void print_backwards(const json& recordings) {
 
 int eval_heading(const Words& words) {
   Args args(words, {"plot", "only", "gravity"});
-  args.expect_positionals(
-      0, 0, "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--phone-calibration] [--no-compass-check] [--plot OUT.svg] "
-      "[--json]");
+  args.expect_positionals(0, 0,
+                          "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--phone-calibration] "
+                          "[--no-compass-check] [--plot OUT.svg] "
+                          "[--json]");
   const auto datasets = io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set PDR_DATASETS)");
   EvalHeadingOptions options;
@@ -631,10 +636,14 @@ int eval_heading(const Words& words) {
   options.phone_calibration = args.flag("phone-calibration");
   options.settings.check_compass = !args.flag("no-compass-check");
   if (const auto gravity = args.option("gravity")) {
-    if (*gravity == "gyro") options.settings.gravity = GravitySource::GyroStabilisedMean;
-    else if (*gravity == "mean") options.settings.gravity = GravitySource::StrideMean;
-    else if (*gravity == "filter") options.settings.gravity = GravitySource::Filter;
-    else throw UsageError("--gravity takes gyro, mean or filter");
+    if (*gravity == "gyro")
+      options.settings.gravity = GravitySource::GyroStabilisedMean;
+    else if (*gravity == "mean")
+      options.settings.gravity = GravitySource::StrideMean;
+    else if (*gravity == "filter")
+      options.settings.gravity = GravitySource::Filter;
+    else
+      throw UsageError("--gravity takes gyro, mean or filter");
   }
   json result = run_heading_eval(options);
   if (const auto plot = args.option("plot")) io::write_file(*plot, heading_error_plot_svg(result));
@@ -643,8 +652,8 @@ int eval_heading(const Words& words) {
     std::cout << result.dump(2) << "\n";
     return 0;
   }
-  std::cout << result.at("north_fit").get<std::string>() << "; magnetometer: "
-            << result.at("magnetometer_calibration").get<std::string>() << "\n";
+  std::cout << result.at("north_fit").get<std::string>()
+            << "; magnetometer: " << result.at("magnetometer_calibration").get<std::string>() << "\n";
   print_table(result.at("recordings"), "per recording");
   print_table(result.at("by_motion"), "per motion");
   print_table(result.at("pooled"), "pooled walking (Texting, Phoning, Swinging, FrontPocket, BackPocket)");

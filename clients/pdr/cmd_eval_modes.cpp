@@ -18,8 +18,8 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "clients/pdr/mode_dataset.hpp"
-#include "core/offline/mode_evaluation.hpp"
 #include "core/mode_recognizer.hpp"
+#include "core/offline/mode_evaluation.hpp"
 
 namespace pdr::cli {
 
@@ -69,7 +69,7 @@ double moving_accuracy(const std::vector<RecordingScore>& scores) {
 struct Fold {
   std::vector<bool> in_test;  // per window
   ModeTrainingSettings proposed;
-  nlohmann::json selection;   // how `proposed` was chosen
+  nlohmann::json selection;  // how `proposed` was chosen
 };
 
 // Groups for choosing settings inside a training part, never looking at its test windows:
@@ -107,7 +107,8 @@ void select_for(Fold& fold, const std::vector<LabelledWindow>& windows) {
 // Pooled truth, predictions, their pose probabilities, recordings and window times of `method` over `folds`.
 void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, const std::vector<Fold>& folds,
                ModeMethodSettings settings, std::vector<MotionMode>& truth, std::vector<MotionMode>& predicted,
-               std::vector<double>& pose_probabilities, std::vector<std::string>& recordings, std::vector<double>& t_s) {
+               std::vector<double>& pose_probabilities, std::vector<std::string>& recordings,
+               std::vector<double>& t_s) {
   for (const Fold& fold : folds) {
     std::vector<LabelledWindow> train, test;
     for (std::size_t i = 0; i < windows.size(); ++i) (fold.in_test[i] ? test : train).push_back(windows[i]);
@@ -128,9 +129,11 @@ void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, co
 int eval_modes(const Words& words) {
   Args args(words, {"datasets"});
   args.expect_positionals(0, 0, "pdr eval modes [--datasets DIR] [--no-select] [--json]");
-  const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
+  const auto datasets =
+      args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
-  const auto windows = shared_dataset_windows(*datasets, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
+  const auto windows =
+      shared_dataset_windows(*datasets, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
   if (windows.empty()) throw std::runtime_error("no tyrex-attitude windows under " + datasets->string());
   std::set<std::string> subjects;
   for (const auto& w : windows) subjects.insert(w.subject);
@@ -193,11 +196,12 @@ int eval_modes(const Words& words) {
     for (const auto& r : results) {
       nlohmann::json by_recording = nlohmann::json::array();
       for (const auto& score : r.by_recording) {
-        by_recording.push_back({{"recording", score.recording},
-                                {"windows", score.windows},
-                                {"correct", score.correct},
-                                {"most_confused_with", score.most_confused_with ? to_string(*score.most_confused_with) : ""},
-                                {"most_confused_windows", score.most_confused_windows}});
+        by_recording.push_back(
+            {{"recording", score.recording},
+             {"windows", score.windows},
+             {"correct", score.correct},
+             {"most_confused_with", score.most_confused_with ? to_string(*score.most_confused_with) : ""},
+             {"most_confused_windows", score.most_confused_windows}});
       }
       rows.push_back({{"split", r.split},
                       {"method", to_string(r.method)},
@@ -207,7 +211,11 @@ int eval_modes(const Words& words) {
                       {"walking_running_combined_accuracy", moving_accuracy(r.by_recording)},
                       {"walking_running_by_recording", by_recording}});
     }
-    std::cout << nlohmann::json{{"dataset", "tyrex-attitude"}, {"subjects", subjects}, {"selection", selection}, {"results", rows}}.dump(2)
+    std::cout << nlohmann::json{{"dataset", "tyrex-attitude"},
+                                {"subjects", subjects},
+                                {"selection", selection},
+                                {"results", rows}}
+                     .dump(2)
               << "\n";
     return 0;
   }
@@ -216,9 +224,10 @@ int eval_modes(const Words& words) {
     for (const auto& fold : folds) std::printf("  %s: %s\n", split.c_str(), fold.dump().c_str());
   }
   for (const auto& r : results) {
-    std::printf("\n== %s, %s: combined %.1f%% (walking/running combinations %.1f%%), state %.1f%%, pose %.1f%%\n", r.split.c_str(),
-                to_string(r.method).data(), 100 * r.confusion.combined.accuracy(), 100 * moving_accuracy(r.by_recording),
-                100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
+    std::printf("\n== %s, %s: combined %.1f%% (walking/running combinations %.1f%%), state %.1f%%, pose %.1f%%\n",
+                r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
+                100 * moving_accuracy(r.by_recording), 100 * r.confusion.state.accuracy(),
+                100 * r.confusion.pose.accuracy());
     print_matrix("combined mode", r.confusion.combined);
     print_matrix("movement state", r.confusion.state);
     print_matrix("pose", r.confusion.pose);
@@ -237,8 +246,9 @@ int eval_modes(const Words& words) {
   }
   std::printf("\nsummary (combined / walking+running combinations / state / pose, %%)\n");
   for (const auto& r : results) {
-    std::printf("  %-33s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(), 100 * r.confusion.combined.accuracy(),
-                100 * moving_accuracy(r.by_recording), 100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
+    std::printf("  %-33s %-10s %5.1f %5.1f %5.1f %5.1f\n", r.split.c_str(), to_string(r.method).data(),
+                100 * r.confusion.combined.accuracy(), 100 * moving_accuracy(r.by_recording),
+                100 * r.confusion.state.accuracy(), 100 * r.confusion.pose.accuracy());
   }
   return 0;
 }

@@ -80,16 +80,28 @@ json evaluate_oxford_steps(const fs::path& folder) {
     const int paper = total_steps(detect_recording_steps(r, Pose::Pocket, papers_rule()));
     const double acc = accuracy(detected, truth);
     accuracies.push_back(acc);
-    traces.push_back({{"trace", r.name}, {"user", name->user}, {"placement", name->placement},
-                      {"pose", std::string(to_string(pose))}, {"true_steps", truth}, {"detected", detected},
-                      {"accuracy", acc}, {"peak_is_stride_count", paper},
+    traces.push_back({{"trace", r.name},
+                      {"user", name->user},
+                      {"placement", name->placement},
+                      {"pose", std::string(to_string(pose))},
+                      {"true_steps", truth},
+                      {"detected", detected},
+                      {"accuracy", acc},
+                      {"peak_is_stride_count", paper},
                       {"suspicious_truth_intervals", suspicious_truth_intervals(r.true_step_times_s)}});
     // Oxford spells Armband two ways.
     std::string placement = name->placement;
-    std::transform(placement.begin(), placement.end(), placement.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(placement.begin(), placement.end(), placement.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     json& p = placements[placement];
-    if (p.is_null()) p = {{"placement", name->placement}, {"pose", std::string(to_string(pose))}, {"traces", 0},
-                          {"true_steps", 0}, {"detected", 0}, {"peak_is_stride_count", 0}, {"worst_accuracy", 1.0}};
+    if (p.is_null())
+      p = {{"placement", name->placement},
+           {"pose", std::string(to_string(pose))},
+           {"traces", 0},
+           {"true_steps", 0},
+           {"detected", 0},
+           {"peak_is_stride_count", 0},
+           {"worst_accuracy", 1.0}};
     p["traces"] = p["traces"].get<int>() + 1;
     p["true_steps"] = p["true_steps"].get<int>() + truth;
     p["detected"] = p["detected"].get<int>() + detected;
@@ -118,11 +130,16 @@ json evaluate_tyrex_steps(const fs::path& folder) {
     if (ref.windows_s.empty()) continue;
     const int detected = steps_in_windows(detect_recording_steps(r, pose), ref);
     const int paper = steps_in_windows(detect_recording_steps(r, pose, papers_rule()), ref);
-    recordings.push_back({{"recording", r.name}, {"user", name->user}, {"motion", name->motion},
+    recordings.push_back({{"recording", r.name},
+                          {"user", name->user},
+                          {"motion", name->motion},
                           {"pose", std::string(to_string(pose))},
                           {"state", std::string(to_string(name->mode->state))},
-                          {"reference_steps", ref.steps}, {"covered_s", ref.covered_s}, {"detected", detected},
-                          {"ratio", detected / ref.steps}, {"peak_is_stride_ratio", paper / ref.steps}});
+                          {"reference_steps", ref.steps},
+                          {"covered_s", ref.covered_s},
+                          {"detected", detected},
+                          {"ratio", detected / ref.steps},
+                          {"peak_is_stride_ratio", paper / ref.steps}});
   }
   if (recordings.empty()) throw std::runtime_error(folder.string() + ": no tyrex-attitude walk with motion capture");
   return {{"recordings", recordings}};
@@ -158,8 +175,9 @@ int eval_steps(const Words& words) {
   const json& s = oxford["summary"];
   std::printf("median accuracy %.4f, worst %.4f, %d of %d traces within 2%%\n", s["median_accuracy"].get<double>(),
               s["worst_accuracy"].get<double>(), s["within_2_percent"].get<int>(), s["traces"].get<int>());
-  std::printf("(1pk=strd: the paper's rule, one peak = a stride of two steps; sus.gt: foot-switch intervals\n"
-              " that cannot be one step, i.e. missed or bounced steps in the truth itself)\n");
+  std::printf(
+      "(1pk=strd: the paper's rule, one peak = a stride of two steps; sus.gt: foot-switch intervals\n"
+      " that cannot be one step, i.e. missed or bounced steps in the truth itself)\n");
 
   std::printf("\ntyrex-attitude: steps in the windows where the motion capture shows a clear stride period\n");
   std::printf("%-36s %-9s %8s %6s %6s %6s %9s\n", "recording", "pose", "ref", "cov_s", "det", "ratio", "1pk=strd");

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 
 struct TrackResult {
   std::string recording;
-  std::string dataset;  // "tyrex" or "ipin"
+  std::string dataset;    // "tyrex" or "ipin"
   std::string alignment;  // "fitted rotation" or "absolute heading"
   std::string group;      // movement state / pose
   double distance_m = 0;
@@ -58,9 +58,10 @@ nlohmann::json tyrex_phone_calibration(const fs::path& tyrex_dir) {
     for (const auto& f : fits) values.push_back(f.offset_ut[axis]);
     median[axis] = percentile(values, 50);
   }
-  const auto nearest = std::min_element(fits.begin(), fits.end(), [&](const MagCalibration& a, const MagCalibration& b) {
-    return (a.offset_ut - median).norm() < (b.offset_ut - median).norm();
-  });
+  const auto nearest =
+      std::min_element(fits.begin(), fits.end(), [&](const MagCalibration& a, const MagCalibration& b) {
+        return (a.offset_ut - median).norm() < (b.offset_ut - median).norm();
+      });
   return {{"magnetometer", *nearest}};
 }
 
@@ -101,7 +102,8 @@ std::vector<TrackResult> evaluate_landmarks(const Recording& recording, const st
   const auto& d_true = c.truth;
   const Eigen::Vector2d est0 = c.estimated_start, true0 = c.truth_start;
   for (bool fitted : {false, true}) {
-    TrackResult r{recording.name, dataset, fitted ? "fitted rotation" : "absolute heading", group, c.distance_m, {}, {}, {}};
+    TrackResult r{
+        recording.name, dataset, fitted ? "fitted rotation" : "absolute heading", group, c.distance_m, {}, {}, {}};
     const double angle = fitted ? fit_rotation(d_est, d_true) : 0.0;
     r.errors_m = aligned_errors_m(c, angle);
     for (const auto& p : est) r.estimated.push_back(rotate(p.xy - est0, angle) + true0);
@@ -160,22 +162,23 @@ void write_plot(const fs::path& dir, const TrackResult& r) {
 
 int eval_track(const Words& words) {
   Args args(words, {"datasets", "plot-dir", "calibration", "model", "mode"});
-  args.expect_positionals(0, 0, std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE | --phone-calibration] ") +
-                                    kPipelineOptionsUsage + "|truth [--json]");
+  args.expect_positionals(
+      0, 0,
+      std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE | --phone-calibration] ") +
+          kPipelineOptionsUsage + "|truth [--json]");
   // --mode truth forces each recording's labelled mode: the track error without recognition errors.
   const bool true_modes = args.option("mode") == "truth";
   const PipelineSettings settings = true_modes ? PipelineSettings{} : pipeline_settings(args);
-  const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
+  const auto datasets =
+      args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set --datasets or PDR_DATASETS)");
   // By default every recording runs as a new phone would: no calibration, everything learnt
   // online from the stream. A given calibration applies to every recording; --phone-calibration
   // gives tyrex the one its user would make from the phone's calibration sessions.
-  const nlohmann::json given = args.option("calibration")
-                                   ? nlohmann::json::parse(io::read_file(*args.option("calibration")))
-                                   : nlohmann::json();
+  const nlohmann::json given =
+      args.option("calibration") ? nlohmann::json::parse(io::read_file(*args.option("calibration"))) : nlohmann::json();
   const nlohmann::json tyrex_calibration =
-      given.is_null() && args.flag("phone-calibration") ? tyrex_phone_calibration(*datasets / "tyrex-attitude")
-                                                        : given;
+      given.is_null() && args.flag("phone-calibration") ? tyrex_phone_calibration(*datasets / "tyrex-attitude") : given;
 
   std::vector<TrackResult> results;
   std::vector<fs::path> tyrex;
@@ -193,7 +196,8 @@ int eval_track(const Words& words) {
   // The IPIN-format logs: the museum, and the mall floor by floor (absent: skipped). Each also as
   // the textbook PDR headed by the phone's own orientation gives it (dataset "...-ahrs").
   std::vector<std::pair<fs::path, std::string>> logs;  // path, dataset
-  for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3")) logs.emplace_back(entry.path(), "ipin");
+  for (const auto& entry : fs::directory_iterator(*datasets / "ipin2023-track3"))
+    logs.emplace_back(entry.path(), "ipin");
   if (fs::is_directory(*datasets / "ms-indoor-site1")) {
     for (const auto& floor : fs::directory_iterator(*datasets / "ms-indoor-site1")) {
       if (!floor.is_directory()) continue;
@@ -247,9 +251,17 @@ int eval_track(const Words& words) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& r : results) {
       const ErrorStats s = error_stats(r.errors_m);
-      rows.push_back({{"recording", r.recording}, {"dataset", r.dataset}, {"alignment", r.alignment},
-                      {"group", r.group}, {"distance_m", r.distance_m}, {"points", s.count}, {"mean_m", s.mean},
-                      {"p50_m", s.p50}, {"p75_m", s.p75}, {"p95_m", s.p95}, {"mean_pct_distance", mean_percent(r)}});
+      rows.push_back({{"recording", r.recording},
+                      {"dataset", r.dataset},
+                      {"alignment", r.alignment},
+                      {"group", r.group},
+                      {"distance_m", r.distance_m},
+                      {"points", s.count},
+                      {"mean_m", s.mean},
+                      {"p50_m", s.p50},
+                      {"p75_m", s.p75},
+                      {"p95_m", s.p95},
+                      {"mean_pct_distance", mean_percent(r)}});
     }
     std::cout << nlohmann::json{{"recordings", rows},
                                 {"ipin_median_mean_pct_fitted", ipin_median_pct},
@@ -283,8 +295,9 @@ int eval_track(const Words& words) {
               ipin_median_pct);
   std::printf("ipin2023-track3, absolute heading: 75%% landmark error = %.1f m\n", ipin_abs_p75);
   std::printf("tyrex-attitude walking: mean of (mean error / distance) = %.2f%%\n", tyrex_mean_pct);
-  std::printf("\nlandmarks, median over walks of mean error / distance (absolute heading, fitted rotation), "
-              "75%% error absolute:\n");
+  std::printf(
+      "\nlandmarks, median over walks of mean error / distance (absolute heading, fitted rotation), "
+      "75%% error absolute:\n");
   for (const auto& [name, sum] : summaries.items()) {
     if (sum["walks"].get<std::size_t>() == 0) continue;
     std::printf("  %-10s %3zu walks  %6.2f%%  %6.2f%%  %6.1f m\n", name.c_str(), sum["walks"].get<std::size_t>(),

@@ -30,10 +30,14 @@ std::vector<NamedStats> all_stream_stats(const Recording& r) {
 }
 
 nlohmann::json stats_json(const StreamStats& s) {
-  return {{"count", s.count},          {"start_s", s.start_s},
-          {"duration_s", s.duration_s}, {"rate_hz", s.rate_hz},
-          {"mean_rate_hz", s.mean_rate_hz}, {"jitter_s", s.jitter_s},
-          {"max_interval_s", s.max_interval_s}, {"gap_count", s.gap_count},
+  return {{"count", s.count},
+          {"start_s", s.start_s},
+          {"duration_s", s.duration_s},
+          {"rate_hz", s.rate_hz},
+          {"mean_rate_hz", s.mean_rate_hz},
+          {"jitter_s", s.jitter_s},
+          {"max_interval_s", s.max_interval_s},
+          {"gap_count", s.gap_count},
           {"gap_total_s", s.gap_total_s}};
 }
 
@@ -50,22 +54,17 @@ nlohmann::json info_json(const Recording& r) {
     streams[s.name]["unit"] = s.unit;
   }
   streams["magnetometer"]["has_android_bias"] = !r.magnetometer_bias.empty();
-  nlohmann::json truth = {
-      {"mocap", stats_json(stream_stats(r.mocap))},
-      {"true_steps", r.true_step_times_s.size()},
-      {"landmarks",
-       {{"count", r.landmarks.size()},
-        {"floors", landmark_floors(r)},
-        {"origin_lat_deg", r.landmark_origin_lat_deg},
-        {"origin_lon_deg", r.landmark_origin_lon_deg}}}};
-  return {{"name", r.name},
-          {"format", r.format},
-          {"device", r.device},
-          {"common_minus_sensor_s", r.common_minus_sensor_s},
-          {"streams", streams},
-          {"ground_truth", truth},
-          {"metadata", r.metadata},
-          {"problems", r.problems}};
+  nlohmann::json truth = {{"mocap", stats_json(stream_stats(r.mocap))},
+                          {"true_steps", r.true_step_times_s.size()},
+                          {"landmarks",
+                           {{"count", r.landmarks.size()},
+                            {"floors", landmark_floors(r)},
+                            {"origin_lat_deg", r.landmark_origin_lat_deg},
+                            {"origin_lon_deg", r.landmark_origin_lon_deg}}}};
+  return {{"name", r.name},         {"format", r.format},
+          {"device", r.device},     {"common_minus_sensor_s", r.common_minus_sensor_s},
+          {"streams", streams},     {"ground_truth", truth},
+          {"metadata", r.metadata}, {"problems", r.problems}};
 }
 
 template <class... Values>
@@ -76,8 +75,8 @@ std::string format(const char* pattern, Values... values) {
 }
 
 std::string stats_row(const char* name, const StreamStats& s) {
-  return format("  %-14s %8zu %8.2f %8.2f %9.3f %9.3f %9.2f %5zu %8.3f\n", name, s.count, s.rate_hz,
-                s.mean_rate_hz, s.jitter_s * 1e3, s.start_s, s.duration_s, s.gap_count, s.max_interval_s);
+  return format("  %-14s %8zu %8.2f %8.2f %9.3f %9.3f %9.2f %5zu %8.3f\n", name, s.count, s.rate_hz, s.mean_rate_hz,
+                s.jitter_s * 1e3, s.start_s, s.duration_s, s.gap_count, s.max_interval_s);
 }
 
 void print_info(const Recording& r) {
@@ -85,8 +84,8 @@ void print_info(const Recording& r) {
             << "format      " << r.format << "\n"
             << "device      " << (r.device.empty() ? "(unknown)" : r.device) << "\n"
             << "clocks      common - sensor = " << format("%.4f", r.common_minus_sensor_s) << " s\n\n";
-  std::cout << format("  %-14s %8s %8s %8s %9s %9s %9s %5s %8s\n", "stream", "count", "rate Hz", "mean Hz",
-                      "jitter ms", "start s", "length s", "gaps", "max dt s");
+  std::cout << format("  %-14s %8s %8s %8s %9s %9s %9s %5s %8s\n", "stream", "count", "rate Hz", "mean Hz", "jitter ms",
+                      "start s", "length s", "gaps", "max dt s");
   std::vector<std::string> absent;
   for (const auto& s : all_stream_stats(r)) {
     if (s.stats.count == 0) {

@@ -41,7 +41,9 @@ int cmd_modes(const Words& words) {
                       {"raw_pose", to_string(d.raw.pose)},
                       {"used_gyro", d.used_gyro}});
     }
-    std::cout << nlohmann::json{{"recording", recording.name}, {"model", model_path.string()}, {"windows", rows},
+    std::cout << nlohmann::json{{"recording", recording.name},
+                                {"model", model_path.string()},
+                                {"windows", rows},
                                 {"smoothed_counts", counts}}
                      .dump(2)
               << "\n";
@@ -50,8 +52,9 @@ int cmd_modes(const Words& words) {
   // state/pose are the smoothed decision; raw_* the window's own; probabilities are the raw ones.
   std::printf("t_s,state,pose,state_prob,pose_prob,raw_state,raw_pose\n");
   for (const auto& d : decisions) {
-    std::printf("%.3f,%s,%s,%.3f,%.3f,%s,%s\n", common(d.t_s), to_string(d.smoothed.state).data(), to_string(d.smoothed.pose).data(),
-                d.state_prob, d.pose_prob, to_string(d.raw.state).data(), to_string(d.raw.pose).data());
+    std::printf("%.3f,%s,%s,%.3f,%.3f,%s,%s\n", common(d.t_s), to_string(d.smoothed.state).data(),
+                to_string(d.smoothed.pose).data(), d.state_prob, d.pose_prob, to_string(d.raw.state).data(),
+                to_string(d.raw.pose).data());
   }
   return 0;
 }

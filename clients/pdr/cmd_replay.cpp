@@ -119,7 +119,8 @@ void replay_udp(client::UdpClient& udp, const std::vector<protocol::IngestBatch>
       ++tally.lost_by_loss;
       continue;
     }
-    std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(slot.send_at_s)));
+    std::this_thread::sleep_until(
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(slot.send_at_s)));
     const auto& batch = batches[slot.batch];
     udp.send(protocol::serialize_datagram(batch));
     ++tally.sent;
@@ -178,10 +179,10 @@ int cmd_replay(const Words& words) {
   if (!(seed >= 0 && seed < 1.8e19)) throw UsageError("--seed must be a non-negative integer");
   const std::string user = args.option_or("user", "replay");
   const std::string device = args.option_or("device", "pdr-replay");
-  const std::string session = args.option_or(
-      "session", "replay-" + std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
-                                                std::chrono::system_clock::now().time_since_epoch())
-                                                .count()));
+  const std::string session =
+      args.option_or("session", "replay-" + std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
+                                                               std::chrono::system_clock::now().time_since_epoch())
+                                                               .count()));
   const std::string token = args.option_or("token", "");
   const std::pair<std::string, std::string> ids[] = {{"user", user}, {"device", device}, {"session", session}};
   for (const auto& [name, id] : ids) {

@@ -72,8 +72,8 @@ int cmd_run(const Words& words) {
                      .dump(2)
               << "\n";
   } else {
-    std::cout << recording.name << ": " << track.size() << " steps/strides, " << steps << " steps, "
-              << distance_m << " m; " << mode_changes << " mode changes; " << diagnostics.samples_dropped << " of "
+    std::cout << recording.name << ": " << track.size() << " steps/strides, " << steps << " steps, " << distance_m
+              << " m; " << mode_changes << " mode changes; " << diagnostics.samples_dropped << " of "
               << diagnostics.samples_in << " samples dropped\n"
               << "track: " << *out_path << ", " << geojson_path << "\n";
   }

@@ -48,7 +48,8 @@ Selected select(const std::vector<LabelledWindow>& windows, bool enabled) {
     groups.push_back(w.subject);
     subjects.insert(w.subject);
   }
-  if (subjects.size() < 2) return {ModeTrainingSettings{}, {{"method", "none: fewer than two subjects with gyro and pose"}}};
+  if (subjects.size() < 2)
+    return {ModeTrainingSettings{}, {{"method", "none: fewer than two subjects with gyro and pose"}}};
   const auto selection = select_mode_settings(candidates, groups);
   nlohmann::json description = to_json(selection);
   description["method"] = "leave-one-subject-out, combined-mode accuracy";
@@ -65,20 +66,23 @@ int cmd_train(const Words& words) {
   std::vector<LabelledWindow> windows;
   nlohmann::json inputs = nlohmann::json::array();
   if (args.flag("shared")) {
-    const auto datasets = args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
+    const auto datasets =
+        args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();
     if (!datasets) throw std::runtime_error("--shared: no datasets folder (set --datasets or PDR_DATASETS)");
     windows = shared_dataset_windows(*datasets, {});
     inputs.push_back("shared datasets: tyrex-attitude, oxford-steps, ipin2023-track3");
   }
   for (const auto& p : args.positionals()) {
     const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) throw UsageError("input '" + p + "' is not RECORDING=LABELS\nusage: " + kUsage);
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw UsageError("input '" + p + "' is not RECORDING=LABELS\nusage: " + kUsage);
     const fs::path recording = p.substr(0, eq), labels = p.substr(eq + 1);
     auto more = labelled_windows_from_files(recording, labels, recording.filename().string());
     windows.insert(windows.end(), more.begin(), more.end());
     inputs.push_back(recording.filename().string() + " labelled by " + labels.filename().string());
   }
-  if (windows.empty()) throw UsageError(std::string("no labelled windows: give --shared or RECORDING=LABELS\nusage: ") + kUsage);
+  if (windows.empty())
+    throw UsageError(std::string("no labelled windows: give --shared or RECORDING=LABELS\nusage: ") + kUsage);
 
   const Selected selected = select(windows, !args.flag("no-select"));
   ModeModel model = train_mode_model(windows, selected.settings);
@@ -112,7 +116,8 @@ int cmd_train(const Words& words) {
     std::printf("\n");
   }
   std::printf("combinations seen:");
-  for (const auto& m : model.combinations_seen) std::printf(" %s/%s", to_string(m.state).data(), to_string(m.pose).data());
+  for (const auto& m : model.combinations_seen)
+    std::printf(" %s/%s", to_string(m.state).data(), to_string(m.pose).data());
   std::printf("\n");
   return 0;
 }

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <memory>
@@ -39,11 +39,11 @@ double ms_between(std::int64_t from_ns, std::int64_t to_ns) { return static_cast
 // One stream shared by several phones: its batches as wire text (with a placeholder user)
 // and what the daemon emits after each.
 struct Variant {
-  std::vector<std::string> messages;     // WebSocket text, or UDP datagram payload (JSON)
-  std::vector<std::size_t> user_offset;  // where the user's digits are in each message
-  std::vector<std::size_t> samples;      // per batch
-  std::vector<double> ready_s;           // per batch: its last sample, after the stream's first
-  std::vector<std::vector<double>> position_t_s;  // per batch: the positions it emits (their t_s)
+  std::vector<std::string> messages;                      // WebSocket text, or UDP datagram payload (JSON)
+  std::vector<std::size_t> user_offset;                   // where the user's digits are in each message
+  std::vector<std::size_t> samples;                       // per batch
+  std::vector<double> ready_s;                            // per batch: its last sample, after the stream's first
+  std::vector<std::vector<double>> position_t_s;          // per batch: the positions it emits (their t_s)
   std::vector<std::pair<std::size_t, double>> positions;  // in order: (batch, t_s)
 };
 
@@ -216,7 +216,8 @@ void Generator::on_reply(Phone& p, Worker& w, std::string_view text) {
   if (reply.value->ack->duplicate) ++p.duplicates;
   if (seq < p.sent_ns.size()) {
     p.samples_acked += p.variant.samples[seq];
-    if (const auto sent = p.sent_ns[seq].load(std::memory_order_relaxed)) w.ack_ms.push_back(ms_between(sent, now_ns()));
+    if (const auto sent = p.sent_ns[seq].load(std::memory_order_relaxed))
+      w.ack_ms.push_back(ms_between(sent, now_ns()));
   }
 }
 
@@ -286,15 +287,16 @@ void Generator::subscribe(const tcp::resolver::results_type& endpoints) {
     send_small_messages_at_once(beast::get_lowest_layer(*dashboard_).socket(), ec);
     std::string target = o_.event_arrays ? "/v1/subscribe?array=1" : "/v1/subscribe?array=0";
     if (!o_.dashboard_token.empty()) target += "&token=" + o_.dashboard_token;
-    dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target, [this](beast::error_code handshake_ec) {
-      if (handshake_ec) {
-        dashboard_failed_ = true;
-        return;
-      }
-      beast::get_lowest_layer(*dashboard_).expires_never();
-      dashboard_ready_ = true;
-      read_events();
-    });
+    dashboard_->async_handshake(o_.host + ":" + std::to_string(o_.port), target,
+                                [this](beast::error_code handshake_ec) {
+                                  if (handshake_ec) {
+                                    dashboard_failed_ = true;
+                                    return;
+                                  }
+                                  beast::get_lowest_layer(*dashboard_).expires_never();
+                                  dashboard_ready_ = true;
+                                  read_events();
+                                });
   });
 }
 
@@ -444,15 +446,15 @@ LoadReport Generator::run() {
         if (p.alive || o_.udp) schedule(p, w);
       });
     }
-    idle_wake_ms = sleep_probe(start_ + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(o_.duration_s)));
+    idle_wake_ms =
+        sleep_probe(start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.duration_s)));
     const auto cpu_after = pdrd_cpu_ticks(o_.pid);
     const double own_after = own_cpu_s();
     report.pdrd_rss_mb = pdrd_rss_mb(o_.pid);
     const auto grace_end =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.grace_s));
-    while (Clock::now() < grace_end && ((!o_.udp && totals_.replied < totals_.sent) ||
-                                        totals_.positions_received < totals_.positions_expected)) {
+    while (Clock::now() < grace_end &&
+           ((!o_.udp && totals_.replied < totals_.sent) || totals_.positions_received < totals_.positions_expected)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     const auto metrics_after = parse_prometheus(metrics());
@@ -461,8 +463,8 @@ LoadReport Generator::run() {
     report.duration_s = o_.duration_s;
     const double wall_s = o_.duration_s;
     if (cpu_before && cpu_after) {
-      report.pdrd_cpu_pct = 100.0 * static_cast<double>(*cpu_after - *cpu_before) /
-                            static_cast<double>(sysconf(_SC_CLK_TCK)) / wall_s;
+      report.pdrd_cpu_pct =
+          100.0 * static_cast<double>(*cpu_after - *cpu_before) / static_cast<double>(sysconf(_SC_CLK_TCK)) / wall_s;
     }
     report.own_cpu_pct = 100.0 * (own_after - own_before) / wall_s;
     const auto delta = [&](const std::string& series) {
@@ -471,13 +473,14 @@ LoadReport Generator::run() {
       return (a == metrics_after.end() ? 0.0 : a->second) - (b == metrics_before.end() ? 0.0 : b->second);
     };
     report.daemon_samples_in = delta("pdrd_samples_in_total");
-    report.daemon_batches_in = delta(std::string("pdrd_batches_in_total{transport=\"") +
-                                     (o_.udp ? "udp" : "websocket") + "\"}");
+    report.daemon_batches_in =
+        delta(std::string("pdrd_batches_in_total{transport=\"") + (o_.udp ? "udp" : "websocket") + "\"}");
     report.daemon_pushed = delta("pdrd_events_pushed_total");
     for (const auto& [series, value] : metrics_after) {
       const std::string head = "pdrd_drops_total{reason=\"";
       if (series.rfind(head, 0) != 0) continue;
-      if (const double d = delta(series); d != 0) report.daemon_drops[series.substr(head.size(), series.size() - head.size() - 2)] = d;
+      if (const double d = delta(series); d != 0)
+        report.daemon_drops[series.substr(head.size(), series.size() - head.size() - 2)] = d;
     }
   } catch (...) {
     stop_workers();
@@ -502,7 +505,8 @@ LoadReport Generator::run() {
     report.ack_errors += p->errors;
     report.disconnects += p->disconnected ? 1 : 0;
   }
-  if (!o_.udp) report.missing_acks = report.batches_sent - std::min(report.batches_sent, report.acked + report.ack_errors);
+  if (!o_.udp)
+    report.missing_acks = report.batches_sent - std::min(report.batches_sent, report.acked + report.ack_errors);
   report.positions_expected = totals_.positions_expected;
   report.positions_received = totals_.positions_received;
   report.positions_unexpected = unexpected_;

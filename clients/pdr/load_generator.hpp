@@ -30,16 +30,16 @@ struct LoadOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 8780;
   std::uint16_t udp_port = 8781;
-  bool udp = false;             // phones send UDP datagrams (no acks) instead of WebSocket
-  std::size_t phones = 10;      // at most 99999
-  double duration_s = 10;       // of sending, after every phone is connected
-  double batch_s = 0.1;         // one batch per phone this often
+  bool udp = false;         // phones send UDP datagrams (no acks) instead of WebSocket
+  std::size_t phones = 10;  // at most 99999
+  double duration_s = 10;   // of sending, after every phone is connected
+  double batch_s = 0.1;     // one batch per phone this often
   // Phone i starts sending i / phones of this after the first. Real phones connect at unrelated
   // moments; started together, every phone's mode window (one per 1.28 s of samples) would
   // fall due in the same instant, a burst no real deployment sees.
   double start_spread_s = 1.28;
-  double rate_hz = 100;         // acc, gyr and mag, each
-  std::size_t variants = 16;    // distinct time shifts of the recordings (offline pipeline runs)
+  double rate_hz = 100;       // acc, gyr and mag, each
+  std::size_t variants = 16;  // distinct time shifts of the recordings (offline pipeline runs)
   unsigned threads = 1;
   std::string token;            // phone token
   std::string dashboard_token;  // subscriber and /metrics

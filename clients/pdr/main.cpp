@@ -10,13 +10,18 @@ namespace pdr::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table{
-      {"calibrate-stride", "RECORDING... [--pose P] [--out params.json] [--json]: fit the step-length model", cmd_calibrate_stride},
+      {"calibrate-stride", "RECORDING... [--pose P] [--out params.json] [--json]: fit the step-length model",
+       cmd_calibrate_stride},
       {"eval", "track|heading|modes|steps [--json]: accuracy against the datasets' ground truth", cmd_eval},
       {"info", "PATH [--json]: format, sensors, rates, duration, gaps, problems", cmd_info},
-      {"load", "--phones N --duration S RECORDING... [--pid PDRD_PID] [--json]: many phones at once against pdrd", cmd_load},
+      {"load", "--phones N --duration S RECORDING... [--pid PDRD_PID] [--json]: many phones at once against pdrd",
+       cmd_load},
       {"magcal", "PATH [--json]: magnetometer calibration fit, field magnitude CV before and after", cmd_magcal},
-      {"modes", "RECORDING [--model MODEL] [--json]: motion mode per window (t_s,state,pose,state_prob,pose_prob)", cmd_modes},
-      {"replay", "RECORDING [--transport ws|udp] [--speed N] [--loss P] [--jitter-ms J] [--json]: stream to pdrd as a phone", cmd_replay},
+      {"modes", "RECORDING [--model MODEL] [--json]: motion mode per window (t_s,state,pose,state_prob,pose_prob)",
+       cmd_modes},
+      {"replay",
+       "RECORDING [--transport ws|udp] [--speed N] [--loss P] [--jitter-ms J] [--json]: stream to pdrd as a phone",
+       cmd_replay},
       {"run", "RECORDING [--calibration FILE] --out TRACK.csv [--geojson FILE]: the PDR track", cmd_run},
       {"steps", "RECORDING [--pose P] [--stride-params FILE] [--json]: steps and strides with lengths", cmd_steps},
       {"train", "--out MODEL [--shared] [RECORDING=LABELS...] [--json]: train the motion-mode model", cmd_train},

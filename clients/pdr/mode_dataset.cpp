@@ -1,7 +1,7 @@
 #include "clients/pdr/mode_dataset.hpp"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -47,7 +47,7 @@ std::optional<MotionMode> tyrex_mode(const std::string& folder) {
 std::optional<double> pressure_slope(const std::vector<ScalarSample>& pressure, double t_s, double half_span_s) {
   double n = 0, st = 0, sp = 0, stt = 0, stp = 0;
   const auto first = std::lower_bound(pressure.begin(), pressure.end(), t_s - half_span_s,
-                                       [](const ScalarSample& s, double t) { return s.t_s < t; });
+                                      [](const ScalarSample& s, double t) { return s.t_s < t; });
   for (auto it = first; it != pressure.end() && it->t_s <= t_s + half_span_s; ++it) {
     const double dt = it->t_s - t_s;
     n += 1;
@@ -84,7 +84,8 @@ std::vector<ModeLabelSpan> ipin_labels(const Recording& r) {
 
 std::vector<ModeLabelSpan> whole_recording(const Recording& r, MovementState state, std::optional<Pose> pose) {
   if (r.accelerometer.empty()) return {};
-  return {{r.accelerometer.front().t_s + r.common_minus_sensor_s, r.accelerometer.back().t_s + r.common_minus_sensor_s, state, pose}};
+  return {{r.accelerometer.front().t_s + r.common_minus_sensor_s, r.accelerometer.back().t_s + r.common_minus_sensor_s,
+           state, pose}};
 }
 
 std::string subject_of(const Recording& r, const std::string& folder) {
@@ -100,11 +101,14 @@ std::string subject_of(const Recording& r, const std::string& folder) {
 }  // namespace
 
 std::vector<Eigen::Matrix3d> pose_rotations(Pose pose) {
-  auto about = [](double angle, const Eigen::Vector3d& axis) { return Eigen::AngleAxisd(angle, axis).toRotationMatrix(); };
+  auto about = [](double angle, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  };
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
   switch (pose) {
     case Pose::Holding:  // screen up, tilted towards the face more or less
-      return {about(deg_to_rad(-15), x), about(deg_to_rad(15), x), about(deg_to_rad(30), x), about(deg_to_rad(-15), y), about(deg_to_rad(15), y)};
+      return {about(deg_to_rad(-15), x), about(deg_to_rad(15), x), about(deg_to_rad(30), x), about(deg_to_rad(-15), y),
+              about(deg_to_rad(15), y)};
     case Pose::Calling:  // the other ear, and the phone more or less upright
       return {about(deg_to_rad(180), y), about(deg_to_rad(-20), z), about(deg_to_rad(20), z)};
     case Pose::Pocket:  // upside down, screen towards or away from the leg
@@ -114,7 +118,8 @@ std::vector<Eigen::Matrix3d> pose_rotations(Pose pose) {
       // the screen normal (z) stays across the body, and the phone's top may point down the arm,
       // forwards, backwards (tyrex has both x and y down) or up, screen in or out. Turning z
       // down would make it a phone lying flat, which is Holding's signature.
-      return {about(deg_to_rad(90), z), about(deg_to_rad(180), z), about(deg_to_rad(270), z), about(deg_to_rad(180), x), about(deg_to_rad(180), y)};
+      return {about(deg_to_rad(90), z), about(deg_to_rad(180), z), about(deg_to_rad(270), z), about(deg_to_rad(180), x),
+              about(deg_to_rad(180), y)};
   }
   return {};
 }

@@ -44,7 +44,8 @@ inline constexpr double kStairsSlopeSpanS = 6.0;
 
 /// Windows of one recording, labelled by `spans` (common clock). Applies the Still criterion
 /// to spans labelled Walking or Running when `detect_still`; adds rotated copies when `augment`.
-std::vector<LabelledWindow> labelled_windows(const Recording& recording, const std::vector<protocol::ModeLabelSpan>& spans,
+std::vector<LabelledWindow> labelled_windows(const Recording& recording,
+                                             const std::vector<protocol::ModeLabelSpan>& spans,
                                              const std::string& subject, bool detect_still, bool augment);
 
 /// The device rotations (besides none) a pose allows, applied to acc and gyro for augmentation.
@@ -52,7 +53,8 @@ std::vector<Eigen::Matrix3d> pose_rotations(Pose pose);
 
 /// Reads `recording_path` and its label file.
 std::vector<LabelledWindow> labelled_windows_from_files(const std::filesystem::path& recording_path,
-                                                        const std::filesystem::path& labels_path, const std::string& subject);
+                                                        const std::filesystem::path& labels_path,
+                                                        const std::string& subject);
 
 struct SharedDatasets {
   bool tyrex = true;
@@ -63,7 +65,8 @@ struct SharedDatasets {
 
 /// Windows of the shared datasets under `datasets_dir`, labelled as described above.
 /// Deterministic order (datasets, then recordings by name).
-std::vector<LabelledWindow> shared_dataset_windows(const std::filesystem::path& datasets_dir, const SharedDatasets& which);
+std::vector<LabelledWindow> shared_dataset_windows(const std::filesystem::path& datasets_dir,
+                                                   const SharedDatasets& which);
 
 /// deploy/models/modes-default.json in the source tree.
 std::filesystem::path default_mode_model_path();

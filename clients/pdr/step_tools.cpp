@@ -24,8 +24,8 @@ constexpr double kSegment_s = 10;  // motion-capture segments for the stride fit
 
 // Captured position at t (linear between samples); nullopt in a capture gap.
 std::optional<Eigen::Vector3d> mocap_position(const std::vector<MocapPose>& mocap, double t_s) {
-  const auto hi = std::lower_bound(mocap.begin(), mocap.end(), t_s,
-                                   [](const MocapPose& p, double t) { return p.t_s < t; });
+  const auto hi =
+      std::lower_bound(mocap.begin(), mocap.end(), t_s, [](const MocapPose& p, double t) { return p.t_s < t; });
   if (hi == mocap.begin() || hi == mocap.end()) return std::nullopt;
   const auto lo = hi - 1;
   if (hi->t_s - lo->t_s > kMocapMaxGap_s) return std::nullopt;

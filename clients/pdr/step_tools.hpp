@@ -38,8 +38,8 @@ int total_steps(const std::vector<StepEvent>& events);
 /// periodicity (normalised autocorrelation below 0.2) are left out, of both counts.
 struct MocapStepReference {
   double steps = 0;
-  double covered_s = 0;                               // total length of the windows used
-  std::vector<std::pair<double, double>> windows_s;   // [start, end), sensor clock
+  double covered_s = 0;                              // total length of the windows used
+  std::vector<std::pair<double, double>> windows_s;  // [start, end), sensor clock
 };
 MocapStepReference mocap_step_reference(const Recording& recording);
 

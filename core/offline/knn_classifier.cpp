@@ -7,9 +7,11 @@
 
 namespace pdr {
 
-KnnClassifier KnnClassifier::train(const SampleMatrix& samples, const LabelVector& labels, const KnnSettings& settings) {
+KnnClassifier KnnClassifier::train(const SampleMatrix& samples, const LabelVector& labels,
+                                   const KnnSettings& settings) {
   if (samples.rows() == 0) throw std::invalid_argument("knn: no training samples");
-  if (std::size_t(samples.rows()) != labels.size()) throw std::invalid_argument("knn: samples and labels differ in count");
+  if (std::size_t(samples.rows()) != labels.size())
+    throw std::invalid_argument("knn: samples and labels differ in count");
   if (!samples.allFinite()) throw std::invalid_argument("knn: non-finite training sample");
   if (settings.k < 1) throw std::invalid_argument("knn: k must be at least 1");
   KnnClassifier knn;

@@ -29,9 +29,11 @@ Eigen::MatrixXd softmax_columns(const Eigen::MatrixXd& logits) {
 
 }  // namespace
 
-MlpClassifier MlpClassifier::train(const SampleMatrix& samples, const LabelVector& labels, const MlpSettings& settings) {
+MlpClassifier MlpClassifier::train(const SampleMatrix& samples, const LabelVector& labels,
+                                   const MlpSettings& settings) {
   if (samples.rows() == 0) throw std::invalid_argument("mlp: no training samples");
-  if (std::size_t(samples.rows()) != labels.size()) throw std::invalid_argument("mlp: samples and labels differ in count");
+  if (std::size_t(samples.rows()) != labels.size())
+    throw std::invalid_argument("mlp: samples and labels differ in count");
   if (!samples.allFinite()) throw std::invalid_argument("mlp: non-finite training sample");
   if (settings.hidden_units < 1 || settings.epochs < 0) throw std::invalid_argument("mlp: bad settings");
 

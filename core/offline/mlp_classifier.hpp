@@ -13,9 +13,9 @@ namespace pdr {
 
 struct MlpSettings {
   int hidden_units = 32;
-  int epochs = 400;           // full-batch Adam steps
+  int epochs = 400;  // full-batch Adam steps
   double learning_rate = 0.01;
-  double l2 = 1e-3;           // weight decay on the weights (not the biases)
+  double l2 = 1e-3;  // weight decay on the weights (not the biases)
   unsigned seed = 1;
 };
 

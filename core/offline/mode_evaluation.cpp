@@ -34,8 +34,8 @@ std::vector<std::size_t> all_features(bool uses_gyro) {
 // gyroscope, as in the recogniser: one window whose gyroscope starts late must not take the
 // gyroscope away from the rest.
 template <class Classifier, class Settings>
-std::vector<MotionMode> train_and_predict_baseline(const std::vector<LabelledWindow>& posed, std::span<const LabelledWindow> test,
-                                                   const Settings& settings) {
+std::vector<MotionMode> train_and_predict_baseline(const std::vector<LabelledWindow>& posed,
+                                                   std::span<const LabelledWindow> test, const Settings& settings) {
   struct Set {
     std::vector<std::size_t> features;
     Classifier classifier;
@@ -50,7 +50,8 @@ std::vector<MotionMode> train_and_predict_baseline(const std::vector<LabelledWin
     SampleMatrix x(Eigen::Index(windows.size()), Eigen::Index(features.size()));
     LabelVector y;
     for (std::size_t r = 0; r < windows.size(); ++r) {
-      for (std::size_t c = 0; c < features.size(); ++c) x(Eigen::Index(r), Eigen::Index(c)) = windows[r]->features[features[c]];
+      for (std::size_t c = 0; c < features.size(); ++c)
+        x(Eigen::Index(r), Eigen::Index(c)) = windows[r]->features[features[c]];
       y.push_back(mode_label({windows[r]->state, *windows[r]->pose}));
     }
     return Set{features, Classifier::train(x, y, settings)};
@@ -67,11 +68,14 @@ std::vector<MotionMode> train_and_predict_baseline(const std::vector<LabelledWin
   return out;
 }
 
-ConfusionMatrix matrix(const std::vector<std::string>& labels, const std::vector<std::pair<std::string, std::string>>& pairs) {
+ConfusionMatrix matrix(const std::vector<std::string>& labels,
+                       const std::vector<std::pair<std::string, std::string>>& pairs) {
   ConfusionMatrix m;
   m.labels = labels;
   m.counts.assign(labels.size(), std::vector<int>(labels.size(), 0));
-  auto index = [&](const std::string& name) { return std::size_t(std::find(labels.begin(), labels.end(), name) - labels.begin()); };
+  auto index = [&](const std::string& name) {
+    return std::size_t(std::find(labels.begin(), labels.end(), name) - labels.begin());
+  };
   for (const auto& [t, p] : pairs) ++m.counts[index(t)][index(p)];
   return m;
 }
@@ -163,13 +167,15 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
                                                                 std::span<const MotionMode> predicted,
                                                                 std::span<const std::string> recordings) {
   if (truth.size() != predicted.size() || truth.size() != recordings.size()) {
-    throw std::invalid_argument("walking_running_scores_by_recording: truth, prediction and recordings differ in length");
+    throw std::invalid_argument(
+        "walking_running_scores_by_recording: truth, prediction and recordings differ in length");
   }
   std::vector<RecordingScore> scores;
   std::vector<std::map<int, int>> wrong;  // per score: mode label -> windows given it wrongly
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (truth[i].state != MovementState::Walking && truth[i].state != MovementState::Running) continue;
-    auto it = std::find_if(scores.begin(), scores.end(), [&](const RecordingScore& s) { return s.recording == recordings[i]; });
+    auto it = std::find_if(scores.begin(), scores.end(),
+                           [&](const RecordingScore& s) { return s.recording == recordings[i]; });
     if (it == scores.end()) {
       RecordingScore score;
       score.recording = recordings[i];
@@ -197,11 +203,12 @@ std::vector<RecordingScore> walking_running_scores_by_recording(std::span<const 
 
 std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
                                               std::span<const double> pose_probabilities,
-                                              std::span<const std::string> recordings,
-                                              std::span<const double> t_s, const ModeSmoothing& smoothing) {
+                                              std::span<const std::string> recordings, std::span<const double> t_s,
+                                              const ModeSmoothing& smoothing) {
   if (predicted.size() != recordings.size() || predicted.size() != t_s.size() ||
       (!pose_probabilities.empty() && pose_probabilities.size() != predicted.size())) {
-    throw std::invalid_argument("smoothed_by_recording: predictions, probabilities, recordings and times differ in length");
+    throw std::invalid_argument(
+        "smoothed_by_recording: predictions, probabilities, recordings and times differ in length");
   }
   std::vector<std::size_t> order(predicted.size());
   std::iota(order.begin(), order.end(), 0);

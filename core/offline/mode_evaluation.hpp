@@ -16,7 +16,8 @@
 namespace pdr {
 
 enum class ModeMethod { SvmTrees, FlatSvm, Knn, Mlp };
-inline constexpr ModeMethod kAllModeMethods[] = {ModeMethod::SvmTrees, ModeMethod::FlatSvm, ModeMethod::Knn, ModeMethod::Mlp};
+inline constexpr ModeMethod kAllModeMethods[] = {ModeMethod::SvmTrees, ModeMethod::FlatSvm, ModeMethod::Knn,
+                                                 ModeMethod::Mlp};
 std::string_view to_string(ModeMethod method);
 
 struct ModeMethodSettings {
@@ -39,10 +40,10 @@ std::vector<MotionMode> train_and_predict(ModeMethod method, std::span<const Lab
                                           std::vector<double>* pose_probabilities = nullptr);
 
 struct ConfusionMatrix {
-  std::vector<std::string> labels;      // row = truth, column = prediction, same order
+  std::vector<std::string> labels;  // row = truth, column = prediction, same order
   std::vector<std::vector<int>> counts;
   int total() const;
-  double accuracy() const;              // trace / total, 0 when empty
+  double accuracy() const;                       // trace / total, 0 when empty
   double class_accuracy(std::size_t row) const;  // recall of one class, 0 when it has no windows
 };
 
@@ -87,7 +88,7 @@ struct ModeSmoothing {
 /// or vote_windows is out of ModeVote's range (core/mode_vote).
 std::vector<MotionMode> smoothed_by_recording(std::span<const MotionMode> predicted,
                                               std::span<const double> pose_probabilities,
-                                              std::span<const std::string> recordings,
-                                              std::span<const double> t_s, const ModeSmoothing& smoothing);
+                                              std::span<const std::string> recordings, std::span<const double> t_s,
+                                              const ModeSmoothing& smoothing);
 
 }  // namespace pdr

@@ -52,20 +52,22 @@ std::vector<const LabelledWindow*> balanced(const std::vector<const LabelledWind
 SampleMatrix matrix(const std::vector<const LabelledWindow*>& windows, const std::vector<std::size_t>& features) {
   SampleMatrix x(Eigen::Index(windows.size()), Eigen::Index(features.size()));
   for (std::size_t r = 0; r < windows.size(); ++r) {
-    for (std::size_t c = 0; c < features.size(); ++c) x(Eigen::Index(r), Eigen::Index(c)) = windows[r]->features[features[c]];
+    for (std::size_t c = 0; c < features.size(); ++c)
+      x(Eigen::Index(r), Eigen::Index(c)) = windows[r]->features[features[c]];
   }
   return x;
 }
 
-SvmClassifier train_state_svm(const std::vector<const LabelledWindow*>& windows, const std::vector<std::size_t>& features,
-                              const SvmSettings& settings) {
+SvmClassifier train_state_svm(const std::vector<const LabelledWindow*>& windows,
+                              const std::vector<std::size_t>& features, const SvmSettings& settings) {
   LabelVector states;
   for (const auto* w : windows) states.push_back(int(w->state));
   return SvmClassifier::train(matrix(windows, features), states, settings);
 }
 
 std::map<MovementState, DecisionTree> train_pose_trees(const std::vector<const LabelledWindow*>& windows,
-                                                       const std::vector<std::size_t>& features, const DecisionTreeSettings& settings) {
+                                                       const std::vector<std::size_t>& features,
+                                                       const DecisionTreeSettings& settings) {
   std::map<MovementState, std::vector<const LabelledWindow*>> by_state;
   for (const auto* w : windows) {
     if (w->pose) by_state[w->state].push_back(w);
@@ -79,7 +81,8 @@ std::map<MovementState, DecisionTree> train_pose_trees(const std::vector<const L
   return trees;
 }
 
-ModeClassifierSet train_set(const std::vector<const LabelledWindow*>& all, bool uses_gyro, const ModeTrainingSettings& s) {
+ModeClassifierSet train_set(const std::vector<const LabelledWindow*>& all, bool uses_gyro,
+                            const ModeTrainingSettings& s) {
   const auto windows = balanced(all, s.max_windows_per_mode);
   ModeClassifierSet set;
   set.uses_gyro = uses_gyro;
@@ -92,11 +95,12 @@ ModeClassifierSet train_set(const std::vector<const LabelledWindow*>& all, bool 
 
 // What each stage's training depends on: candidates that share it share the trained stage.
 std::string state_stage_key(const ModeTrainingSettings& s) {
-  return nlohmann::json{s.state_features, s.state_svm.c, s.state_svm.gamma, s.state_svm.seed, s.max_windows_per_mode}.dump();
+  return nlohmann::json{s.state_features, s.state_svm.c, s.state_svm.gamma, s.state_svm.seed, s.max_windows_per_mode}
+      .dump();
 }
 std::string pose_stage_key(const ModeTrainingSettings& s) {
-  return nlohmann::json{s.pose_features, s.pose_tree.max_depth, s.pose_tree.min_samples_leaf, s.pose_tree.min_samples_split,
-                        s.max_windows_per_mode}
+  return nlohmann::json{s.pose_features, s.pose_tree.max_depth, s.pose_tree.min_samples_leaf,
+                        s.pose_tree.min_samples_split, s.max_windows_per_mode}
       .dump();
 }
 
@@ -104,7 +108,8 @@ std::string pose_stage_key(const ModeTrainingSettings& s) {
 // on `train`: classify_mode_window's decision rule, classify_state then classify_pose (gyro
 // set for windows with a gyroscope when the training has any), with each distinct stage
 // trained once and shared by the candidates.
-std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& train, const std::vector<const LabelledWindow*>& test,
+std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& train,
+                                      const std::vector<const LabelledWindow*>& test,
                                       std::span<const ModeTrainingSettings> candidates) {
   std::vector<const LabelledWindow*> gyro_train;
   for (const auto* w : train) {
@@ -116,13 +121,15 @@ std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& 
   for (const bool uses_gyro : {false, true}) {
     if (std::find(test_uses_gyro.begin(), test_uses_gyro.end(), uses_gyro) == test_uses_gyro.end()) continue;
     std::map<std::size_t, std::vector<const LabelledWindow*>> balanced_by_cap;
-    std::map<std::string, std::vector<MovementState>> states_by_key;                  // per test window
+    std::map<std::string, std::vector<MovementState>> states_by_key;  // per test window
     std::map<std::string, std::map<MovementState, DecisionTree>> trees_by_key;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
       const ModeTrainingSettings& s = candidates[c];
       auto cap = balanced_by_cap.find(s.max_windows_per_mode);
       if (cap == balanced_by_cap.end()) {
-        cap = balanced_by_cap.emplace(s.max_windows_per_mode, balanced(uses_gyro ? gyro_train : train, s.max_windows_per_mode)).first;
+        cap = balanced_by_cap
+                  .emplace(s.max_windows_per_mode, balanced(uses_gyro ? gyro_train : train, s.max_windows_per_mode))
+                  .first;
       }
       const auto& windows = cap->second;
       auto states = states_by_key.find(state_stage_key(s));
@@ -135,7 +142,8 @@ std::vector<std::size_t> fold_correct(const std::vector<const LabelledWindow*>& 
       }
       const auto features = pose_feature_indices(s.pose_features, uses_gyro);
       auto trees = trees_by_key.find(pose_stage_key(s));
-      if (trees == trees_by_key.end()) trees = trees_by_key.emplace(pose_stage_key(s), train_pose_trees(windows, features, s.pose_tree)).first;
+      if (trees == trees_by_key.end())
+        trees = trees_by_key.emplace(pose_stage_key(s), train_pose_trees(windows, features, s.pose_tree)).first;
       for (std::size_t i = 0; i < test.size(); ++i) {
         if (test_uses_gyro[i] != uses_gyro) continue;
         const MovementState state = states->second[i];
@@ -163,8 +171,8 @@ std::vector<std::size_t> state_feature_indices(StateFeatureSet set, bool uses_gy
   const auto table = mode_feature_table();
   for (std::size_t i = 0; i < table.size(); ++i) {
     const auto& f = table[i];
-    const bool time_wanted =
-        f.time_domain && (set == StateFeatureSet::AllTimeAndCadence || is_orientation_free(f.name) || is_variance(f.name));
+    const bool time_wanted = f.time_domain && (set == StateFeatureSet::AllTimeAndCadence ||
+                                               is_orientation_free(f.name) || is_variance(f.name));
     const bool cadence = !f.time_domain && is_magnitude(f.name);  // the spectra of |acc| and of the gyro total
     if ((time_wanted || cadence) && usable(f, uses_gyro)) out.push_back(i);
   }
@@ -213,7 +221,8 @@ ModeModel train_mode_model(std::span<const LabelledWindow> windows, const ModeTr
   std::vector<const LabelledWindow*> all, gyro;
   std::set<std::pair<int, int>> combos;
   for (const auto& w : windows) {
-    if (!mode_features_finite(w.features)) throw std::invalid_argument("mode training: non-finite features in " + w.source);
+    if (!mode_features_finite(w.features))
+      throw std::invalid_argument("mode training: non-finite features in " + w.source);
     all.push_back(&w);
     if (w.has_gyro) gyro.push_back(&w);
     if (w.pose) combos.insert({int(w.state), int(*w.pose)});
@@ -225,11 +234,13 @@ ModeModel train_mode_model(std::span<const LabelledWindow> windows, const ModeTr
   return model;
 }
 
-std::vector<ModeCvScore> cross_validate_mode_settings(std::span<const LabelledWindow> windows, const std::vector<std::string>& groups,
+std::vector<ModeCvScore> cross_validate_mode_settings(std::span<const LabelledWindow> windows,
+                                                      const std::vector<std::string>& groups,
                                                       std::span<const ModeTrainingSettings> candidates) {
   if (groups.size() != windows.size()) throw std::invalid_argument("cross-validation: one group per window");
   for (const auto& w : windows) {
-    if (!mode_features_finite(w.features)) throw std::invalid_argument("cross-validation: non-finite features in " + w.source);
+    if (!mode_features_finite(w.features))
+      throw std::invalid_argument("cross-validation: non-finite features in " + w.source);
   }
   std::vector<ModeTrainingSettings> without_probability(candidates.begin(), candidates.end());
   for (auto& c : without_probability) c.state_svm.probability = false;
@@ -262,7 +273,7 @@ std::vector<ModeTrainingSettings> mode_settings_grid() {
     for (auto pose_features : {PoseFeatureSet::OrientationFree, PoseFeatureSet::GeometryAndCadence}) {
       for (double c : {1.0, 10.0}) {
         for (double gamma : {0.01, 0.04}) {  // on standardised features: 1/100 and 1/25
-          for (int depth : {3, 4, 8}) {  // shallow trees carry over to another walker better
+          for (int depth : {3, 4, 8}) {      // shallow trees carry over to another walker better
             ModeTrainingSettings s;
             s.state_features = state_features;
             s.pose_features = pose_features;
@@ -285,8 +296,10 @@ double ModeCvScore::standard_error() const {
   return windows ? std::sqrt(p * (1 - p) / double(windows)) : 0.0;
 }
 
-std::size_t one_standard_error_choice(std::span<const ModeTrainingSettings> candidates, std::span<const ModeCvScore> scores) {
-  if (candidates.empty() || candidates.size() != scores.size()) throw std::invalid_argument("selection: one score per candidate");
+std::size_t one_standard_error_choice(std::span<const ModeTrainingSettings> candidates,
+                                      std::span<const ModeCvScore> scores) {
+  if (candidates.empty() || candidates.size() != scores.size())
+    throw std::invalid_argument("selection: one score per candidate");
   const std::size_t best = most_accurate(scores);
   const double floor = scores[best].accuracy() - scores[best].standard_error();
   // Most regularised first: smaller C, then a wider kernel (smaller gamma), then a shallower tree.

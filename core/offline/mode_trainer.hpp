@@ -42,8 +42,8 @@ enum class StateFeatureSet {
   OrientationFreeAndCadence,  // the magnitudes' statistics and the axis variances: no gravity direction
 };
 enum class PoseFeatureSet {
-  SpectrumAndVariances,      // the paper's choice: frequency features and variances
-  OrientationFree,           // magnitudes, gyro totals and gravity cosines, time and spectrum
+  SpectrumAndVariances,  // the paper's choice: frequency features and variances
+  OrientationFree,       // magnitudes, gyro totals and gravity cosines, time and spectrum
   // How the phone sits and moves relative to gravity (the pose geometry of mode_features.hpp,
   // with |gravity x|, without the per-axis gyro shares) plus the variances and spectra of |acc|
   // and of the gyro total: nothing that changes sign when the phone is upside down or at the
@@ -109,12 +109,13 @@ std::vector<ModeTrainingSettings> mode_settings_grid();
 /// shallowest tree; equal ones by accuracy, then order). Differences smaller than the noise
 /// of the folds say nothing about a new walker, and the simpler model carries over better.
 /// Throws std::invalid_argument unless there is one score per candidate (and at least one).
-std::size_t one_standard_error_choice(std::span<const ModeTrainingSettings> candidates, std::span<const ModeCvScore> scores);
+std::size_t one_standard_error_choice(std::span<const ModeTrainingSettings> candidates,
+                                      std::span<const ModeCvScore> scores);
 
 struct ModeSelection {
   ModeTrainingSettings chosen;  // by one_standard_error_choice
   ModeCvScore chosen_score;
-  ModeCvScore best_score;       // the most accurate candidate's (first of equals)
+  ModeCvScore best_score;  // the most accurate candidate's (first of equals)
   std::size_t candidates = 0;
 };
 

@@ -8,8 +8,7 @@ namespace pdr {
 Eigen::Vector2d position_at(const std::vector<TimedPoint>& track, double t_s) {
   if (t_s <= track.front().t_s) return track.front().xy;
   if (t_s >= track.back().t_s) return track.back().xy;
-  auto hi = std::upper_bound(track.begin(), track.end(), t_s,
-                             [](double t, const TimedPoint& p) { return t < p.t_s; });
+  auto hi = std::upper_bound(track.begin(), track.end(), t_s, [](double t, const TimedPoint& p) { return t < p.t_s; });
   auto lo = hi - 1;
   const double span = hi->t_s - lo->t_s;
   const double frac = span > 0 ? (t_s - lo->t_s) / span : 0.0;

@@ -14,8 +14,8 @@
 namespace {
 
 std::shared_ptr<const pdr::ModeModel> default_model() {
-  static const auto model = std::make_shared<const pdr::ModeModel>(pdr::parse_mode_model(
-      pdr::io::read_file(pdr::io::source_dir() / "deploy" / "models" / "modes-default.json")));
+  static const auto model = std::make_shared<const pdr::ModeModel>(
+      pdr::parse_mode_model(pdr::io::read_file(pdr::io::source_dir() / "deploy" / "models" / "modes-default.json")));
   return model;
 }
 

@@ -19,8 +19,8 @@
 namespace {
 
 pdr::PipelineSettings shipped_settings() {
-  static const auto model = std::make_shared<const pdr::ModeModel>(pdr::parse_mode_model(
-      pdr::io::read_file(pdr::io::source_dir() / "deploy" / "models" / "modes-default.json")));
+  static const auto model = std::make_shared<const pdr::ModeModel>(
+      pdr::parse_mode_model(pdr::io::read_file(pdr::io::source_dir() / "deploy" / "models" / "modes-default.json")));
   pdr::PipelineSettings settings;
   settings.mode_model = model;
   return settings;
@@ -32,9 +32,11 @@ std::vector<pdr::RawSample> synthetic_phone(double seconds) {
   std::vector<pdr::RawSample> samples;
   for (int n = 0; n < static_cast<int>(seconds * 100); ++n) {
     const double t = n / 100.0, phase = 2 * std::numbers::pi * 1.9 * t, yaw = 0.05 * t;
-    samples.push_back({pdr::SensorType::Accelerometer, t,
+    samples.push_back({pdr::SensorType::Accelerometer,
+                       t,
                        {0.5 * std::sin(phase / 2), 9.81 + 2 * std::sin(phase), 0.8 * std::cos(phase)}});
-    samples.push_back({pdr::SensorType::Gyroscope, t,
+    samples.push_back({pdr::SensorType::Gyroscope,
+                       t,
                        {1.5 * std::sin(phase / 2), 0.2 * std::cos(phase), 0.05 + 0.1 * std::sin(phase)}});
     samples.push_back({pdr::SensorType::Magnetometer, t, {20 * std::cos(yaw), 20 * std::sin(yaw), -40}});
   }
@@ -54,7 +56,8 @@ void run(benchmark::State& state, const std::vector<pdr::RawSample>& samples) {
     events.clear();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(samples.size()));  // items = samples
-  state.counters["events"] = benchmark::Counter(static_cast<double>(positions) / static_cast<double>(state.iterations()));
+  state.counters["events"] =
+      benchmark::Counter(static_cast<double>(positions) / static_cast<double>(state.iterations()));
   state.counters["phones_per_core"] =
       benchmark::Counter(static_cast<double>(samples.size()) / 300.0, benchmark::Counter::kIsIterationInvariantRate);
 }

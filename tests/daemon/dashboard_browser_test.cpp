@@ -149,10 +149,10 @@ TEST(DashboardBrowserDatasetTest, ShowsTracksModesAndStepsOfReplayedWalks) {
   std::map<std::string, Expected> expected;
   for (const auto& w : walkers) {
     // As fast as acks allow (--speed 0), over WebSocket.
-    ASSERT_EQ(pdr::cli::cmd_replay({(*datasets / w.recording).string(), "--port", std::to_string(daemon.http_port),
-                                    "--user", w.user, "--token", kPhoneToken, "--dashboard-token", kDashboardToken,
-                                    "--speed", "0"}),
-              0);
+    ASSERT_EQ(
+        pdr::cli::cmd_replay({(*datasets / w.recording).string(), "--port", std::to_string(daemon.http_port), "--user",
+                              w.user, "--token", kPhoneToken, "--dashboard-token", kDashboardToken, "--speed", "0"}),
+        0);
     const auto points = daemon.get_json("/v1/users/" + w.user + "/track").at("points");
     const auto mode = daemon.get_json("/v1/users/" + w.user).at("mode");
     Expected& e = expected[w.user];

@@ -169,8 +169,8 @@ TEST(ServerAdaptersDatasetTest, SensorLoggerPushesGiveThePipelinesPositions) {
     std::size_t end = begin;
     while (end < samples.size() && samples[end].t_s < t0 + static_cast<double>(k + 1)) ++end;
     json payload = json::array();
-    for (SensorType sensor : {SensorType::Accelerometer, SensorType::Gyroscope, SensorType::Magnetometer,
-                              SensorType::Pressure}) {
+    for (SensorType sensor :
+         {SensorType::Accelerometer, SensorType::Gyroscope, SensorType::Magnetometer, SensorType::Pressure}) {
       for (std::size_t i = begin; i < end; ++i) {
         const auto& s = samples[i];
         if (s.sensor != sensor) continue;
@@ -285,8 +285,8 @@ TEST(ServerAdaptersDatasetTest, SensorServerReadingsGiveThePipelinesPositions) {
   std::vector<std::string> messages;
   for (const auto& s : samples) {
     time_ns.push_back(kBootBaseNs + ns_of(s.t_s));
-    const char* type = s.sensor == SensorType::Accelerometer ? "android.sensor.accelerometer"
-                       : s.sensor == SensorType::Gyroscope   ? "android.sensor.gyroscope"
+    const char* type = s.sensor == SensorType::Accelerometer  ? "android.sensor.accelerometer"
+                       : s.sensor == SensorType::Gyroscope    ? "android.sensor.gyroscope"
                        : s.sensor == SensorType::Magnetometer ? "android.sensor.magnetic_field_uncalibrated"
                                                               : "android.sensor.pressure";
     json values = s.sensor == SensorType::Pressure ? json::array({s.value.x()})
@@ -379,8 +379,8 @@ TEST(ServerAdaptersTest, SensorLoggerEndpointRefusesBadRequests) {
   // Larger than REST bodies may be, within the push limit: accepted.
   std::string big = R"({"messageId":1,"sessionId":"s","deviceId":"d","payload":[)";
   for (int i = 0; i < 2000; ++i) {
-    big += (i ? "," : "") + std::string(R"({"name":"totalacceleration","time":)") + std::to_string(1'000'000 + std::int64_t{i} * 10'000'000) +
-           R"(,"values":{"x":0.1,"y":0.2,"z":9.81}})";
+    big += (i ? "," : "") + std::string(R"({"name":"totalacceleration","time":)") +
+           std::to_string(1'000'000 + std::int64_t{i} * 10'000'000) + R"(,"values":{"x":0.1,"y":0.2,"z":9.81}})";
   }
   big += "]}";
   ASSERT_GT(big.size(), 65536u);
@@ -427,8 +427,8 @@ TEST(ServerAdaptersTest, AdapterSettingsAreValidated) {
   EXPECT_EQ(phone.user, "carol");
   EXPECT_EQ(phone.host, "192.168.1.20");
   EXPECT_EQ(phone.port, 8080);
-  for (const char* bad : {"192.168.1.20:8080", "carol@192.168.1.20", "carol@:8080", "carol@h:0", "carol@h:99999",
-                          "car ol@h:1"}) {
+  for (const char* bad :
+       {"192.168.1.20:8080", "carol@192.168.1.20", "carol@:8080", "carol@h:0", "carol@h:99999", "car ol@h:1"}) {
     EXPECT_THROW(pdr::server::parse_sensor_server_phone(bad), ConfigError) << bad;
   }
   Config t;

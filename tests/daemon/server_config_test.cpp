@@ -50,7 +50,8 @@ TEST(ServerConfigTest, FlagsBeatEnvironmentWhichBeatsTheFile) {
     out << "# comment\nport = 9000\nudp-port = 9001  # trailing comment\n\nphone-tokens = a, b\n";
   }
   const std::string config_flag = "--config=" + file.string();
-  const auto cmd = parse({config_flag.c_str(), "--udp-port", "9101"}, {"PDRD_PORT=9100", "PDRD_UDP_PORT=9200", "HOME=/x"});
+  const auto cmd =
+      parse({config_flag.c_str(), "--udp-port", "9101"}, {"PDRD_PORT=9100", "PDRD_UDP_PORT=9200", "HOME=/x"});
   EXPECT_EQ(cmd.config.port, 9100);      // environment over file
   EXPECT_EQ(cmd.config.udp_port, 9101);  // flag over environment
   EXPECT_EQ(cmd.config.phone_tokens, (std::vector<std::string>{"a", "b"}));

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <map>
-#include <numbers>
 #include <mutex>
+#include <numbers>
 
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
@@ -164,8 +164,8 @@ TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcur
     EXPECT_FALSE(ack.duplicate);
   }
   // Calibration: a bad one is refused naming the problem; a good one is applied at once.
-  const auto bad = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration", "[]",
-                                             kAdminToken);
+  const auto bad =
+      pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration", "[]", kAdminToken);
   EXPECT_EQ(bad.status, 400);
   EXPECT_NE(bad.body.find("calibration"), std::string::npos) << bad.body;
   const auto not_admin = pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/users/alice/calibration",
@@ -301,12 +301,14 @@ TEST(ServerDaemonTest, RejectsHostileInputWhileAGoodSessionGoesOn) {
     Phone evil(daemon);
     EXPECT_EQ(evil.send("{not json").error_code, "malformed_json");
     send_good();
-    EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":1,"samples":{"acc":[[0,1,2,1e999]]}})")
-                  .error_code,
-              "malformed_json");  // beyond a double: not accepted as JSON
-    EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":"1","samples":{}})")
-                  .error_code,
-              "wrong_type");
+    EXPECT_EQ(
+        evil.send(
+                R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":1,"samples":{"acc":[[0,1,2,1e999]]}})")
+            .error_code,
+        "malformed_json");  // beyond a double: not accepted as JSON
+    EXPECT_EQ(
+        evil.send(R"({"type":"batch","v":1,"user":"x","device":"d","session":"s","seq":"1","samples":{}})").error_code,
+        "wrong_type");
     EXPECT_EQ(evil.send(R"({"type":"batch","v":1,"user":"../../etc","device":"d","session":"s","seq":1,"samples":{}})")
                   .error_code,
               "bad_id");

@@ -337,8 +337,7 @@ TEST(ServerReliabilityTest, HostileCalibrationsAreRefusedAndCounted) {
   };
   std::string deep = R"({"fitted_from":{"x":)" + std::string(70000, '[') + std::string(70000, ']') + "}}";
   EXPECT_EQ(put(deep).status, 400);
-  const std::string magnetometer =
-      R"({"model":"sphere","offset_ut":[1,2,3],"soft_iron":[[1,0,0],[0,1,0],[0,0,1]])";
+  const std::string magnetometer = R"({"model":"sphere","offset_ut":[1,2,3],"soft_iron":[[1,0,0],[0,1,0],[0,0,1]])";
   EXPECT_EQ(put(R"({"magnetometer":)" + magnetometer + "}}").status, 200);
   EXPECT_EQ(put(R"({"magnetometer":)" + magnetometer + R"(,"extra":1}})").status, 400);
   EXPECT_EQ(put(R"({"magnetometer":{"model":"sphere","offset_ut":[1,2,3],"soft_iron":[[1e300,0,0],[0,1,0],[0,0,1]]}})")
@@ -425,7 +424,8 @@ TEST(ServerReliabilityTest, TwentyKillNinesLoseNothingAcknowledgedAndProcessNoth
   }
   EXPECT_EQ(kills, kKills);
   EXPECT_EQ(errors, 0u);
-  EXPECT_GT(expect_each_batch_processed_once(daemon, "max", batches.size()), 200u);  // 150 s at two steps a second, less what each restart costs
+  EXPECT_GT(expect_each_batch_processed_once(daemon, "max", batches.size()),
+            200u);  // 150 s at two steps a second, less what each restart costs
   std::filesystem::remove_all(dir);
 }
 

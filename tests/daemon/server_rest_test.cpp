@@ -19,8 +19,8 @@ using nlohmann::json;
 namespace {
 
 std::filesystem::path temp_dir() {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("pdrd-rest-test-" + std::to_string(std::random_device{}()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pdrd-rest-test-" + std::to_string(std::random_device{}()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -60,9 +60,11 @@ class ServerRestTest : public ::testing::Test {
   // Sends one batch into alice's session and waits for its commit.
   void ingest(std::uint64_t seq) {
     std::atomic<bool> acked{false};
-    pdr::protocol::IngestBatch b{"alice", "pixel", "walk", seq, "", {{pdr::SensorType::Accelerometer, 0.01 * seq, {0, 0, 9.8}}}};
-    state_->session("alice", true)->ingest({std::move(b), Transport::websocket, std::chrono::steady_clock::now(),
-                                            [&](const pdr::protocol::Reply& r) { acked = r.ack.has_value(); }});
+    pdr::protocol::IngestBatch b{"alice", "pixel", "walk",
+                                 seq,     "",      {{pdr::SensorType::Accelerometer, 0.01 * seq, {0, 0, 9.8}}}};
+    state_->session("alice", true)
+        ->ingest({std::move(b), Transport::websocket, std::chrono::steady_clock::now(),
+                  [&](const pdr::protocol::Reply& r) { acked = r.ack.has_value(); }});
     settle();
     store_->flush();
     ASSERT_TRUE(acked.load());
@@ -122,8 +124,12 @@ TEST_F(ServerRestTest, CalibrationReachesTheLiveSession) {
 // pipeline starts the walk afresh but keeps the calibration and the phone cursor.
 TEST_F(ServerRestTest, AnUnusableSnapshotLosesNeitherTheCalibrationNorTheCursor) {
   ASSERT_EQ(call("PUT", "/v1/users/alice/calibration", R"({"declination_deg":1})").status, 200);
-  store_->submit({"alice", {}, StoredSnapshot{R"({"pipeline":{"version":"from the future"}})", std::nullopt, 0},
-                  PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0}, nullptr, std::nullopt});
+  store_->submit({"alice",
+                  {},
+                  StoredSnapshot{R"({"pipeline":{"version":"from the future"}})", std::nullopt, 0},
+                  PhoneCursor{"walk", "pixel", 5, 5, 0, 0, 0, 0},
+                  nullptr,
+                  std::nullopt});
   store_->flush();
   ingest(4);  // a re-send: known from the cursor
   ingest(5);
@@ -145,16 +151,18 @@ TEST_F(ServerRestTest, ACalibrationTurnFitsTheHardIronAndKeepsTheOtherValues) {
   std::vector<pdr::RawSample> samples;
   for (int i = 0; i < 2000; ++i) {
     const double polar = std::acos(1 - 2 * (i + 0.5) / 2000), azimuth = i * 2.399963;  // a spiral over the sphere
-    const Eigen::Vector3d field = 47 * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
-                                                       std::sin(polar) * std::sin(azimuth), std::cos(polar));
+    const Eigen::Vector3d field =
+        47 * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar));
     samples.push_back({pdr::SensorType::Magnetometer, 0.01 * i, field + offset});
   }
   std::atomic<int> acked{0};
   std::uint64_t seq = 0;
   for (const auto& chunk : pdr::protocol::split_by_time(samples, 1.0)) {
-    state_->session("alice", true)->ingest({{"alice", "pixel", "turn", seq++, "", {chunk.begin(), chunk.end()}},
-                                            Transport::websocket, std::chrono::steady_clock::now(),
-                                            [&](const pdr::protocol::Reply& r) { acked += r.ack.has_value(); }});
+    state_->session("alice", true)
+        ->ingest({{"alice", "pixel", "turn", seq++, "", {chunk.begin(), chunk.end()}},
+                  Transport::websocket,
+                  std::chrono::steady_clock::now(),
+                  [&](const pdr::protocol::Reply& r) { acked += r.ack.has_value(); }});
   }
   settle();
   store_->flush();
@@ -219,12 +227,14 @@ TEST_F(ServerRestPhonesTest, TheHardIronLearntIsKeptPerPhone) {
     int sent = 0;
     const auto samples = turning_phone(t0_s, 60, offset);
     for (const auto& chunk : pdr::protocol::split_by_time(samples, 1.0)) {
-      state_->session("alice", true)->ingest({{"alice", device, session, seq++, "", {chunk.begin(), chunk.end()}},
-                                              Transport::websocket, std::chrono::steady_clock::now(),
-                                              [&](const pdr::protocol::Reply& r) {
-                                                acked += r.ack.has_value();
-                                                if (!r.ack) ADD_FAILURE() << r.error_code << ": " << r.detail;
-                                              }});
+      state_->session("alice", true)
+          ->ingest({{"alice", device, session, seq++, "", {chunk.begin(), chunk.end()}},
+                    Transport::websocket,
+                    std::chrono::steady_clock::now(),
+                    [&](const pdr::protocol::Reply& r) {
+                      acked += r.ack.has_value();
+                      if (!r.ack) ADD_FAILURE() << r.error_code << ": " << r.detail;
+                    }});
       ++sent;
     }
     settle();
@@ -234,8 +244,8 @@ TEST_F(ServerRestPhonesTest, TheHardIronLearntIsKeptPerPhone) {
   const Eigen::Vector3d first(40, -30, 0), second(-60, 10, 0);
   stream("phone-a", "a1", 0, first);
   EXPECT_EQ(call("GET", "/v1/users/alice/calibration").status, 404);  // learnt, not yet stored
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // phone-a goes quiet
-  stream("phone-b", "b1", 100, second);  // phone-a's is stored when phone-b takes over
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));        // phone-a goes quiet
+  stream("phone-b", "b1", 100, second);                               // phone-a's is stored when phone-b takes over
   auto learnt = json::parse(call("GET", "/v1/users/alice/calibration").body).at("learnt");
   ASSERT_EQ(learnt.size(), 1u);
   EXPECT_EQ(learnt[0].at("device"), "phone-a");
@@ -244,8 +254,11 @@ TEST_F(ServerRestPhonesTest, TheHardIronLearntIsKeptPerPhone) {
 
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto a_again = {pdr::RawSample{pdr::SensorType::Accelerometer, 200, {0, 0, 9.81}}};
-  state_->session("alice", true)->ingest({{"alice", "phone-a", "a2", seq++, "", a_again}, Transport::websocket,
-                                          std::chrono::steady_clock::now(), nullptr});
+  state_->session("alice", true)
+      ->ingest({{"alice", "phone-a", "a2", seq++, "", a_again},
+                Transport::websocket,
+                std::chrono::steady_clock::now(),
+                nullptr});
   settle();
   store_->flush();
   const auto magnetometer = json::parse(call("GET", "/v1/users/alice").body).at("magnetometer");
@@ -357,8 +370,12 @@ TEST_F(ServerRestGeoTest, GeoJsonTrackIsInWgs84AroundTheSiteOrigin) {
   p.t_s = 1;
   p.east_m = 100;
   p.north_m = 50;
-  store_->submit({"alice", {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}}, std::nullopt, std::nullopt,
-                  [&](bool ok) { committed += ok; }, std::nullopt});
+  store_->submit({"alice",
+                  {{0, p.t_s, pdr::protocol::serialize_event("alice", p)}},
+                  std::nullopt,
+                  std::nullopt,
+                  [&](bool ok) { committed += ok; },
+                  std::nullopt});
   store_->flush();
   ASSERT_EQ(committed.load(), 1);
   const auto geo = call("GET", "/v1/users/alice/track?format=geojson");

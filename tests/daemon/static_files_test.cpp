@@ -32,8 +32,8 @@ TEST(StaticFilesTest, ServesTheDashboardAtRootAndUnderDashboard) {
     EXPECT_EQ(file->name, name);
     EXPECT_FALSE(file->body.empty()) << name;
   }
-  for (const char* path : {"/dashboard/missing.js", "/dashboard/../CMakeLists.txt", "/dashboard//app.js",
-                           "/app.js", "/v1/sessions", "/index.html", ""}) {
+  for (const char* path : {"/dashboard/missing.js", "/dashboard/../CMakeLists.txt", "/dashboard//app.js", "/app.js",
+                           "/v1/sessions", "/index.html", ""}) {
     EXPECT_EQ(find_static_file(path), nullptr) << path;
   }
 }

@@ -10,8 +10,8 @@
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/conditioning.hpp"
-#include "core/offline/mode_evaluation.hpp"
 #include "core/mode_recognizer.hpp"
+#include "core/offline/mode_evaluation.hpp"
 
 using namespace pdr;
 
@@ -24,8 +24,8 @@ std::optional<std::filesystem::path> datasets() {
 }
 
 // Share of a recording's windows whose smoothed mode is `expected`.
-double share_recognized(const std::filesystem::path& recording, MotionMode expected, const std::shared_ptr<const ModeModel>& model,
-                        bool& used_gyro) {
+double share_recognized(const std::filesystem::path& recording, MotionMode expected,
+                        const std::shared_ptr<const ModeModel>& model, bool& used_gyro) {
   const Recording r = io::load_recording(recording);
   ModeRecognizer recognizer(model);
   int hits = 0, total = 0;
@@ -49,16 +49,21 @@ TEST(ModeRecognizerDatasetTest, DefaultModelLoadsAndRecognizesRealRecordings) {
   bool gyro = false;
   // Training data, so a sanity check of the whole chain (files -> conditioning -> windows ->
   // features -> model) rather than a measure of generalisation.
-  EXPECT_GT(share_recognized(*dir / "tyrex-attitude/Jakob_Nexus5_NoDist_RunningPocket", {MovementState::Running, Pose::Pocket}, model, gyro), 0.8);  // measured 0.86
+  EXPECT_GT(share_recognized(*dir / "tyrex-attitude/Jakob_Nexus5_NoDist_RunningPocket",
+                             {MovementState::Running, Pose::Pocket}, model, gyro),
+            0.8);  // measured 0.86
   EXPECT_TRUE(gyro);
-  EXPECT_GT(share_recognized(*dir / "oxford-steps/Samsung_Dario_Hard_FrontPocket_1", {MovementState::Walking, Pose::Pocket}, model, gyro), 0.75);
+  EXPECT_GT(share_recognized(*dir / "oxford-steps/Samsung_Dario_Hard_FrontPocket_1",
+                             {MovementState::Walking, Pose::Pocket}, model, gyro),
+            0.75);
   EXPECT_FALSE(gyro);  // accelerometer-only recording: the model's acc-only set
 }
 
 TEST(ModeRecognizerDatasetTest, LeaveOneSubjectOutOnTyrex) {
   const auto dir = datasets();
   if (!dir) GTEST_SKIP() << "shared datasets absent (set PDR_DATASETS): no tyrex-attitude to evaluate on";
-  const auto windows = cli::shared_dataset_windows(*dir, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
+  const auto windows =
+      cli::shared_dataset_windows(*dir, {.tyrex = true, .oxford = false, .ipin = false, .augment = true});
   std::vector<MotionMode> truth, predicted;
   for (const std::string subject : {"Guillaume", "Jakob"}) {
     std::vector<LabelledWindow> train, test;

@@ -15,8 +15,8 @@
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/magnetometer_calibration_json.hpp"
-#include "core/recording_replay.hpp"
 #include "core/offline/track_alignment.hpp"
+#include "core/recording_replay.hpp"
 #include "tests/support/pipeline_runs.hpp"
 
 using namespace pdr;
@@ -104,8 +104,7 @@ TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
 TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnItsLandmarks) {
   const auto datasets = io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
-  const Recording walk =
-      io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial05_repetition02.txt");
+  const Recording walk = io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial05_repetition02.txt");
   const auto& marks = walk.landmarks;
   ASSERT_GT(marks.size(), 5u);
   const auto mean_error_percent = [&](bool refine) {
@@ -118,7 +117,8 @@ TEST(PipelineDatasetTest, HardIronRefinementAfterTheOnlineFitKeepsAnIpinWalkOnIt
   };
   const double refined = mean_error_percent(true);
   const double as_fitted = mean_error_percent(false);
-  std::printf("IPIN Trial05 rep 2, mean landmark error: %.1f %% refined, %.1f %% as fitted online\n", refined, as_fitted);
+  std::printf("IPIN Trial05 rep 2, mean landmark error: %.1f %% refined, %.1f %% as fitted online\n", refined,
+              as_fitted);
   EXPECT_LT(refined, 6);  // measured 3.6 %, against 10.3 % without the refiner
   EXPECT_LT(refined, as_fitted - 3);
 }
@@ -202,8 +202,7 @@ TEST(PipelineDatasetTest, LearnsTheHardIronFromTheGyroscopeAndKeepsItInTheSnapsh
 TEST(PipelineDatasetTest, AWalkFromStandingKeepsTheStepsTheRecognizerSawLate) {
   const auto datasets = io::datasets_dir();
   if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
-  const Recording walk =
-      io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial01_repetition01.txt");
+  const Recording walk = io::load_recording(*datasets / "ipin2023-track3/IPIN2023_T3_TrainingTrial01_repetition01.txt");
   ASSERT_GT(walk.landmarks.size(), 2u);
   PipelineSettings settings;
   settings.mode_model = std::make_shared<const ModeModel>(cli::load_mode_model(cli::default_mode_model_path()));

@@ -1,8 +1,7 @@
 // A user's calibration as PUT /v1/users/{id}/calibration validates it (server/rest_api.cpp,
-// put_calibration): refused when nested too deep, parsed with nlohmann::json, applied to a scratch Pipeline (which throws
-// std::invalid_argument for anything it refuses), then stored as calibration.dump() and sent
-// back in the reply. Any other exception escapes here as it would escape the handler, and is
-// reported as a crash.
+// put_calibration): refused when nested too deep, parsed with nlohmann::json, applied to a scratch Pipeline (which
+// throws std::invalid_argument for anything it refuses), then stored as calibration.dump() and sent back in the reply.
+// Any other exception escapes here as it would escape the handler, and is reported as a crash.
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 

@@ -26,8 +26,7 @@ struct ConfigFile {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const ConfigFile file;
   fuzz::check(file.fd >= 0, "memfd_create failed");
-  fuzz::check(::ftruncate(file.fd, 0) == 0 &&
-                  ::pwrite(file.fd, data, size, 0) == static_cast<ssize_t>(size),
+  fuzz::check(::ftruncate(file.fd, 0) == 0 && ::pwrite(file.fd, data, size, 0) == static_cast<ssize_t>(size),
               "cannot write the config file");
   const char* argv[] = {"pdrd", "--config", file.path.c_str()};
   const char* const environment[] = {nullptr};

@@ -68,7 +68,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool ours = protocol::read_json(before_nul, builder);
   json theirs = json::parse(text, nullptr, /*allow_exceptions=*/false);
   const bool nlohmann_ok = !theirs.is_discarded();
-  if (ours != nlohmann_ok) fuzz::fail(ours ? "read_json takes what nlohmann refuses" : "read_json refuses what nlohmann takes");
+  if (ours != nlohmann_ok)
+    fuzz::fail(ours ? "read_json takes what nlohmann refuses" : "read_json refuses what nlohmann takes");
   if (!ours) return 0;
   nullify_literals(theirs);
   // Numbers compare by value across kinds (nlohmann's ==), so an integer read as a double matches.

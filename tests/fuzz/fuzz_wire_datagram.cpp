@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     datagram = sealed;
     const auto opened = open_datagram(datagram);
     if (size - 1 + kDatagramHeaderBytes <= kMaxDatagramBytes) {
-      fuzz::check(opened && *opened.value == fuzz::as_text(data + 1, size - 1), "open_datagram refuses a sealed payload");
+      fuzz::check(opened && *opened.value == fuzz::as_text(data + 1, size - 1),
+                  "open_datagram refuses a sealed payload");
     }
   }
   const auto parsed = parse_datagram(datagram);

@@ -35,7 +35,8 @@ inline Blobs three_blobs(int per_class, double spread, unsigned seed) {
 template <class Classifier>
 double accuracy(const Classifier& c, const Blobs& b) {
   int correct = 0;
-  for (Eigen::Index r = 0; r < b.x.rows(); ++r) correct += c.predict(b.x.row(r).transpose()).label == b.y[std::size_t(r)];
+  for (Eigen::Index r = 0; r < b.x.rows(); ++r)
+    correct += c.predict(b.x.row(r).transpose()).label == b.y[std::size_t(r)];
   return double(correct) / double(b.x.rows());
 }
 

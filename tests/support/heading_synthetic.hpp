@@ -12,7 +12,7 @@
 namespace pdr::synthetic {
 
 struct SyntheticWalk {
-  double heading_rad = 0;  // walking direction, clockwise from north
+  double heading_rad = 0;                                          // walking direction, clockwise from north
   Eigen::Matrix3d device_in_walker = Eigen::Matrix3d::Identity();  // device axes in (right, forward, up)
   Eigen::Vector3d field_enu_ut{0, 20, -40};                        // east, north, up; dip 63.4 deg
   double stride_s = 1.2;

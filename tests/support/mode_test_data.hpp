@@ -15,11 +15,14 @@
 
 namespace pdr::test {
 
-inline std::vector<ImuFrame> mode_frames(MotionMode mode, std::size_t count, double t0_s, std::mt19937& rng, bool gyro = true) {
+inline std::vector<ImuFrame> mode_frames(MotionMode mode, std::size_t count, double t0_s, std::mt19937& rng,
+                                         bool gyro = true) {
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(rng()) / double(std::mt19937::max()); };
   const bool still = mode.state == MovementState::Still;
   const double cadence_hz = (mode.state == MovementState::Running ? 3.0 : 1.9) * uniform(0.93, 1.07);
-  const double amplitude = still ? 0 : (mode.pose == Pose::Pocket ? 3.0 : 1.2) * uniform(0.8, 1.2) * (mode.state == MovementState::Running ? 3 : 1);
+  const double amplitude = still ? 0
+                                 : (mode.pose == Pose::Pocket ? 3.0 : 1.2) * uniform(0.8, 1.2) *
+                                       (mode.state == MovementState::Running ? 3 : 1);
   const Eigen::Vector3d gravity = mode.pose == Pose::Pocket ? Eigen::Vector3d(0, 9.81, 0) : Eigen::Vector3d(0, 0, 9.81);
   std::vector<ImuFrame> frames(count);
   for (std::size_t n = 0; n < count; ++n) {
@@ -43,7 +46,8 @@ inline constexpr MotionMode kSyntheticModes[] = {{MovementState::Still, Pose::Ho
                                                  {MovementState::Running, Pose::Pocket}};
 
 /// The labelled window of `frames` (kModeWindowFrames of them) in `mode`, from `subject`.
-inline LabelledWindow labelled_window(const std::vector<ImuFrame>& frames, MotionMode mode, bool gyro, std::string subject) {
+inline LabelledWindow labelled_window(const std::vector<ImuFrame>& frames, MotionMode mode, bool gyro,
+                                      std::string subject) {
   LabelledWindow w;
   w.features = compute_mode_features(frames);
   w.has_gyro = gyro;
@@ -61,7 +65,8 @@ inline std::vector<LabelledWindow> synthetic_windows(int per_mode, unsigned seed
   for (const auto& mode : kSyntheticModes) {
     for (int i = 0; i < per_mode; ++i) {
       const double t0_s = 10.0 * double(rng()) / double(std::mt19937::max());  // every phase of the stride
-      out.push_back(labelled_window(mode_frames(mode, kModeWindowFrames, t0_s, rng, gyro), mode, gyro, i % 2 ? "a" : "b"));
+      out.push_back(
+          labelled_window(mode_frames(mode, kModeWindowFrames, t0_s, rng, gyro), mode, gyro, i % 2 ? "a" : "b"));
     }
   }
   return out;

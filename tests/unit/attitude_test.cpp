@@ -37,7 +37,8 @@ std::vector<ImuFrame> swinging_stride(const Eigen::Matrix3d& grip, double mean_d
     const double rate = amplitude * w * std::cos(w * t), rate_dot = -amplitude * w * w * std::sin(w * t);
     const Eigen::Vector3d along(0, std::cos(angle), std::sin(angle)), inward(0, -std::sin(angle), std::cos(angle));
     const Eigen::Vector3d specific_force = arm_m * (rate_dot * along + rate * rate * inward) + Eigen::Vector3d(0, 0, g);
-    const Eigen::Matrix3d device_to_world = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * grip;
+    const Eigen::Matrix3d device_to_world =
+        Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * grip;
     ImuFrame f;
     f.t_s = t;
     f.acc = device_to_world.transpose() * specific_force;

@@ -6,6 +6,4 @@
 
 using pdr::test::run_info;
 
-TEST(CmdInfoTest, MissingPathIsAnError) {
-  EXPECT_THROW(run_info({"/nonexistent/recording"}), std::exception);
-}
+TEST(CmdInfoTest, MissingPathIsAnError) { EXPECT_THROW(run_info({"/nonexistent/recording"}), std::exception); }

@@ -140,7 +140,8 @@ TEST(ConditioningTest, LateGyroscopeBatchesStillJoin) {
     for (; a < r.accelerometer.size() && r.accelerometer[a].t_s < end; ++a) {
       c.push_accelerometer(r.accelerometer[a].t_s, r.accelerometer[a].value);
     }
-    for (; g < r.gyroscope.size() && r.gyroscope[g].t_s < end; ++g) c.push_gyroscope(r.gyroscope[g].t_s, r.gyroscope[g].value);
+    for (; g < r.gyroscope.size() && r.gyroscope[g].t_s < end; ++g)
+      c.push_gyroscope(r.gyroscope[g].t_s, r.gyroscope[g].value);
     for (const auto& f : drain(c)) frames.push_back(f);
   }
   c.finish();
@@ -203,8 +204,8 @@ TEST(ConditioningTest, HostileSamplesAreDroppedCountedAndChangeNothing) {
   for (const auto& s : clean.accelerometer) {
     c.push_accelerometer(s.t_s, s.value);
     if (++i % 10 == 0) {
-      c.push_accelerometer(s.t_s, {1, 2, 3});           // duplicate time
-      c.push_accelerometer(s.t_s - 0.5, {1, 2, 3});     // backwards
+      c.push_accelerometer(s.t_s, {1, 2, 3});        // duplicate time
+      c.push_accelerometer(s.t_s - 0.5, {1, 2, 3});  // backwards
       c.push_accelerometer(nan, {1, 2, 3});
       c.push_accelerometer(s.t_s + 0.001, {nan, 0, 0});
       c.push_accelerometer(s.t_s + 0.001, {0, inf, 0});

@@ -19,11 +19,14 @@ TEST(DecisionTreeTest, FindsTheSeparatingThreshold) {
 
 TEST(DecisionTreeTest, RespectsDepthAndLeafLimits) {
   const auto blobs = test::three_blobs(50, 1.5, 7);
-  const auto stump = DecisionTree::train(blobs.x, blobs.y, {.max_depth = 1, .min_samples_leaf = 1, .min_samples_split = 2});
+  const auto stump =
+      DecisionTree::train(blobs.x, blobs.y, {.max_depth = 1, .min_samples_leaf = 1, .min_samples_split = 2});
   EXPECT_EQ(stump.depth(), 1);
   EXPECT_EQ(stump.node_count(), 3);
-  const auto leafy = DecisionTree::train(blobs.x, blobs.y, {.max_depth = 20, .min_samples_leaf = 1, .min_samples_split = 2});
-  const auto coarse = DecisionTree::train(blobs.x, blobs.y, {.max_depth = 20, .min_samples_leaf = 20, .min_samples_split = 40});
+  const auto leafy =
+      DecisionTree::train(blobs.x, blobs.y, {.max_depth = 20, .min_samples_leaf = 1, .min_samples_split = 2});
+  const auto coarse =
+      DecisionTree::train(blobs.x, blobs.y, {.max_depth = 20, .min_samples_leaf = 20, .min_samples_split = 40});
   EXPECT_GT(leafy.node_count(), coarse.node_count());
   EXPECT_EQ(test::accuracy(leafy, blobs), 1.0);  // grown out, it memorises the training set
   EXPECT_GT(test::accuracy(coarse, test::three_blobs(50, 1.5, 8)), 0.85);

@@ -120,7 +120,7 @@ TEST(GyroHardIronTest, ASeededOffsetIsUsedOnceTheStreamShowsItSteadiesTheField) 
   g.seed(offset);
   EXPECT_EQ(g.state().pinned_directions, 3);
   EXPECT_LT((g.state().offset_ut - offset).norm(), 1e-3);  // the zero prior pulls it by nothing more
-  EXPECT_FALSE(g.converged());  // no reading of this stream yet
+  EXPECT_FALSE(g.converged());                             // no reading of this stream yet
   for (const auto& f : walk(5, offset, 0.6, 0.05)) g.update(f);
   ASSERT_TRUE(g.converged());
   EXPECT_LT((g.state().offset_ut - offset).norm(), 1.0);

@@ -50,8 +50,8 @@ TEST(GyroStridePeriodTest, MeasuresTheStrideOfASwingingArm) {
 TEST(GyroStridePeriodTest, TakesTheStrideNotItsHarmonicNorItsMultiple) {
   // A slow swing with a strong second harmonic (the arm's stop at each end): half the stride,
   // 0.9 s, lies in the range but does not repeat the swing.
-  const auto slow =
-      period_after_6_s([](double t) { return 2 * std::sin(2 * kPi * t / 1.8) + 1.2 * std::sin(4 * kPi * t / 1.8); }, 0.1);
+  const auto slow = period_after_6_s(
+      [](double t) { return 2 * std::sin(2 * kPi * t / 1.8) + 1.2 * std::sin(4 * kPi * t / 1.8); }, 0.1);
   ASSERT_TRUE(slow);
   EXPECT_NEAR(*slow, 1.8, 0.03);
   // A quick swing: two strides, 2.2 s, correlate as well as one, but one comes first.

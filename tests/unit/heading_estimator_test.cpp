@@ -43,8 +43,10 @@ TEST(HeadingEstimatorTest, EveryMethodFindsAStraightWalk) {
     EXPECT_LT(error_deg(e.pca_ga_rad, walk.heading_rad), 1) << to_string(pose);
     EXPECT_LT(error_deg(e.pca_rad, walk.heading_rad), 1) << to_string(pose);
     EXPECT_LT(error_deg(e.offset_rad, walk.heading_rad), 1) << to_string(pose);
-    if (pose == Pose::Swinging) EXPECT_LT(error_deg(e.swing_axis_rad, walk.heading_rad), 1);
-    else EXPECT_TRUE(std::isnan(e.swing_axis_rad)) << to_string(pose);
+    if (pose == Pose::Swinging)
+      EXPECT_LT(error_deg(e.swing_axis_rad, walk.heading_rad), 1);
+    else
+      EXPECT_TRUE(std::isnan(e.swing_axis_rad)) << to_string(pose);
     EXPECT_FALSE(e.magnetically_disturbed);
     EXPECT_GT(e.uncertainty_rad, 0);
     EXPECT_LT(e.uncertainty_rad, walk.heading_rad);
@@ -131,7 +133,8 @@ TEST(HeadingEstimatorTest, TheGyroscopeOverrulesAnAmbiguityFlipThatNeverTurned) 
     for (int i = 0; i < 200; ++i, t += walk.stride_s) e = estimator.update(flipped.stride(t), Pose::Pocket);
     return std::pair{error_deg(e.pca_ga_rad, walk.heading_rad), error_deg(e.heading_rad, walk.heading_rad)};
   };
-  const auto [pca_ga_deg, heading_deg] = final_errors_deg(kDefaultHeadingEstimatorSettings.reference_flip_max_sigma_rad);
+  const auto [pca_ga_deg, heading_deg] =
+      final_errors_deg(kDefaultHeadingEstimatorSettings.reference_flip_max_sigma_rad);
   EXPECT_GT(pca_ga_deg, 170);  // the vote has turned
   EXPECT_LT(heading_deg, 5);
   const auto [unchecked_pca_ga_deg, unchecked_heading_deg] = final_errors_deg(0);  // no check: it turns too

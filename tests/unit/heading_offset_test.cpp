@@ -71,9 +71,9 @@ TEST(HeadingOffsetTest, LearnsAConstantOffsetAndForgetsItOnAPoseChange) {
   }
   // Learnt: the walking direction in device axes, 20 degrees anticlockwise of +y.
   ASSERT_TRUE(offset.state().forward_device);
-  EXPECT_LT((*offset.state().forward_device -
-             Eigen::Vector3d(-std::sin(deg_to_rad(20)), std::cos(deg_to_rad(20)), 0)).norm(),
-            0.01);
+  EXPECT_LT(
+      (*offset.state().forward_device - Eigen::Vector3d(-std::sin(deg_to_rad(20)), std::cos(deg_to_rad(20)), 0)).norm(),
+      0.01);
   EXPECT_NEAR(rad_to_deg(wrap_angle(*h - deg_to_rad(3.0 * (strides - 1) - 20))), 0, 0.5);
 
   // Swinging: no prior, so nothing until a reference arrives, then that reference's offset.
@@ -91,7 +91,8 @@ TEST(HeadingOffsetTest, APocketPoseStartsFromTheCarriedHeadingNotFromOneReferenc
   // 11th of the way: atan of sin(60) / (10 + cos(60)) = 4.7 degrees, not 60.
   const auto h = offset.update(Pose::Pocket, flat_axes(0), deg_to_rad(90), deg_to_rad(30));
   ASSERT_TRUE(h);
-  EXPECT_NEAR(rad_to_deg(*h), 30 + rad_to_deg(std::atan2(std::sin(deg_to_rad(60)), 10 + std::cos(deg_to_rad(60)))), 1e-6);
+  EXPECT_NEAR(rad_to_deg(*h), 30 + rad_to_deg(std::atan2(std::sin(deg_to_rad(60)), 10 + std::cos(deg_to_rad(60)))),
+              1e-6);
   EXPECT_EQ(offset.state().strides_learnt, kDefaultHeadingOffsetSettings.prior_strides + 1);
   // The carried heading seeds only a pose that starts: the pocket's own strides go on learning.
   const auto next = offset.update(Pose::Pocket, flat_axes(0), std::nullopt, deg_to_rad(-100));

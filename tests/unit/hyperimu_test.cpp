@@ -42,11 +42,11 @@ TEST(HyperImuTest, ALineGivesOneReadingPerUsedSensorAtItsTime) {
 TEST(HyperImuTest, RefusesLinesWithTheWrongFieldsAppendingNothing) {
   const auto f = parse_hyperimu_format("timestamp,accelerometer,gyroscope");
   std::vector<AppReading> out;
-  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0", f, 0, out));          // one short
-  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,0,0", f, 0, out));      // one too many
-  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,NaN", f, 0, out));      // not finite
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0", f, 0, out));      // one short
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,0,0", f, 0, out));  // one too many
+  EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,NaN", f, 0, out));  // not finite
   EXPECT_FALSE(parse_hyperimu_line("1,0.1,9.7,1.0,0,0,abc", f, 0, out));
-  EXPECT_FALSE(parse_hyperimu_line("1.5,0.1,9.7,1.0,0,0,0", f, 0, out));      // ms are integers
+  EXPECT_FALSE(parse_hyperimu_line("1.5,0.1,9.7,1.0,0,0,0", f, 0, out));  // ms are integers
   EXPECT_FALSE(parse_hyperimu_line("-1,0.1,9.7,1.0,0,0,0", f, 0, out));
   EXPECT_FALSE(parse_hyperimu_line("99999999999999999,0.1,9.7,1.0,0,0,0", f, 0, out));  // beyond ns in int64
   EXPECT_TRUE(out.empty());

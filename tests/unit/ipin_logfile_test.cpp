@@ -14,7 +14,8 @@ const char* kHeader =
     "% Manufacturer:            \tsamsung\n"
     "% Model:                   \tSM-A520F\n"
     "% API Android version:     \t26\n"
-    "% Magnetometer data:  \t'MAGN;AppTimestamp(s);SensorTimestamp(s);Mag_X(uT);;Mag_Y(uT);Mag_Z(uT);Accuracy(integer)'\n"
+    "% Magnetometer data:  "
+    "\t'MAGN;AppTimestamp(s);SensorTimestamp(s);Mag_X(uT);;Mag_Y(uT);Mag_Z(uT);Accuracy(integer)'\n"
     "%\n";
 
 SourceFile logfile(std::string body) { return {"trial.txt", std::string(kHeader) + body}; }
@@ -22,16 +23,18 @@ SourceFile logfile(std::string body) { return {"trial.txt", std::string(kHeader)
 }  // namespace
 
 TEST(IpinLogfileTest, ReadsSensorsOnTheSensorClockAndTheClockOffset) {
-  const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(
-      "MAGN;0.0527;65093.5402;-2.10000;-34.14000;-45.42000;0\n"
-      "GYRO;0.0536;65093.5461;-0.78496;-0.53878;0.09835;3\n"
-      "ACCE;0.0542;65093.5471;-1.01514;8.26000;6.21535;3\n"
-      "MAGN;0.0563;65093.5602;-2.40000;;-34.08000;-45.66000;0\n"  // with the header's empty field
-      "ACCE;0.0580;65093.5672;0.22505;8.30788;8.50420;3\n"
-      "ACCE;0.0650;65093.5871;0.04788;7.27837;7.94636;3\n"
-      "PRES;0.1198;65093.6620;976.2273;3\n"
-      "WIFI;0.2;0.2;eduroam;00:11:22:33:44:55;2412;-70\n"
-      "SOUN;0.0676;3093.40;0.09441;73.48\n")}});
+  const pdr::Recording r = parse_recording(
+      Source{"trial.txt",
+             false,
+             {logfile("MAGN;0.0527;65093.5402;-2.10000;-34.14000;-45.42000;0\n"
+                      "GYRO;0.0536;65093.5461;-0.78496;-0.53878;0.09835;3\n"
+                      "ACCE;0.0542;65093.5471;-1.01514;8.26000;6.21535;3\n"
+                      "MAGN;0.0563;65093.5602;-2.40000;;-34.08000;-45.66000;0\n"  // with the header's empty field
+                      "ACCE;0.0580;65093.5672;0.22505;8.30788;8.50420;3\n"
+                      "ACCE;0.0650;65093.5871;0.04788;7.27837;7.94636;3\n"
+                      "PRES;0.1198;65093.6620;976.2273;3\n"
+                      "WIFI;0.2;0.2;eduroam;00:11:22:33:44:55;2412;-70\n"
+                      "SOUN;0.0676;3093.40;0.09441;73.48\n")}});
   EXPECT_EQ(r.format, "ipin-logfile");
   EXPECT_EQ(r.device, "samsung SM-A520F");
   EXPECT_EQ(r.metadata.at("android_api"), "26");
@@ -52,9 +55,11 @@ TEST(IpinLogfileTest, ReadsSensorsOnTheSensorClockAndTheClockOffset) {
 TEST(IpinLogfileTest, OrientationQuaternionFromTheRotationVector) {
   // x, y, z = sin(45 deg) * (0, 0, 1): a 90 degree turn about up.
   const double s = std::sqrt(0.5);
-  const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(
-      "ACCE;0.05;100.00;0;0;9.8;3\n"
-      "AHRS;0.05;100.00;0;0;90;0;0;" + std::to_string(s) + ";3\n")}});
+  const pdr::Recording r = parse_recording(Source{"trial.txt",
+                                                  false,
+                                                  {logfile("ACCE;0.05;100.00;0;0;9.8;3\n"
+                                                           "AHRS;0.05;100.00;0;0;90;0;0;" +
+                                                           std::to_string(s) + ";3\n")}});
   ASSERT_EQ(r.orientation.size(), 1u);
   const Eigen::Quaterniond& q = r.orientation[0].device_to_world;
   EXPECT_NEAR(q.w(), s, 1e-6);
@@ -64,11 +69,12 @@ TEST(IpinLogfileTest, OrientationQuaternionFromTheRotationVector) {
 }
 
 TEST(IpinLogfileTest, LandmarksInLocalMetresAroundTheFirstOnTheCommonClock) {
-  const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(
-      "ACCE;60.0;1060.0;0;0;9.8;3\n"
-      "POSI;61.4235;1;49.461316433032;11.110964442580;0;100\n"
-      "POSI;68.0502;2;49.462316433032;11.110964442580;-2;100\n"
-      "POSI;70.0;3;49.461316433032;11.111964442580;1;100\n")}});
+  const pdr::Recording r = parse_recording(Source{"trial.txt",
+                                                  false,
+                                                  {logfile("ACCE;60.0;1060.0;0;0;9.8;3\n"
+                                                           "POSI;61.4235;1;49.461316433032;11.110964442580;0;100\n"
+                                                           "POSI;68.0502;2;49.462316433032;11.110964442580;-2;100\n"
+                                                           "POSI;70.0;3;49.461316433032;11.111964442580;1;100\n")}});
   ASSERT_EQ(r.landmarks.size(), 3u);
   EXPECT_DOUBLE_EQ(r.landmark_origin_lat_deg, 49.461316433032);
   EXPECT_DOUBLE_EQ(r.landmark_origin_lon_deg, 11.110964442580);
@@ -88,18 +94,19 @@ TEST(IpinLogfileTest, CountsBadLinesPerTypeAndIgnoresOtherTypes) {
   for (int i = 0; i < 20; ++i) {
     body += "ACCE;" + std::to_string(i * 0.02) + ";" + std::to_string(100 + i * 0.02) + ";0;0;9.8;3\n";
   }
-  body += "ACCE;1.0;101.0;0;0;nan;3\n";    // line 28: NaN
-  body += "GYRO;1.0;101.0;0;0;3\n";        // line 29: short
+  body += "ACCE;1.0;101.0;0;0;nan;3\n";  // line 28: NaN
+  body += "GYRO;1.0;101.0;0;0;3\n";      // line 29: short
   body += "GYRO;1.1;101.1;0;0;0.1;3\n";
   body += "GNSS;1.2;1.2;49.4;11.1;300;0;5;0;10;8\n";
-  body += "garbage\n";                     // line 32: not a logfile line
-  body += "ACCE;1.3;101.3;0;0";            // line 33: truncated
+  body += "garbage\n";           // line 32: not a logfile line
+  body += "ACCE;1.3;101.3;0;0";  // line 33: truncated
   const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(body)}});
   EXPECT_EQ(r.accelerometer.size(), 20u);
   EXPECT_EQ(r.gyroscope.size(), 1u);
   ASSERT_EQ(r.problems.size(), 3u);
   EXPECT_NE(r.problems[0].find("trial.txt: 1 of 26 lines skipped (1 wrong number of fields, first at line 32"),
-            std::string::npos) << r.problems[0];
+            std::string::npos)
+      << r.problems[0];
   EXPECT_NE(r.problems[1].find("trial.txt: ACCE: 2 of 22 lines skipped"), std::string::npos) << r.problems[1];
   EXPECT_NE(r.problems[1].find("1 truncated last line, first at line 33"), std::string::npos) << r.problems[1];
   EXPECT_NE(r.problems[2].find("trial.txt: GYRO: 1 of 2 lines skipped"), std::string::npos) << r.problems[2];
@@ -120,10 +127,13 @@ TEST(IpinLogfileTest, RejectsImpossibleValues) {
 
 // The mall's logs (rewritten from the Indoor Location Competition 2.0) name the phone on one line.
 TEST(IpinLogfileTest, ReadsThePhoneFromAOneLineHeader) {
-  const pdr::Recording r = parse_recording(Source{"walk.txt", false, {SourceFile{"walk.txt",
-      "% LogFile in the format of the 'GetSensorData' App (LOPSI research group, CAR-CSIC),\n"
-      "% Phone: Brand:OPPO Model:PBCM10 AndroidName:8.1.0 APILevel:27\n"
-      "ACCE;0.118;0.118;-1.6558838;0.5003662;16.734985;2\n"}}});
+  const pdr::Recording r = parse_recording(
+      Source{"walk.txt",
+             false,
+             {SourceFile{"walk.txt",
+                         "% LogFile in the format of the 'GetSensorData' App (LOPSI research group, CAR-CSIC),\n"
+                         "% Phone: Brand:OPPO Model:PBCM10 AndroidName:8.1.0 APILevel:27\n"
+                         "ACCE;0.118;0.118;-1.6558838;0.5003662;16.734985;2\n"}}});
   EXPECT_EQ(r.device, "OPPO PBCM10");
   EXPECT_EQ(r.metadata.at("android_api"), "27");
   EXPECT_EQ(r.accelerometer.size(), 1u);
@@ -133,9 +143,10 @@ TEST(IpinLogfileTest, ReadsThePhoneFromAOneLineHeader) {
 // SensorTimestamp overflows gives no clock offset; taking it made the offset infinite, and
 // the recording could no longer be written as a pdr-recording that reads back.
 TEST(IpinLogfileTest, SkipsAReadingWhoseClocksGiveNoFiniteOffset) {
-  const pdr::Recording r = parse_recording(Source{"trial.txt", false, {logfile(
-      "ACCE;1e308;-1e308;0.1;9.8;0.2;3\n"
-      "ACCE;0.0580;65093.5672;0.22505;8.30788;8.50420;3\n")}});
+  const pdr::Recording r = parse_recording(Source{"trial.txt",
+                                                  false,
+                                                  {logfile("ACCE;1e308;-1e308;0.1;9.8;0.2;3\n"
+                                                           "ACCE;0.0580;65093.5672;0.22505;8.30788;8.50420;3\n")}});
   EXPECT_DOUBLE_EQ(r.common_minus_sensor_s, 0.0580 - 65093.5672);
   ASSERT_EQ(r.accelerometer.size(), 1u);
   EXPECT_DOUBLE_EQ(r.accelerometer[0].t_s, 65093.5672);

@@ -44,11 +44,11 @@ TEST(JsonEventsTest, NumbersKeepTheirKindAndExactValue) {
   EXPECT_EQ(read("18446744073709551615"), "1.8446744073709552e+19u18446744073709551615 ");
   EXPECT_EQ(read("18446744073709551616"), "1.8446744073709552e+19 ");  // past uint64: a double
   EXPECT_EQ(read("-9223372036854775808"), "-9.2233720368547758e+18 ");
-  EXPECT_EQ(read("-0"), "0 ");        // an integer: nlohmann reads it as int 0
+  EXPECT_EQ(read("-0"), "0 ");  // an integer: nlohmann reads it as int 0
   EXPECT_EQ(read("-0.0"), "-0 ");
   EXPECT_EQ(read("1E2"), "100 ");
   EXPECT_EQ(read("0.1"), "0.10000000000000001 ");
-  EXPECT_EQ(read("1e-400"), "0 ");   // underflow is zero, as strtod gives it
+  EXPECT_EQ(read("1e-400"), "0 ");      // underflow is zero, as strtod gives it
   EXPECT_EQ(read("1e400"), "INVALID");  // overflow is refused
   for (const char* bad : {"01", "1.", ".5", "+1", "-", "1e", "1e+", "--1", "0x10", "NaN", "Infinity"}) {
     EXPECT_EQ(read(bad), "INVALID") << bad;
@@ -61,8 +61,9 @@ TEST(JsonEventsTest, DecodesEscapesAndChecksUtf8) {
   EXPECT_EQ(read(R"("\ud83d\ude00")"), "'\xF0\x9F\x98\x80' ");  // a surrogate pair
   EXPECT_EQ(read("\"caf\xC3\xA9\""), "'caf\xC3\xA9' ");
   EXPECT_EQ(read(std::string_view("\"\\u0000\"", 8)), std::string("'\0' ", 4));
-  for (const char* bad : {R"("\ud83d")", R"("\ude00")", R"("\ud83dx")", R"("\x")", R"("\u12")", "\"\x01\"",
-                          "\"\xC0\xAF\"", "\"\xED\xA0\x80\"", "\"\xF4\x90\x80\x80\"", "\"\xFF\"", "\"\xC3\"", "\"abc"}) {
+  for (const char* bad :
+       {R"("\ud83d")", R"("\ude00")", R"("\ud83dx")", R"("\x")", R"("\u12")", "\"\x01\"", "\"\xC0\xAF\"",
+        "\"\xED\xA0\x80\"", "\"\xF4\x90\x80\x80\"", "\"\xFF\"", "\"\xC3\"", "\"abc"}) {
     EXPECT_EQ(read(bad), "INVALID") << bad;
   }
 }
@@ -89,7 +90,7 @@ TEST(JsonEventsTest, DepthScanCountsContainersOutsideStringsOnly) {
   EXPECT_TRUE(json_depth_at_most(R"({"a":[1,{"b":2}]})", 3));
   EXPECT_FALSE(json_depth_at_most(R"({"a":[1,{"b":2}]})", 2));
   EXPECT_TRUE(json_depth_at_most(R"({"a":"[[[[{{{{"})", 1));  // brackets inside a string
-  EXPECT_TRUE(json_depth_at_most(R"({"a":"\"[[[["})", 1));   // an escaped quote does not end it
+  EXPECT_TRUE(json_depth_at_most(R"({"a":"\"[[[["})", 1));    // an escaped quote does not end it
   EXPECT_FALSE(json_depth_at_most(std::string(kMaxJsonDepth + 1, '[')));
   EXPECT_TRUE(json_depth_at_most(std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']')));
 }

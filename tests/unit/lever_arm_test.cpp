@@ -71,7 +71,9 @@ TEST(LeverArmTest, StepsHeadedWithTheLeadFollowThePhoneRoundATurn) {
   const double step_s = std::numbers::pi / 2 / omega / steps;
   const auto forward = [](double heading) { return Eigen::Vector2d(std::sin(heading), std::cos(heading)); };
   // Body on the circle centred east of the start, heading north at first.
-  const auto body = [&](double heading) { return Eigen::Vector2d(radius * (1 - std::cos(heading)), radius * std::sin(heading)); };
+  const auto body = [&](double heading) {
+    return Eigen::Vector2d(radius * (1 - std::cos(heading)), radius * std::sin(heading));
+  };
   const double end_heading = omega * steps * step_s;
   const Eigen::Vector2d phone_truth = body(end_heading) + r * forward(end_heading) - r * forward(0);
   Eigen::Vector2d pointed = Eigen::Vector2d::Zero(), led = Eigen::Vector2d::Zero();

@@ -34,8 +34,7 @@ TEST(LoadGeneratorTest, ParsesPrometheusSeries) {
 
 TEST(LoadGeneratorTest, ReadsCpuTicksFromProcStat) {
   // comm with a space and a parenthesis; utime 1500 and stime 250 are fields 14 and 15.
-  EXPECT_EQ(proc_stat_cpu_ticks("4242 (pdr d) x) S 1 4242 4242 0 -1 4194560 1000 0 0 0 1500 250 0 0 20 0 3 0"),
-            1750u);
+  EXPECT_EQ(proc_stat_cpu_ticks("4242 (pdr d) x) S 1 4242 4242 0 -1 4194560 1000 0 0 0 1500 250 0 0 20 0 3 0"), 1750u);
   EXPECT_EQ(proc_stat_cpu_ticks("4242 (pdrd) S 1 2 3"), std::nullopt);
   EXPECT_EQ(proc_stat_cpu_ticks("garbage"), std::nullopt);
 }
@@ -74,7 +73,7 @@ TEST(ReplayArgsTest, RejectsBadArgumentsBeforeConnecting) {
 }
 
 TEST(LoadArgsTest, RejectsBadArgumentsBeforeConnecting) {
-  EXPECT_THROW(cmd_load({"rec"}), UsageError);  // --phones and --duration are required
+  EXPECT_THROW(cmd_load({"rec"}), UsageError);                               // --phones and --duration are required
   EXPECT_THROW(cmd_load({"--phones", "5", "--duration", "3"}), UsageError);  // no recording
   EXPECT_THROW(cmd_load({"rec", "--phones", "0", "--duration", "3"}), UsageError);
   EXPECT_THROW(cmd_load({"rec", "--phones", "2.5", "--duration", "3"}), UsageError);

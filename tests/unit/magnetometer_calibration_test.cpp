@@ -80,7 +80,7 @@ TEST(MagCalibrationTest, EllipsoidRecoversASyntheticDistortionWithin1Percent) {
 
 TEST(MagCalibrationTest, PoorCoverageFallsBackToTheSphere) {
   Distortion d = phone_like();
-  d.a = Eigen::Matrix3d::Identity();  // hard iron only: a sphere describes it exactly
+  d.a = Eigen::Matrix3d::Identity();                                // hard iron only: a sphere describes it exactly
   const auto raw = readings(d, 1500, 60 * std::numbers::pi / 180);  // a 60 degree cap: 25% of the sphere
   const MagCalibration c = fit_mag_calibration(raw);
   ASSERT_EQ(c.model, MagModel::Sphere);
@@ -201,8 +201,8 @@ TEST(MagCalibrationTest, JsonRoundTripsAndRejectsHostileInput) {
   rejects([](nlohmann::json& b) { b["residual"] = -1; });
   rejects([](nlohmann::json& b) { b["offset"] = {0, 0, 0}; });
   // The optional fields may be left out.
-  const auto minimal = nlohmann::json{{"model", "sphere"}, {"offset_ut", {1, 2, 3}},
-                                      {"soft_iron", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}
-                           .get<MagCalibration>();
+  const auto minimal =
+      nlohmann::json{{"model", "sphere"}, {"offset_ut", {1, 2, 3}}, {"soft_iron", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}}
+          .get<MagCalibration>();
   EXPECT_EQ(apply(minimal, Eigen::Vector3d(1, 2, 4)), Eigen::Vector3d(0, 0, 1));
 }

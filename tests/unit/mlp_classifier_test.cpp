@@ -19,6 +19,7 @@ TEST(MlpClassifierTest, LearnsXorWhichNoLinearModelCan) {
   SampleMatrix x(4, 2);
   x << 0, 0, 1, 1, 0, 1, 1, 0;
   const LabelVector y{0, 0, 1, 1};
-  const auto mlp = MlpClassifier::train(x, y, {.hidden_units = 8, .epochs = 2000, .learning_rate = 0.02, .l2 = 0, .seed = 1});
+  const auto mlp =
+      MlpClassifier::train(x, y, {.hidden_units = 8, .epochs = 2000, .learning_rate = 0.02, .l2 = 0, .seed = 1});
   for (Eigen::Index r = 0; r < 4; ++r) EXPECT_EQ(mlp.predict(x.row(r).transpose()).label, y[std::size_t(r)]) << r;
 }

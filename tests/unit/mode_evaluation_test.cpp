@@ -31,7 +31,8 @@ TEST(ModeEvaluationTest, ScoresEachRecordingsWalkingAndRunningWindowsAndWhatThey
   // (read wrongly, but not a walking window); "swing": 2 running windows, both right.
   const std::vector<MotionMode> truth{wp, still, wp, rs, wp, wp, wp, rs};
   const std::vector<MotionMode> predicted{wc, wh, wp, rs, wh, wc, wp, rs};
-  const std::vector<std::string> recordings{"pocket", "pocket", "pocket", "swing", "pocket", "pocket", "pocket", "swing"};
+  const std::vector<std::string> recordings{"pocket", "pocket", "pocket", "swing",
+                                            "pocket", "pocket", "pocket", "swing"};
   const auto scores = walking_running_scores_by_recording(truth, predicted, recordings);
   ASSERT_EQ(scores.size(), 2u);
   EXPECT_EQ(scores[0].recording, "pocket");
@@ -74,8 +75,9 @@ TEST(ModeEvaluationTest, EveryMethodLearnsTheSyntheticModes) {
 std::vector<LabelledWindow> gyro_only_modes(int per_mode, unsigned seed) {
   std::mt19937 rng(seed);
   std::vector<LabelledWindow> out;
-  for (const MotionMode mode : {MotionMode{MovementState::Still, Pose::Holding}, MotionMode{MovementState::Walking, Pose::Holding},
-                                MotionMode{MovementState::Walking, Pose::Swinging}}) {
+  for (const MotionMode mode :
+       {MotionMode{MovementState::Still, Pose::Holding}, MotionMode{MovementState::Walking, Pose::Holding},
+        MotionMode{MovementState::Walking, Pose::Swinging}}) {
     for (int i = 0; i < per_mode; ++i) {
       auto frames = test::mode_frames({mode.state, Pose::Holding}, kModeWindowFrames, 10.0 * i / per_mode, rng);
       if (mode.pose == Pose::Swinging) {
@@ -94,7 +96,8 @@ TEST(ModeEvaluationTest, OneWindowWithoutGyroscopeDoesNotTakeItFromTheOthers) {
   auto train = gyro_only_modes(16, 3);
   std::mt19937 rng(4);
   const MotionMode walking_holding{MovementState::Walking, Pose::Holding};
-  train.push_back(test::labelled_window(test::mode_frames(walking_holding, kModeWindowFrames, 0, rng, false), walking_holding, false, "a"));
+  train.push_back(test::labelled_window(test::mode_frames(walking_holding, kModeWindowFrames, 0, rng, false),
+                                        walking_holding, false, "a"));
   const auto held_out = gyro_only_modes(8, 5);
   std::vector<MotionMode> truth;
   for (const auto& w : held_out) truth.push_back({w.state, *w.pose});
@@ -120,8 +123,10 @@ TEST(ModeEvaluationTest, SmoothsEachRecordingInTimeOrderAndStartsAgainAfterAGap)
   EXPECT_EQ(smoothed, (std::vector<MotionMode>{h, h, h, h, p, p, p, p}));
   // The same decisions unsmoothed, and mismatches of lengths.
   EXPECT_EQ(smoothed_by_recording(predicted, {}, recordings, t_s, {.vote_windows = 1, .max_gap_s = 1.92}), predicted);
-  EXPECT_THROW(smoothed_by_recording(predicted, {}, recordings, std::vector<double>{1.0}, vote3), std::invalid_argument);
-  EXPECT_THROW(smoothed_by_recording(predicted, std::vector<double>{1.0}, recordings, t_s, vote3), std::invalid_argument);
+  EXPECT_THROW(smoothed_by_recording(predicted, {}, recordings, std::vector<double>{1.0}, vote3),
+               std::invalid_argument);
+  EXPECT_THROW(smoothed_by_recording(predicted, std::vector<double>{1.0}, recordings, t_s, vote3),
+               std::invalid_argument);
 }
 
 TEST(ModeEvaluationTest, SmoothingLetsOnlySurePosesChangeThePoseLikeTheRecogniser) {
@@ -132,8 +137,9 @@ TEST(ModeEvaluationTest, SmoothingLetsOnlySurePosesChangeThePoseLikeTheRecognise
   const std::vector<double> t_s{2.56, 3.84, 5.12, 6.40};
   // Votes as they are: Pocket from the third window. With the gate, the two unsure Pockets
   // vote for Holding and the sure one is outvoted.
-  EXPECT_EQ(smoothed_by_recording(predicted, pose_probabilities, recordings, t_s, {.vote_windows = 3, .max_gap_s = 1.92}),
-            (std::vector<MotionMode>{h, h, p, p}));
+  EXPECT_EQ(
+      smoothed_by_recording(predicted, pose_probabilities, recordings, t_s, {.vote_windows = 3, .max_gap_s = 1.92}),
+      (std::vector<MotionMode>{h, h, p, p}));
   EXPECT_EQ(smoothed_by_recording(predicted, pose_probabilities, recordings, t_s,
                                   {.vote_windows = 3, .min_pose_prob = 0.7, .max_gap_s = 1.92}),
             (std::vector<MotionMode>{h, h, h, h}));

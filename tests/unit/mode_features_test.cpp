@@ -39,7 +39,7 @@ TEST(ModeFeaturesTest, SineGivesKnownStatisticsAndSpectrum) {
   const auto f = compute_mode_features(sine_window(2.0, 1.0));
   EXPECT_NEAR(feature(f, "acc_z_mean"), 9.81, 0.01);
   EXPECT_NEAR(feature(f, "acc_z_log_var"), std::log10(0.5), 0.02);  // A^2 / 2
-  EXPECT_NEAR(feature(f, "acc_x_log_var"), -6, 1e-9);                // the floor
+  EXPECT_NEAR(feature(f, "acc_x_log_var"), -6, 1e-9);               // the floor
   EXPECT_NEAR(feature(f, "acc_z_dominant_hz"), 2.0, 0.1);
   EXPECT_NEAR(feature(f, "acc_z_log_band_1.5_2.5"), std::log10(0.5), 0.05);  // all power in the step band
   EXPECT_LT(feature(f, "acc_z_log_band_4_10"), -3);

@@ -9,7 +9,8 @@ using protocol::FormatError;
 using protocol::parse_mode_labels;
 
 TEST(ModeLabelsTest, ParsesSpansSortedWithOptionalPose) {
-  const auto spans = parse_mode_labels("# walk then stand\n\n20,30.5,still\r\n0,20,Walking,Pocket\n30.5,40,Upstairs,-\n", "l.csv");
+  const auto spans =
+      parse_mode_labels("# walk then stand\n\n20,30.5,still\r\n0,20,Walking,Pocket\n30.5,40,Upstairs,-\n", "l.csv");
   ASSERT_EQ(spans.size(), 3u);
   EXPECT_EQ(spans[0].start_s, 0);
   EXPECT_EQ(spans[0].pose, Pose::Pocket);
@@ -20,7 +21,12 @@ TEST(ModeLabelsTest, ParsesSpansSortedWithOptionalPose) {
 }
 
 TEST(ModeLabelsTest, MalformedLinesNameFileAndLine) {
-  const char* bad[] = {"0,1\n", "0,x,Walking\n", "5,1,Walking\n", "0,1,Flying\n", "0,1,Walking,Purse\n", "0,nan,Walking\n",
+  const char* bad[] = {"0,1\n",
+                       "0,x,Walking\n",
+                       "5,1,Walking\n",
+                       "0,1,Flying\n",
+                       "0,1,Walking,Purse\n",
+                       "0,nan,Walking\n",
                        "0,10,Walking\n5,20,Still\n"};
   for (const char* text : bad) {
     try {

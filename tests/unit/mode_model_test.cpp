@@ -51,7 +51,8 @@ TEST(ModeModelTest, RoundTripIsExactAndDeterministic) {
   const ModeModel back = parse_mode_model(text);
   EXPECT_EQ(serialize_mode_model(back), text);
   for (const auto& w : test::synthetic_windows(4, 9)) {
-    const auto a = classify_mode_window(synthetic_model(), w.features, true), b = classify_mode_window(back, w.features, true);
+    const auto a = classify_mode_window(synthetic_model(), w.features, true),
+               b = classify_mode_window(back, w.features, true);
     EXPECT_EQ(a.mode, b.mode);
     EXPECT_NEAR(a.state_prob, b.state_prob, 1e-4);
   }
@@ -69,9 +70,11 @@ TEST(ModeModelTest, CorruptOrMismatchedFilesGiveClearErrors) {
   };
   expect_error(edit([](auto& m) { m["format_version"] = 99; }), "format version 99");
   expect_error(edit([](auto& m) { m["window_frames"] = 128; }), "differ from this build");
-  expect_error(edit([](auto& m) { m["acc_only"]["state_features"][0] = "acc_q_mean"; }), "unknown feature 'acc_q_mean'");
+  expect_error(edit([](auto& m) { m["acc_only"]["state_features"][0] = "acc_q_mean"; }),
+               "unknown feature 'acc_q_mean'");
   expect_error(edit([](auto& m) { m["acc_only"]["state_features"].push_back("gyro_x_mean"); }), "gyro feature");
-  expect_error(edit([](auto& m) { m["with_gyro"]["state_svm"]["rho"] = nlohmann::json::array(); }), "with_gyro.state_svm");
+  expect_error(edit([](auto& m) { m["with_gyro"]["state_svm"]["rho"] = nlohmann::json::array(); }),
+               "with_gyro.state_svm");
   expect_error(edit([](auto& m) { m["with_gyro"]["pose_trees"]["Flying"] = m["with_gyro"]["pose_trees"]["Walking"]; }),
                "unknown state 'Flying'");
   expect_error(edit([](auto& m) { m["combinations_seen"][0] = {"Walking", "Purse"}; }), "unknown mode");

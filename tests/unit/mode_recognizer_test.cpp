@@ -9,7 +9,8 @@ using namespace pdr;
 namespace {
 
 std::shared_ptr<const ModeModel> model() {
-  static const auto m = std::make_shared<const ModeModel>(train_mode_model(test::synthetic_windows(16, 1), test::quick_settings()));
+  static const auto m =
+      std::make_shared<const ModeModel>(train_mode_model(test::synthetic_windows(16, 1), test::quick_settings()));
   return m;
 }
 

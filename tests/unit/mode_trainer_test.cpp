@@ -45,7 +45,8 @@ TEST(ModeTrainerTest, OneStandardErrorRulePrefersTheMostRegularisedCandidateWith
 TEST(ModeTrainerTest, OneStandardErrorRuleRejectsMismatchedScores) {
   const std::vector<ModeTrainingSettings> grid = {candidate(1, 0.01, 3)};
   EXPECT_THROW(one_standard_error_choice(grid, std::vector<ModeCvScore>{}), std::invalid_argument);
-  EXPECT_THROW(one_standard_error_choice(std::vector<ModeTrainingSettings>{}, std::vector<ModeCvScore>{}), std::invalid_argument);
+  EXPECT_THROW(one_standard_error_choice(std::vector<ModeTrainingSettings>{}, std::vector<ModeCvScore>{}),
+               std::invalid_argument);
 }
 
 // The shared-stage cross-validation gives what training each candidate's whole model and
@@ -94,7 +95,8 @@ TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurn
   std::mt19937 rng(5);
   const std::vector<ImuFrame> frames =
       test::mode_frames({MovementState::Walking, Pose::Pocket}, kModeWindowFrames, 0.3, rng);
-  const Eigen::Matrix3d quarter_turn = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d quarter_turn =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   std::vector<ImuFrame> turned = frames;
   for (auto& f : turned) {
     f.acc = quarter_turn * f.acc;
@@ -116,7 +118,8 @@ TEST(ModeTrainerTest, GeometryPoseFeaturesDoNotDependOnWhichDeviceAxisTheLegTurn
 TEST(ModeTrainerTest, GeometryPoseFeaturesHoldTheTiltRateAndNoImpactBand) {
   const auto table = mode_feature_table();
   std::vector<std::string_view> names;
-  for (const std::size_t i : pose_feature_indices(PoseFeatureSet::GeometryAndCadence, true)) names.push_back(table[i].name);
+  for (const std::size_t i : pose_feature_indices(PoseFeatureSet::GeometryAndCadence, true))
+    names.push_back(table[i].name);
   auto has = [&](std::string_view name) { return std::find(names.begin(), names.end(), name) != names.end(); };
   EXPECT_TRUE(has("gyro_tilt_log_power"));
   EXPECT_TRUE(has("gyro_total_log_band_0.3_1.5"));

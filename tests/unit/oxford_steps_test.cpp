@@ -39,9 +39,9 @@ TEST(OxfordStepsTest, EachZeroToOneChangeOfEitherFootIsOneStep) {
   const char* steps =
       "1000000000,1,1\n"
       "2000000000,1,0\n"
-      "3000000000,1,1\n"   // foot 2 lands: step at 3 s
+      "3000000000,1,1\n"  // foot 2 lands: step at 3 s
       "4000000000,0,1\n"
-      "5000000000,1,1\n"   // foot 1 lands: step at 5 s
+      "5000000000,1,1\n"  // foot 1 lands: step at 5 s
       "6000000000,0,0\n"
       "7000000000,1,1\n";  // both land in one sample: two steps at 7 s
   const pdr::Recording r = parse_recording(oxford_folder(kAccelerometer, steps));

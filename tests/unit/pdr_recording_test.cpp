@@ -134,17 +134,18 @@ TEST(PdrRecordingTest, MetadataValuesStayOnOneLine) {
 TEST(PdrRecordingTest, CountsBadLinesPerStream) {
   std::string text = "pdr-recording 1\n";
   for (int i = 0; i < 30; ++i) text += "A " + std::to_string(i * 0.01) + " 0 0 9.8\n";
-  text += "A 0.05 0 0 9.8\n";        // line 32: time going backwards
-  text += "X 0.3 1\n";               // line 33: unknown code
-  text += "Q 0.3 2 0 0 0\n";         // line 34: not a unit quaternion
-  text += "A 0.4 0 inf 9.8\n";       // line 35: infinite
-  text += "A 0.5 0 0";               // line 36: truncated
+  text += "A 0.05 0 0 9.8\n";   // line 32: time going backwards
+  text += "X 0.3 1\n";          // line 33: unknown code
+  text += "Q 0.3 2 0 0 0\n";    // line 34: not a unit quaternion
+  text += "A 0.4 0 inf 9.8\n";  // line 35: infinite
+  text += "A 0.5 0 0";          // line 36: truncated
   const pdr::Recording r = parse_text(text);
   EXPECT_EQ(r.accelerometer.size(), 30u);
   EXPECT_TRUE(r.orientation.empty());
   ASSERT_EQ(r.problems.size(), 3u);
   EXPECT_NE(r.problems[0].find("walk.pdrrec: 1 of 35 lines skipped (1 unknown sensor code, first at line 33"),
-            std::string::npos) << r.problems[0];
+            std::string::npos)
+      << r.problems[0];
   EXPECT_NE(r.problems[1].find("walk.pdrrec: A (accelerometer): 3 of 33 lines skipped"), std::string::npos)
       << r.problems[1];
   EXPECT_NE(r.problems[2].find("Q (orientation): 1 of 1 lines skipped"), std::string::npos) << r.problems[2];

@@ -120,7 +120,8 @@ TEST(PipelineTest, DropsAndCountsNonFiniteSamplesWithoutChangingTheTrack) {
   Pipeline clean(holding());
   const auto reference = positions(run(clean, samples));
   for (std::size_t i = 100; i < samples.size(); i += 97) {
-    samples.insert(samples.begin() + static_cast<std::ptrdiff_t>(i), RawSample{SensorType::Accelerometer, NAN, {0, 0, 0}});
+    samples.insert(samples.begin() + static_cast<std::ptrdiff_t>(i),
+                   RawSample{SensorType::Accelerometer, NAN, {0, 0, 0}});
   }
   samples.push_back({SensorType::Gyroscope, 1.0, {NAN, 0, 0}});
   Pipeline dirty(holding());
@@ -180,7 +181,8 @@ TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
   const auto after = positions(run(second, synthetic_walk(10, 2.0, 100.0)));
   ASSERT_FALSE(after.empty());
   // The first step after the restore starts from the last position before it.
-  const double jump = std::hypot(after.front().east_m - before.back().east_m, after.front().north_m - before.back().north_m);
+  const double jump =
+      std::hypot(after.front().east_m - before.back().east_m, after.front().north_m - before.back().north_m);
   EXPECT_LT(jump, 1.5);
   EXPECT_THROW(second.restore({{"version", 99}}), std::invalid_argument);
   EXPECT_THROW(second.restore({{"version", 1}}), std::invalid_argument);

@@ -12,8 +12,8 @@ TEST(RecordingReplayTest, MergesStreamsInTimeOrderKeepingSensorOrderOnTies) {
   r.pressure = {{0.005, 1013.25}};
   const auto s = interleave_samples(r);
   ASSERT_EQ(s.size(), 6u);
-  const SensorType expected[] = {SensorType::Accelerometer, SensorType::Pressure, SensorType::Gyroscope,
-                                 SensorType::Magnetometer, SensorType::Accelerometer, SensorType::Gyroscope};
+  const SensorType expected[] = {SensorType::Accelerometer, SensorType::Pressure,      SensorType::Gyroscope,
+                                 SensorType::Magnetometer,  SensorType::Accelerometer, SensorType::Gyroscope};
   for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(s[i].sensor, expected[i]) << i;
   EXPECT_DOUBLE_EQ(s[1].value.x(), 1013.25);
 }

@@ -75,11 +75,11 @@ TEST(ResamplerTest, OutOfOrderDuplicateAndNonFiniteSamplesAreRejected) {
   c.push(r, 1.05, linear(1.05));
   const std::size_t before = c.out.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(c.push(r, 1.03, {100, 100, 100}), Resampler::Step::Rejected);   // backwards
-  EXPECT_EQ(c.push(r, 1.05, {100, 100, 100}), Resampler::Step::Rejected);   // duplicate
+  EXPECT_EQ(c.push(r, 1.03, {100, 100, 100}), Resampler::Step::Rejected);  // backwards
+  EXPECT_EQ(c.push(r, 1.05, {100, 100, 100}), Resampler::Step::Rejected);  // duplicate
   EXPECT_EQ(c.push(r, nan, {0, 0, 0}), Resampler::Step::Rejected);
   EXPECT_EQ(c.push(r, 1.06, {nan, 0, 0}), Resampler::Step::Rejected);
-  EXPECT_EQ(c.push(r, 2e10, {0, 0, 0}), Resampler::Step::Rejected);         // corrupt clock
+  EXPECT_EQ(c.push(r, 2e10, {0, 0, 0}), Resampler::Step::Rejected);  // corrupt clock
   EXPECT_EQ(c.out.size(), before);
   EXPECT_EQ(*r.last_time_s(), 1.05);
   // The stream carries on from the last good sample, untouched by the rejected ones.

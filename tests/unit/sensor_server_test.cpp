@@ -19,7 +19,8 @@ TEST(SensorServerTest, ParsesOneReadingPerMessage) {
       R"({"type":"android.sensor.magnetic_field_uncalibrated","values":[20,-31,-40,1,2,3],"accuracy":2,"timestamp":5})");
   ASSERT_TRUE(mag && *mag.value);
   EXPECT_EQ((*mag.value)->value, Eigen::Vector3d(20, -31, -40));
-  const auto pre = parse_sensor_server_message(R"({"type":"android.sensor.pressure","values":[1013.25],"timestamp":7})");
+  const auto pre =
+      parse_sensor_server_message(R"({"type":"android.sensor.pressure","values":[1013.25],"timestamp":7})");
   ASSERT_TRUE(pre && *pre.value);
   EXPECT_EQ((*pre.value)->sensor, SensorType::Pressure);
   EXPECT_EQ((*pre.value)->value.x(), 1013.25);

@@ -25,7 +25,8 @@ double pulse(double t, double centre, double width) {
 // One heel strike as a phone held in front sees it: a sharp peak, a smaller push-off bump
 // 0.1 s later (inside the adjacent-peak window) and a dip between steps.
 double step_shape(double t, double step_t, double amplitude) {
-  return amplitude * (pulse(t, step_t, 0.04) + 0.5 * pulse(t, step_t + 0.1, 0.03) - 0.6 * pulse(t, step_t + 0.27, 0.07));
+  return amplitude *
+         (pulse(t, step_t, 0.04) + 0.5 * pulse(t, step_t + 0.1, 0.03) - 0.6 * pulse(t, step_t + 0.27, 0.07));
 }
 
 struct Walk {
@@ -123,14 +124,17 @@ TEST(StepDetectorTest, NoisyWalkWithVaryingCadenceIsCountedExactly) {
   }
   for (unsigned seed = 1; seed <= 5; ++seed) {
     StepDetector detector;
-    const auto events = run(detector, frames(41, [&](double t) { return walk_signal(walk, t); }, 0.35, seed));
+    const auto events = run(detector, frames(
+                                          41, [&](double t) { return walk_signal(walk, t); }, 0.35, seed));
     expect_matches(events, walk.step_times_s, 0.07);
   }
 }
 
 TEST(StepDetectorTest, APhoneLyingStillMakesNoSteps) {
   StepDetector detector;
-  EXPECT_TRUE(run(detector, frames(60, [](double) { return 0.0; }, 0.1)).empty());
+  EXPECT_TRUE(run(detector, frames(
+                                60, [](double) { return 0.0; }, 0.1))
+                  .empty());
 }
 
 TEST(StepDetectorTest, APausedWalkResumesWithoutInventedOrMissedSteps) {
@@ -138,7 +142,8 @@ TEST(StepDetectorTest, APausedWalkResumesWithoutInventedOrMissedSteps) {
   const Walk second = regular_walk(20, 30, 0.52, 3);
   walk.step_times_s.insert(walk.step_times_s.end(), second.step_times_s.begin(), second.step_times_s.end());
   StepDetector detector;
-  const auto events = run(detector, frames(31, [&](double t) { return walk_signal(walk, t); }, 0.1));
+  const auto events = run(detector, frames(
+                                        31, [&](double t) { return walk_signal(walk, t); }, 0.1));
   expect_matches(events, walk.step_times_s, 0.05);
   // The first step after the pause covers one step of the previous cadence, not the pause.
   const std::size_t resumed = walk.step_times_s.size() - second.step_times_s.size();
@@ -158,7 +163,8 @@ TEST(StepDetectorTest, TheFirstStepsOfAWalkARecognizerSeesLateAreNotLost) {
   StepDetector detector;
   detector.set_mode({MovementState::Still, Pose::Holding});
   std::vector<StepEvent> events;
-  for (const auto& f : frames(12, [&](double t) { return walk_signal(walk, t); }, 0.1)) {
+  for (const auto& f : frames(
+           12, [&](double t) { return walk_signal(walk, t); }, 0.1)) {
     if (f.t_s - 1000 >= 4 && detector.mode().state == MovementState::Still) {
       detector.set_mode({MovementState::Walking, Pose::Holding});
     }
@@ -197,7 +203,8 @@ TEST(StepDetectorTest, InPocketTwoStepPeaksMakeOneStride) {
   const Walk walk = pocket_walk(1, 30);
   StepDetector detector;
   detector.set_mode({MovementState::Walking, Pose::Pocket});
-  const auto events = run(detector, frames(31, [&](double t) { return pocket_signal(walk, t); }, 0.2));
+  const auto events = run(detector, frames(
+                                        31, [&](double t) { return pocket_signal(walk, t); }, 0.2));
   std::vector<double> strides;  // each stride ends at its second step
   for (std::size_t i = 1; i < walk.step_times_s.size(); i += 2) strides.push_back(walk.step_times_s[i]);
   if (walk.step_times_s.size() % 2) strides.push_back(walk.step_times_s.back());  // the odd last step
@@ -215,7 +222,8 @@ TEST(StepDetectorTest, ThePapersRuleTakesOnePeakAsAStride) {
   settings.stride_rule = StrideRule::PeakIsStride;
   StepDetector detector(settings);
   detector.set_mode({MovementState::Walking, Pose::Pocket});
-  const auto events = run(detector, frames(31, [&](double t) { return walk_signal(walk, t); }, 0.2));
+  const auto events = run(detector, frames(
+                                        31, [&](double t) { return walk_signal(walk, t); }, 0.2));
   std::vector<double> strides;
   for (std::size_t i = 0; i < walk.step_times_s.size(); i += 2) strides.push_back(walk.step_times_s[i] + 0.02);
   expect_matches(events, strides, 0.05);
@@ -236,7 +244,8 @@ std::vector<ImuFrame> with_swinging_gyro(std::vector<ImuFrame> input, double str
 
 TEST(StepDetectorTest, InSwingingTheGyroscopesStrideMakesOneAccelerationPeakTwoSteps) {
   const Walk walk = regular_walk(1, 30, 1.5, 3);  // one peak per stride
-  const auto input = frames(31, [&](double t) { return walk_signal(walk, t); }, 0.2);
+  const auto input = frames(
+      31, [&](double t) { return walk_signal(walk, t); }, 0.2);
   StepDetector detector;
   detector.set_mode({MovementState::Walking, Pose::Swinging});
   const auto events = run(detector, with_swinging_gyro(input, 1.5));
@@ -260,7 +269,8 @@ TEST(StepDetectorTest, TwoPeaksCloserThanThreeQuartersOfTheGyroscopesStrideAreOn
   walk.step_times_s.push_back(10.35);
   walk.step_times_s.push_back(10.75);
   std::sort(walk.step_times_s.begin(), walk.step_times_s.end());
-  const auto input = frames(31, [&](double t) { return walk_signal(walk, t); }, 0.2);
+  const auto input = frames(
+      31, [&](double t) { return walk_signal(walk, t); }, 0.2);
   StepDetector detector;
   detector.set_mode({MovementState::Walking, Pose::Swinging});
   const auto events = run(detector, with_swinging_gyro(input, 1.5));
@@ -286,7 +296,8 @@ TEST(StepDetectorTest, APhonePickedUpMidWalkKeepsCounting) {
   detector.set_mode({MovementState::Walking, Pose::Pocket});
   std::vector<StepEvent> events;
   for (const auto& f : frames(36, signal, 0.2)) {
-    if (f.t_s - 1000 >= 15.75 && detector.mode().pose == Pose::Pocket) detector.set_mode({MovementState::Walking, Pose::Holding});
+    if (f.t_s - 1000 >= 15.75 && detector.mode().pose == Pose::Pocket)
+      detector.set_mode({MovementState::Walking, Pose::Holding});
     if (auto e = detector.update(f)) events.push_back(*e);
   }
   for (const auto& e : detector.finish()) events.push_back(e);
@@ -298,10 +309,12 @@ TEST(StepDetectorTest, APhonePickedUpMidWalkKeepsCounting) {
   EXPECT_GE(total_steps(events), truth - 5);
   // Up to the pick-up and from 1.5 s after it, every step is found.
   std::vector<StepEvent> kept;
-  for (const auto& e : events) if (e.t_s < 15 || e.t_s > 18) kept.push_back(e);
+  for (const auto& e : events)
+    if (e.t_s < 15 || e.t_s > 18) kept.push_back(e);
   std::vector<double> kept_truth;
   for (std::size_t i = 1; i < pocket.step_times_s.size(); i += 2) kept_truth.push_back(pocket.step_times_s[i]);
-  for (double t : hand.step_times_s) if (t > 18) kept_truth.push_back(t);
+  for (double t : hand.step_times_s)
+    if (t > 18) kept_truth.push_back(t);
   expect_matches(kept, kept_truth, 0.07);
 }
 

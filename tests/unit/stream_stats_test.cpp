@@ -4,12 +4,12 @@
 
 #include "core/recording.hpp"
 
-using pdr::StreamStats;
 using pdr::stream_stats;
+using pdr::StreamStats;
 
 TEST(StreamStatsTest, RegularStreamWithOneGap) {
   std::vector<double> t;
-  for (int i = 0; i < 100; ++i) t.push_back(10 + 0.01 * i);  // 100 Hz for 0.99 s
+  for (int i = 0; i < 100; ++i) t.push_back(10 + 0.01 * i);     // 100 Hz for 0.99 s
   for (int i = 0; i < 100; ++i) t.push_back(11.49 + 0.01 * i);  // after a 0.5 s gap
   const StreamStats s = stream_stats(std::span<const double>(t));
   EXPECT_EQ(s.count, 200u);

@@ -37,7 +37,8 @@ double true_distance_m(const std::vector<WalkSegment>& segments) {
 }
 
 // The one-speed answer: a and b at their defaults, and c alone reproduces the distance walked.
-void expect_offset_only_fit(const StrideFit& fit, const StrideParams& defaults, const std::vector<WalkSegment>& segments) {
+void expect_offset_only_fit(const StrideFit& fit, const StrideParams& defaults,
+                            const std::vector<WalkSegment>& segments) {
   EXPECT_FALSE(fit.fitted_a);
   EXPECT_FALSE(fit.fitted_b);
   EXPECT_EQ(fit.params.a, defaults.a);
@@ -53,9 +54,9 @@ TEST(StrideLengthTest, ModelGivesStepsTimesStepLengthWithinPhysicalBounds) {
   EXPECT_NEAR(model.step_length_m(Pose::Holding, 2.0, 5.0), 0.85, 1e-12);
   // A stride of two steps at 2 Hz over 1 s.
   EXPECT_NEAR(model.event_length_m(Pose::Holding, {0, 2, 1.0, 5.0}), 1.7, 1e-12);
-  EXPECT_EQ(model.step_length_m(Pose::Holding, 2.0, 1e6), kMaxStepLength_m);   // a jolt
+  EXPECT_EQ(model.step_length_m(Pose::Holding, 2.0, 1e6), kMaxStepLength_m);  // a jolt
   EXPECT_EQ(model.step_length_m(Pose::Holding, -50, 0), kMinStepLength_m);
-  EXPECT_EQ(model.event_length_m(Pose::Holding, {0, 1, 0.0, 1.0}), 0.0);       // no period
+  EXPECT_EQ(model.event_length_m(Pose::Holding, {0, 1, 0.0, 1.0}), 0.0);  // no period
   EXPECT_EQ(model.event_length_m(Pose::Holding, {0, 1, std::nan(""), 1.0}), 0.0);
   EXPECT_THROW(model.set_params(Pose::Pocket, {std::nan(""), 0, 0}), std::invalid_argument);
 }

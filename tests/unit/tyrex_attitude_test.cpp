@@ -17,8 +17,8 @@ Source tyrex_folder(std::string accelerometer) {
   Source s{"Jakob_Nexus5_NoDist_Texting", true, {}};
   s.files.push_back({"accelerometer.txt", std::move(accelerometer)});
   s.files.push_back({"gyroscope-calibrated.txt", "0.105 0.01 -0.02 0.03\n0.110 0.04 0.05 0.06\n"});
-  s.files.push_back({"magnetometer.txt",
-                     "0.100 77.0 -84.2 381.2 62.3 -59.0 408.7\n0.120 77.5 -84.0 381.0 62.4 -59.1 408.8\n"});
+  s.files.push_back(
+      {"magnetometer.txt", "0.100 77.0 -84.2 381.2 62.3 -59.0 408.7\n0.120 77.5 -84.0 381.0 62.4 -59.1 408.8\n"});
   s.files.push_back({"groundtruth.csv",
                      "t_s,x_m,y_m,z_m,r11,r12,r13,r21,r22,r23,r31,r32,r33\n"
                      "2.4000,-1.3583,1.9141,1.4414,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9\n"
@@ -67,12 +67,12 @@ TEST(TyrexAttitudeTest, CalibrationFolderWithoutGroundTruth) {
 
 TEST(TyrexAttitudeTest, SkipsAndCountsMalformedLinesWithoutShiftingTheStream) {
   std::string acc = accelerometer_lines(60);
-  acc += "0.50 1 2\n";              // line 61: short
-  acc += "0.51 1 x 3\n";            // line 62: text in a number field
-  acc += "0.52 nan 2 3\n";          // line 63: NaN
-  acc += "0.2 1 2 3\n";             // line 64: time going backwards
-  acc += "0.53 1 2 3\n";            // line 65: fine
-  acc += "0.54 1 2";                // line 66: truncated
+  acc += "0.50 1 2\n";      // line 61: short
+  acc += "0.51 1 x 3\n";    // line 62: text in a number field
+  acc += "0.52 nan 2 3\n";  // line 63: NaN
+  acc += "0.2 1 2 3\n";     // line 64: time going backwards
+  acc += "0.53 1 2 3\n";    // line 65: fine
+  acc += "0.54 1 2";        // line 66: truncated
   const pdr::Recording r = parse_recording(tyrex_folder(acc));
   ASSERT_EQ(r.accelerometer.size(), 61u);
   EXPECT_DOUBLE_EQ(r.accelerometer[59].t_s, 0.1 + 0.005 * 59);
@@ -100,6 +100,4 @@ TEST(TyrexAttitudeTest, TooManyBadLinesThrowNamingFileAndLine) {
   }
 }
 
-TEST(TyrexAttitudeTest, EmptyAccelerometerFileThrows) {
-  EXPECT_THROW(parse_recording(tyrex_folder("")), FormatError);
-}
+TEST(TyrexAttitudeTest, EmptyAccelerometerFileThrows) { EXPECT_THROW(parse_recording(tyrex_folder("")), FormatError); }

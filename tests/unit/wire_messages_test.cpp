@@ -80,9 +80,11 @@ TEST(WireMessagesTest, RejectsEachKindOfBadBatchWithItsCodeAndField) {
   EXPECT_EQ(where.error.detail, "samples.acc[1][2]: must be a number");
 
   // seq beyond what a JSON number carries exactly; a time beyond the protocol's range.
-  EXPECT_EQ(error_of(R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740992,"samples":{}})"),
-            WireError::out_of_range);
-  EXPECT_TRUE(parse_batch(R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740991,"samples":{}})"));
+  EXPECT_EQ(
+      error_of(R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740992,"samples":{}})"),
+      WireError::out_of_range);
+  EXPECT_TRUE(parse_batch(
+      R"({"type":"batch","v":1,"user":"a","device":"d","session":"s","seq":9007199254740991,"samples":{}})"));
   const auto late = parse_batch(batch_json(R"({"acc":[[1.7e9,0,0,9.8],[2e10,0,0,9.8]]})"));
   EXPECT_EQ(late.error.code, WireError::out_of_range);
   EXPECT_EQ(late.error.detail, "samples.acc[1][0]: t_s beyond 1e10 s");
@@ -155,7 +157,8 @@ TEST(WireMessagesTest, RepliesRoundTrip) {
   EXPECT_EQ(ack.value->ack->session, "s1");
   EXPECT_EQ(ack.value->ack->seq, 9u);
   EXPECT_TRUE(ack.value->ack->duplicate);
-  const auto err = parse_reply(serialize_error(error_name(WireError::wrong_type), "samples.acc[0][1]: must be a number", 4));
+  const auto err =
+      parse_reply(serialize_error(error_name(WireError::wrong_type), "samples.acc[0][1]: must be a number", 4));
   ASSERT_TRUE(err);
   EXPECT_FALSE(err.value->ack);
   EXPECT_EQ(err.value->error_code, "wrong_type");
