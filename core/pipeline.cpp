@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "core/angle.hpp"
-#include "core/magnetometer_calibration_json.hpp"
 #include "core/state_archive.hpp"
 
 namespace pdr {
@@ -29,46 +28,6 @@ double height_above(double pressure_hpa, double reference_hpa) {
 }
 
 }  // namespace
-
-UserCalibration parse_user_calibration(const nlohmann::json& j) {
-  if (!j.is_object()) throw std::invalid_argument("calibration: must be a JSON object");
-  UserCalibration c;
-  for (const auto& [key, value] : j.items()) {
-    if (key == "stride") {
-      c.stride.apply_json(value);
-    } else if (key == "magnetometer") {
-      if (!value.is_null()) {
-        MagCalibration m;
-        from_json(value, m);
-        c.magnetometer = m;
-      }
-    } else if (key == "declination_deg") {
-      if (!value.is_number() || !std::isfinite(value.get<double>()) || std::abs(value.get<double>()) > 180) {
-        throw std::invalid_argument("declination_deg: must be a number of degrees in [-180, 180]");
-      }
-      c.declination_deg = value.get<double>();
-    } else if (key == "fitted_from") {
-      if (!value.is_object() && !value.is_null()) throw std::invalid_argument("fitted_from: must be an object");
-      c.fitted_from = value;
-    } else if (key == "height_m") {
-      if (!value.is_number() || !(value.get<double>() > 0.5 && value.get<double>() < 2.5)) {
-        throw std::invalid_argument("height_m: must be a number of metres between 0.5 and 2.5");
-      }
-      c.height_m = value.get<double>();
-    } else {
-      throw std::invalid_argument(key + ": unknown calibration field");
-    }
-  }
-  return c;
-}
-
-nlohmann::json to_json(const UserCalibration& c) {
-  nlohmann::json j = {{"stride", c.stride.to_json()}, {"declination_deg", c.declination_deg}};
-  if (c.magnetometer) j["magnetometer"] = *c.magnetometer;
-  if (c.height_m) j["height_m"] = *c.height_m;
-  if (!c.fitted_from.is_null()) j["fitted_from"] = c.fitted_from;
-  return j;
-}
 
 Pipeline::Pipeline(const PipelineSettings& settings)
     : settings_(settings),
@@ -342,10 +301,9 @@ void Pipeline::poll(std::vector<PipelineEvent>& out) {
   pending_.clear();
 }
 
-void Pipeline::apply_calibration(const nlohmann::json& calibration) {
-  UserCalibration parsed = parse_user_calibration(calibration);
-  const bool declination_changed = parsed.declination_deg != calibration_.declination_deg;
-  calibration_ = std::move(parsed);
+void Pipeline::apply_calibration(const UserCalibration& calibration) {
+  const bool declination_changed = calibration.declination_deg != calibration_.declination_deg;
+  calibration_ = calibration;
   // What it learnt was left over by the previous calibration.
   hard_iron_.reset(calibration_.magnetometer ? calibration_.magnetometer->field_ut : 0);
   heading_.forget_magnetic_reference();
@@ -388,24 +346,20 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
   return d;
 }
 
-nlohmann::json Pipeline::snapshot() const {
-  const auto learnt = learnt_hard_iron();
-  return {{"version", 1},
-          {"start",
-           {{"east_m", start_.east_m},
-            {"north_m", start_.north_m},
-            {"heading_deg", start_.heading_deg},
-            {"heading_known", start_.heading_known}}},
-          {"position", {{"east_m", east_m_}, {"north_m", north_m_}, {"variance_m2", position_variance_m2_}}},
-          {"heading_offset_rad", heading_offset_rad_},
-          {"heading_offset_pending", heading_offset_pending_},
-          {"last_heading_deg", last_heading_deg_},
-          {"mode", {{"state", to_string(mode_.state)}, {"pose", to_string(mode_.pose)}}},
-          {"counters",
-           {{"positions", counters_.positions_out}, {"steps", counters_.steps}, {"distance_m", counters_.distance_m}}},
-          {"calibration", to_json(calibration_)},
-          {"learnt_hard_iron_ut",
-           learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)}};
+PipelineSnapshot Pipeline::snapshot() const {
+  return {start_,
+          east_m_,
+          north_m_,
+          position_variance_m2_,
+          heading_offset_rad_,
+          heading_offset_pending_,
+          last_heading_deg_,
+          mode_,
+          counters_.positions_out,
+          counters_.steps,
+          counters_.distance_m,
+          calibration_,
+          learnt_hard_iron()};
 }
 
 std::optional<Eigen::Vector3d> Pipeline::learnt_hard_iron() const {
@@ -423,47 +377,24 @@ void Pipeline::switch_phone(const std::optional<Eigen::Vector3d>& learnt_ut) {
   if (learnt_ut) gyro_iron_.seed(*learnt_ut);
 }
 
-void Pipeline::restore(const nlohmann::json& snapshot) {
-  try {
-    if (!snapshot.is_object() || snapshot.value("version", 0) != 1) {
-      throw std::invalid_argument("snapshot: unknown version");
-    }
-    UserCalibration calibration = parse_user_calibration(snapshot.at("calibration"));
-    const auto& s = snapshot.at("start");
-    const auto& p = snapshot.at("position");
-    const auto state = parse_movement_state(snapshot.at("mode").at("state").get<std::string>());
-    const auto pose = parse_pose(snapshot.at("mode").at("pose").get<std::string>());
-    if (!state || !pose) throw std::invalid_argument("snapshot: mode: unknown state or pose");
-    StartState start{s.at("east_m").get<double>(), s.at("north_m").get<double>(), s.at("heading_deg").get<double>(),
-                     s.at("heading_known").get<bool>()};
-    // Absent in snapshots from before it was kept.
-    std::optional<Eigen::Vector3d> learnt_hard_iron;
-    if (const auto learnt = snapshot.find("learnt_hard_iron_ut"); learnt != snapshot.end() && !learnt->is_null()) {
-      learnt_hard_iron =
-          Eigen::Vector3d(learnt->at(0).get<double>(), learnt->at(1).get<double>(), learnt->at(2).get<double>());
-      if (learnt->size() != 3 || !(learnt_hard_iron->norm() <= kMaxLearntHardIron_ut)) {
-        throw std::invalid_argument(
-            "snapshot: learnt_hard_iron_ut: three microtesla values within a magnetometer's range");
-      }
-    }
-    calibration_ = std::move(calibration);
-    reset(start);
-    east_m_ = p.at("east_m").get<double>();
-    north_m_ = p.at("north_m").get<double>();
-    position_variance_m2_ = p.at("variance_m2").get<double>();
-    heading_offset_rad_ = snapshot.at("heading_offset_rad").get<double>();
-    heading_offset_pending_ = snapshot.at("heading_offset_pending").get<bool>();
-    last_heading_deg_ = snapshot.at("last_heading_deg").get<double>();
-    const auto& c = snapshot.at("counters");
-    counters_.positions_out = c.at("positions").get<std::size_t>();
-    counters_.steps = c.at("steps").get<std::size_t>();
-    counters_.distance_m = c.at("distance_m").get<double>();
-    if (!settings_.forced_mode) mode_ = {*state, *pose};
-    step_detector_.set_mode(mode_);
-    if (learnt_hard_iron) gyro_iron_.seed(*learnt_hard_iron);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(std::string("snapshot: ") + e.what());
+void Pipeline::restore(const PipelineSnapshot& snapshot) {
+  if (snapshot.learnt_hard_iron_ut && !(snapshot.learnt_hard_iron_ut->norm() <= kMaxLearntHardIron_ut)) {
+    throw std::invalid_argument("snapshot: learnt_hard_iron_ut: beyond a magnetometer's range");
   }
+  calibration_ = snapshot.calibration;
+  reset(snapshot.start);
+  east_m_ = snapshot.east_m;
+  north_m_ = snapshot.north_m;
+  position_variance_m2_ = snapshot.position_variance_m2;
+  heading_offset_rad_ = snapshot.heading_offset_rad;
+  heading_offset_pending_ = snapshot.heading_offset_pending;
+  last_heading_deg_ = snapshot.last_heading_deg;
+  counters_.positions_out = snapshot.positions;
+  counters_.steps = snapshot.steps;
+  counters_.distance_m = snapshot.distance_m;
+  if (!settings_.forced_mode) mode_ = snapshot.mode;
+  step_detector_.set_mode(mode_);
+  if (snapshot.learnt_hard_iron_ut) gyro_iron_.seed(*snapshot.learnt_hard_iron_ut);
 }
 
 // Every member that changes; the settings, the calibration and the scratch buffers are what

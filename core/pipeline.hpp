@@ -26,7 +26,6 @@
 
 #include <Eigen/Core>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -100,25 +99,34 @@ struct StartState {
   }
 };
 
-/// A user's calibration, as the daemon's REST API and `pdr run --calibration` carry it:
-///   {"stride": {"Holding": {"a":..,"b":..,"c":..}, ...},   (any subset of poses)
-///    "magnetometer": { see core/magnetometer_calibration_json.hpp },
-///    "declination_deg": 2.5,
-///    "height_m": 1.75,
-///    "fitted_from": {...}}   (what the magnetometer part was fitted from: pdr magcal --json
-///                            prints its recording's name, format, readings and field CVs)
-/// Every key is optional; absent ones keep their defaults. `pdr magcal --json` prints one.
+/// A user's calibration: what the daemon's REST API and `pdr run --calibration` carry (its JSON
+/// form is protocol/user_calibration_json.hpp; `pdr magcal --json` prints one).
 struct UserCalibration {
   StrideModel stride;
   std::optional<MagCalibration> magnetometer;  // nullopt: learnt online from the stream
-  nlohmann::json fitted_from;                  // null or an object, kept as given
-  double declination_deg = 0;                  // true minus magnetic north, east positive
-  std::optional<double> height_m;              // the walker's height, for the stride defaults
+  // What the magnetometer part was fitted from (pdr magcal --json prints its recording's name,
+  // format, readings and field CVs): a JSON object's text, kept as given; empty: not said.
+  std::string fitted_from_json;
+  double declination_deg = 0;      // true minus magnetic north, east positive
+  std::optional<double> height_m;  // the walker's height, for the stride defaults
 };
 
-/// Throws std::invalid_argument naming the offending field.
-UserCalibration parse_user_calibration(const nlohmann::json& j);
-nlohmann::json to_json(const UserCalibration& calibration);
+/// The walk's state a session keeps between runs (Pipeline::snapshot and restore): position,
+/// heading, counts, mode, calibration and the hard iron learnt from the gyroscope. Its JSON
+/// form is protocol/pipeline_snapshot_json.hpp.
+struct PipelineSnapshot {
+  StartState start;
+  double east_m = 0, north_m = 0;
+  double position_variance_m2 = 0;
+  double heading_offset_rad = 0;
+  bool heading_offset_pending = false;
+  double last_heading_deg = 0;
+  MotionMode mode;
+  std::size_t positions = 0, steps = 0;
+  double distance_m = 0;
+  UserCalibration calibration;
+  std::optional<Eigen::Vector3d> learnt_hard_iron_ut;
+};
 
 struct PipelineSettings {
   ConditioningSettings conditioning = kDefaultConditioningSettings;
@@ -160,9 +168,8 @@ class Pipeline {
   /// Moves the events produced so far into `out` (appends).
   void poll(std::vector<PipelineEvent>& out);
 
-  /// Applies a user's calibration (see UserCalibration). Throws std::invalid_argument naming
-  /// the offending field; on a throw nothing is changed.
-  void apply_calibration(const nlohmann::json& calibration);
+  /// Applies a user's calibration (protocol::parse_user_calibration reads one).
+  void apply_calibration(const UserCalibration& calibration);
   const UserCalibration& calibration() const { return calibration_; }
 
   /// Starts over from `start`, keeping the calibration.
@@ -176,12 +183,12 @@ class Pipeline {
   /// The hard iron learnt from the gyroscope, once it has pinned two directions.
   std::optional<Eigen::Vector3d> learnt_hard_iron() const;
 
-  /// The walk's state (position, heading, counts, mode, calibration, the hard iron learnt from
-  /// the gyroscope), bounded in size, to persist and restore a session. The signal filters are
-  /// not part of it: after a restore they warm up again for about a second.
-  nlohmann::json snapshot() const;
-  /// Throws std::invalid_argument for a snapshot that does not fit.
-  void restore(const nlohmann::json& snapshot);
+  /// The walk's state, bounded in size, to persist and restore a session. The signal filters
+  /// are not part of it: after a restore they warm up again for about a second.
+  PipelineSnapshot snapshot() const;
+  /// Throws std::invalid_argument for a snapshot no walk could have left (a learnt hard iron
+  /// beyond a magnetometer's range); nothing is changed then.
+  void restore(const PipelineSnapshot& snapshot);
 
   /// The whole walk as it stands, every filter, window and estimate included
   /// (core/state_archive), so that a restart of the process resumes the very same track. A few

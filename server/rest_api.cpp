@@ -7,10 +7,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "core/magnetometer_calibration_json.hpp"
 #include "core/pipeline.hpp"
 #include "protocol/json_events.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 #include "protocol/track_formats.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/shared_state.hpp"
 
@@ -77,14 +78,14 @@ json status_json(const SessionStatus& s) {
 
 // Validates, stores and applies a user's calibration; the answer of PUT .../calibration.
 HttpResponse store_calibration(SharedState& state, const std::string& user, const json& calibration) {
+  UserCalibration parsed;
   try {
-    Pipeline scratch;  // validates without touching the live session
-    scratch.apply_calibration(calibration);
+    parsed = protocol::parse_user_calibration(calibration);
   } catch (const std::invalid_argument& e) {
     return error(400, "invalid_calibration", e.what());
   }
   const std::int64_t revision = state.store().put_calibration(user, calibration.dump());
-  if (auto session = state.session(user, false)) session->apply_calibration(calibration, revision);
+  if (auto session = state.session(user, false)) session->apply_calibration(std::move(parsed), revision);
   return ok({{"user", user}, {"revision", revision}, {"calibration", calibration}});
 }
 

@@ -4,6 +4,8 @@
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 
+#include "protocol/pipeline_snapshot_json.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "server/clock.hpp"
 #include "server/shared_state.hpp"
 
@@ -221,7 +223,8 @@ PhoneCursor UserSession::cursor() const {
 }
 
 StoredSnapshot UserSession::snapshot(bool whole) const {
-  StoredSnapshot s{nlohmann::json{{"pipeline", pipeline_->snapshot()}}.dump(), std::nullopt, calibration_revision_};
+  StoredSnapshot s{nlohmann::json{{"pipeline", protocol::to_json(pipeline_->snapshot())}}.dump(), std::nullopt,
+                   calibration_revision_};
   if (whole) s.state = pipeline_->state();
   return s;
 }
@@ -232,7 +235,9 @@ void UserSession::activate() {
   // on its own, so that one that cannot be used loses nothing of the others.
   if (!resume_whole_state()) {
     try {
-      if (auto saved = state_.store().snapshot(user_)) pipeline_->restore(nlohmann::json::parse(*saved).at("pipeline"));
+      if (auto saved = state_.store().snapshot(user_)) {
+        pipeline_->restore(protocol::parse_pipeline_snapshot(nlohmann::json::parse(*saved).at("pipeline")));
+      }
     } catch (const std::exception& e) {
       // A snapshot from an incompatible pipeline version must not lock the user out.
       spdlog::warn("session {}: walk starts afresh, stored pipeline state unusable: {}", user_, e.what());
@@ -267,7 +272,8 @@ bool UserSession::resume_whole_state() {
     if (!saved) return false;
     const auto calibration = state_.store().calibration(user_);
     if ((calibration ? calibration->revision : 0) != saved->calibration_revision) return false;
-    if (calibration) pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
+    if (calibration)
+      pipeline_->apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(calibration->json)));
     pipeline_->resume(*saved->state);
     calibration_revision_ = saved->calibration_revision;
     whole_state_stored_ = true;
@@ -282,7 +288,7 @@ bool UserSession::resume_whole_state() {
 void UserSession::apply_stored_calibration() {
   try {
     if (auto calibration = state_.store().calibration(user_)) {
-      pipeline_->apply_calibration(nlohmann::json::parse(calibration->json));
+      pipeline_->apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(calibration->json)));
       calibration_revision_ = calibration->revision;
     }
   } catch (const std::exception& e) {
@@ -322,16 +328,12 @@ void UserSession::arm_idle_timer() {
   });
 }
 
-void UserSession::apply_calibration(nlohmann::json calibration, std::int64_t revision) {
+void UserSession::apply_calibration(UserCalibration calibration, std::int64_t revision) {
   net::post(strand_, [self = shared_from_this(), calibration = std::move(calibration), revision] {
     // An idle session picks the stored calibration up when it becomes live.
     if (!self->pipeline_) return;
-    try {
-      self->pipeline_->apply_calibration(calibration);
-      self->calibration_revision_ = revision;
-    } catch (const std::exception& e) {
-      spdlog::error("session {}: validated calibration rejected by the live pipeline: {}", self->user_, e.what());
-    }
+    self->pipeline_->apply_calibration(calibration);
+    self->calibration_revision_ = revision;
     self->publish_status();
   });
 }

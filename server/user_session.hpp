@@ -12,7 +12,6 @@
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,8 +75,8 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   /// once, inside the call (no hand-off to another thread, and no wake-up of one): the caller
   /// must not hold a lock that the session's work needs (it needs none of the callers').
   void ingest(ReceivedBatch batch);
-  /// Any thread. `calibration` was validated on a scratch pipeline and stored as `revision`.
-  void apply_calibration(nlohmann::json calibration, std::int64_t revision);
+  /// Any thread. `calibration` was parsed (so validated) and stored as `revision`.
+  void apply_calibration(UserCalibration calibration, std::int64_t revision);
   /// Any thread. Starts the walk over (saved at once).
   void reset(const StartState& start);
   /// Any thread: releases held batches, saves the snapshot and the whole pipeline state (for a

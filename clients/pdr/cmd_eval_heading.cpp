@@ -44,8 +44,8 @@
 #include "core/error_stats.hpp"
 #include "core/gyro_hard_iron.hpp"
 #include "core/magnetometer_calibration.hpp"
-#include "core/magnetometer_calibration_json.hpp"
 #include "core/step_detector.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 
 namespace pdr::cli {
 

@@ -19,8 +19,8 @@
 #include "clients/pdr/pipeline_options.hpp"
 #include "clients/pdr/pipeline_positions.hpp"
 #include "core/error_stats.hpp"
-#include "core/magnetometer_calibration_json.hpp"
 #include "core/offline/track_alignment.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 
 namespace pdr::cli {
 

@@ -11,7 +11,7 @@
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
 #include "core/magnetometer_calibration.hpp"
-#include "core/magnetometer_calibration_json.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 
 namespace pdr::cli {
 

@@ -7,6 +7,7 @@
 #include "clients/pdr/pipeline_options.hpp"
 #include "core/recording_replay.hpp"
 #include "protocol/track_formats.hpp"
+#include "protocol/user_calibration_json.hpp"
 
 namespace pdr::cli {
 
@@ -32,7 +33,7 @@ int cmd_run(const Words& words) {
   const Recording recording = io::load_recording(args.positionals()[0]);
   Pipeline pipeline(pipeline_settings(args));
   if (auto calibration = args.option("calibration")) {
-    pipeline.apply_calibration(nlohmann::json::parse(io::read_file(*calibration)));
+    pipeline.apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(io::read_file(*calibration))));
   }
   std::vector<PositionEvent> track;
   std::size_t mode_changes = 0, notices = 0;

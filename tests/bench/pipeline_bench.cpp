@@ -15,6 +15,7 @@
 #include "clients/io/load_recording.hpp"
 #include "core/pipeline.hpp"
 #include "core/recording_replay.hpp"
+#include "protocol/pipeline_snapshot_json.hpp"
 
 namespace {
 
@@ -107,7 +108,7 @@ void BM_PipelineSnapshotJson(benchmark::State& state) {
   for (const auto& s : synthetic_phone(60)) pipeline.push(s);
   std::size_t bytes = 0;
   for (auto _ : state) {
-    const std::string text = pipeline.snapshot().dump();
+    const std::string text = pdr::protocol::to_json(pipeline.snapshot()).dump();
     bytes = text.size();
     benchmark::DoNotOptimize(text.data());
   }

@@ -12,6 +12,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "core/recording_replay.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "tests/support/daemon_fixture.hpp"
 
 using namespace std::chrono_literals;
@@ -21,7 +22,7 @@ using pdr::protocol::IngestBatch;
 
 namespace {
 
-// A calibration the pipeline accepts (PUT is validated with Pipeline::apply_calibration).
+// A calibration the pipeline accepts (PUT validates it with protocol::parse_user_calibration).
 const char* const kCalibration = R"({"declination_deg":2.5})";
 
 // A dashboard collecting every pushed event on its own thread; `event_arrays` subscribes with
@@ -124,7 +125,7 @@ TEST(ServerIntegrationDatasetTest, StreamsTwoRecordingsOverWebSocketAndUdpConcur
   pdr::Pipeline alice_ref;
   std::vector<pdr::PipelineEvent> alice_events;
   for (std::size_t i = 0; i < alice_batches.size(); ++i) {
-    if (i == switch_at) alice_ref.apply_calibration(json::parse(kCalibration));
+    if (i == switch_at) alice_ref.apply_calibration(pdr::protocol::parse_user_calibration(json::parse(kCalibration)));
     for (const auto& s : alice_batches[i].samples) alice_ref.push(s);
     alice_ref.poll(alice_events);
   }

@@ -7,6 +7,7 @@
 #include "clients/io/datasets.hpp"
 #include "clients/pdr/commands.hpp"
 #include "core/pipeline.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "tests/support/capture_stdout.hpp"
 
 TEST(CmdMagcalDatasetTest, JsonIsAUserCalibrationThePipelineTakesAsPrinted) {
@@ -20,13 +21,16 @@ TEST(CmdMagcalDatasetTest, JsonIsAUserCalibrationThePipelineTakesAsPrinted) {
   }
   const auto printed = nlohmann::json::parse(out);
   pdr::Pipeline pipeline;
-  ASSERT_NO_THROW(pipeline.apply_calibration(printed));  // the PUT validates with exactly this
+  pdr::UserCalibration parsed;
+  ASSERT_NO_THROW(parsed = pdr::protocol::parse_user_calibration(printed));  // the PUT validates with exactly this
+  pipeline.apply_calibration(parsed);
   ASSERT_TRUE(pipeline.calibration().magnetometer);
   EXPECT_EQ(pipeline.calibration().magnetometer->model, pdr::MagModel::Ellipsoid);
   EXPECT_NEAR(pipeline.calibration().magnetometer->offset_ut.z(), 410, 5);
-  EXPECT_EQ(pipeline.calibration().fitted_from["name"], "calib_mag_Nexus5_d1");
-  EXPECT_LT(pipeline.calibration().fitted_from["magnitude_cv"]["calibrated"].get<double>(), 0.015);
+  const auto fitted_from = nlohmann::json::parse(pipeline.calibration().fitted_from_json);
+  EXPECT_EQ(fitted_from["name"], "calib_mag_Nexus5_d1");
+  EXPECT_LT(fitted_from["magnitude_cv"]["calibrated"].get<double>(), 0.015);
   // Kept as given, and still refused when it is not an object.
-  EXPECT_EQ(pdr::to_json(pipeline.calibration())["fitted_from"], printed["fitted_from"]);
-  EXPECT_THROW(pipeline.apply_calibration({{"fitted_from", "a phone"}}), std::invalid_argument);
+  EXPECT_EQ(pdr::protocol::to_json(pipeline.calibration())["fitted_from"], printed["fitted_from"]);
+  EXPECT_THROW(pdr::protocol::parse_user_calibration({{"fitted_from", "a phone"}}), std::invalid_argument);
 }

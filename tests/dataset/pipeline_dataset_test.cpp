@@ -14,9 +14,11 @@
 #include "clients/io/datasets.hpp"
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/mode_dataset.hpp"
-#include "core/magnetometer_calibration_json.hpp"
 #include "core/offline/track_alignment.hpp"
 #include "core/recording_replay.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
+#include "protocol/pipeline_snapshot_json.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "tests/support/pipeline_runs.hpp"
 
 using namespace pdr;
@@ -78,7 +80,7 @@ TEST(PipelineDatasetTest, HardIronRefinementKeepsACirclingWalkInTheRoom) {
     settings.refine_hard_iron = refine;
     settings.heading.check_compass = check_compass;
     Pipeline p(settings);
-    p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
+    p.apply_calibration(protocol::parse_user_calibration({{"magnetometer", calibration}}));
     double farthest = 0;
     std::size_t positions = 0;
     for (const auto& e : run_recording(p, walk)) {
@@ -135,7 +137,7 @@ TEST(PipelineDatasetTest, TheGyroscopeCarriesAWalkPastMagnets) {
   const Recording walk = io::load_recording(*datasets / "tyrex-attitude/Jakob_Nexus5_Dist_Texting");
   ASSERT_GT(walk.mocap.size(), 100u);
   Pipeline p(holding());
-  p.apply_calibration(nlohmann::json{{"magnetometer", calibration}});
+  p.apply_calibration(protocol::parse_user_calibration({{"magnetometer", calibration}}));
   std::vector<TimedPoint> truth;
   for (const auto& m : walk.mocap) truth.push_back({m.t_s, m.position_m.head<2>()});
   const auto events = run_recording(p, walk);
@@ -175,9 +177,9 @@ TEST(PipelineDatasetTest, LearnsTheHardIronFromTheGyroscopeAndKeepsItInTheSnapsh
   EXPECT_TRUE(d.gyro_iron.converged);
   EXPECT_LT((d.gyro_iron.offset_ut - android).norm(), 5.0) << d.gyro_iron.offset_ut.transpose();
 
-  const nlohmann::json snap = nlohmann::json::parse(first.snapshot().dump());
+  const nlohmann::json snap = nlohmann::json::parse(protocol::to_json(first.snapshot()).dump());
   Pipeline second(holding());
-  second.restore(snap);
+  second.restore(protocol::parse_pipeline_snapshot(snap));
   EXPECT_LT((second.diagnostics().gyro_iron.offset_ut - d.gyro_iron.offset_ut).norm(), 1e-6);
   ASSERT_TRUE(second.learnt_hard_iron());
   EXPECT_EQ(*second.learnt_hard_iron(), second.diagnostics().gyro_iron.offset_ut);
@@ -190,9 +192,9 @@ TEST(PipelineDatasetTest, LearnsTheHardIronFromTheGyroscopeAndKeepsItInTheSnapsh
 
   nlohmann::json bad = snap;
   bad["learnt_hard_iron_ut"] = {1e6, 0, 0};
-  EXPECT_THROW(second.restore(bad), std::invalid_argument);
+  EXPECT_THROW(second.restore(protocol::parse_pipeline_snapshot(bad)), std::invalid_argument);
   bad["learnt_hard_iron_ut"] = {1, 2};
-  EXPECT_THROW(second.restore(bad), std::invalid_argument);
+  EXPECT_THROW(protocol::parse_pipeline_snapshot(bad), std::invalid_argument);
 }
 
 // IPIN Trial01 rep 1 starts from standing at its first landmark: the recognizer's window says

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/pipeline.hpp"
+#include "protocol/user_calibration_json.hpp"
 
 namespace pdr::test {
 
@@ -46,13 +47,13 @@ inline PipelineSettings holding() {
 inline void expect_a_cut_walk_is_the_same(const PipelineSettings& settings, const nlohmann::json& calibration,
                                           const std::vector<RawSample>& samples) {
   Pipeline whole(settings);
-  whole.apply_calibration(calibration);
+  whole.apply_calibration(protocol::parse_user_calibration(calibration));
   const auto want = run(whole, samples);
   ASSERT_GT(positions(want).size(), 20u);
 
   for (const std::size_t cut : {samples.size() / 3, samples.size() * 2 / 3 + 7}) {
     Pipeline first(settings);
-    first.apply_calibration(calibration);
+    first.apply_calibration(protocol::parse_user_calibration(calibration));
     std::vector<PipelineEvent> got;
     for (std::size_t i = 0; i < cut; ++i) {
       first.push(samples[i]);
@@ -62,7 +63,7 @@ inline void expect_a_cut_walk_is_the_same(const PipelineSettings& settings, cons
     std::printf("pipeline state at sample %zu of %zu: %zu bytes\n", cut, samples.size(), state.size());
     EXPECT_LT(state.size(), 1u << 20) << "bounded, whatever the length of the walk";
     Pipeline second(settings);
-    second.apply_calibration(calibration);
+    second.apply_calibration(protocol::parse_user_calibration(calibration));
     second.resume(state);
     EXPECT_EQ(second.state(), state);
     for (std::size_t i = cut; i < samples.size(); ++i) {

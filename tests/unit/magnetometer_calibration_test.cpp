@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/magnetometer_calibration_json.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 #include "tests/support/calibrated_readings.hpp"
 
 using namespace pdr;

@@ -10,6 +10,8 @@
 
 #include "clients/pdr/mode_dataset.hpp"
 #include "core/angle.hpp"
+#include "protocol/pipeline_snapshot_json.hpp"
+#include "protocol/user_calibration_json.hpp"
 #include "tests/support/pipeline_runs.hpp"
 
 using namespace pdr;
@@ -133,16 +135,17 @@ TEST(PipelineTest, DropsAndCountsNonFiniteSamplesWithoutChangingTheTrack) {
 
 TEST(PipelineTest, RejectsABadCalibrationNamingTheFieldAndKeepsTheOldOne) {
   Pipeline p;
-  p.apply_calibration({{"declination_deg", 3.0}, {"stride", {{"Pocket", {{"a", 0.2}, {"b", 0.01}, {"c", 0.3}}}}}});
+  const auto apply = [&](const nlohmann::json& j) { p.apply_calibration(protocol::parse_user_calibration(j)); };
+  apply({{"declination_deg", 3.0}, {"stride", {{"Pocket", {{"a", 0.2}, {"b", 0.01}, {"c", 0.3}}}}}});
   EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
   try {
-    p.apply_calibration({{"declination_deg", "north"}});
+    apply({{"declination_deg", "north"}});
     FAIL() << "accepted a text declination";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("declination_deg"), std::string::npos);
   }
-  EXPECT_THROW(p.apply_calibration({{"stride", {{"Hopping", {{"a", 1}, {"b", 0}, {"c", 0}}}}}}), std::invalid_argument);
-  EXPECT_THROW(p.apply_calibration({{"colour", 1}}), std::invalid_argument);
+  EXPECT_THROW(apply({{"stride", {{"Hopping", {{"a", 1}, {"b", 0}, {"c", 0}}}}}}), std::invalid_argument);
+  EXPECT_THROW(apply({{"colour", 1}}), std::invalid_argument);
   EXPECT_DOUBLE_EQ(p.calibration().declination_deg, 3.0);
   EXPECT_DOUBLE_EQ(p.calibration().stride.params(Pose::Pocket).c, 0.3);
 }
@@ -169,13 +172,13 @@ TEST(PipelineTest, UnixEpochTimestampsGiveTheSameTrack) {
 
 TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
   Pipeline first(holding());
-  first.apply_calibration({{"declination_deg", 1.5}});
+  first.apply_calibration(protocol::parse_user_calibration({{"declination_deg", 1.5}}));
   const auto before = positions(run(first, synthetic_walk(10, 2.0)));
   ASSERT_FALSE(before.empty());
-  const nlohmann::json snap = first.snapshot();
+  const nlohmann::json snap = protocol::to_json(first.snapshot());
 
   Pipeline second(holding());
-  second.restore(nlohmann::json::parse(snap.dump()));
+  second.restore(protocol::parse_pipeline_snapshot(nlohmann::json::parse(snap.dump())));
   EXPECT_DOUBLE_EQ(second.calibration().declination_deg, 1.5);
   EXPECT_EQ(second.diagnostics().steps, first.diagnostics().steps);
   const auto after = positions(run(second, synthetic_walk(10, 2.0, 100.0)));
@@ -184,8 +187,8 @@ TEST(PipelineTest, SnapshotAndRestoreContinueTheWalkWhereItWas) {
   const double jump =
       std::hypot(after.front().east_m - before.back().east_m, after.front().north_m - before.back().north_m);
   EXPECT_LT(jump, 1.5);
-  EXPECT_THROW(second.restore({{"version", 99}}), std::invalid_argument);
-  EXPECT_THROW(second.restore({{"version", 1}}), std::invalid_argument);
+  EXPECT_THROW(protocol::parse_pipeline_snapshot({{"version", 99}}), std::invalid_argument);
+  EXPECT_THROW(protocol::parse_pipeline_snapshot({{"version", 1}}), std::invalid_argument);
 }
 
 // A turning walk, with a hard iron the pipeline learns on the way.

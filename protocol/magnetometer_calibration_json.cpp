@@ -1,4 +1,4 @@
-#include "core/magnetometer_calibration_json.hpp"
+#include "protocol/magnetometer_calibration_json.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
