@@ -68,12 +68,13 @@ find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # TLS: HTTPS and WSS
 
 # net: Asio and Beast compiled once (server/boost_sources.cpp) and the phone-side client of the
 # wire protocol, shared by pdrd and by `pdr replay` and `pdr load`, which need no SQLite.
 add_library(pdr_net STATIC server/boost_sources.cpp server/client.cpp)
 target_include_directories(pdr_net PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pdr_net PUBLIC Boost::headers Threads::Threads)
+target_link_libraries(pdr_net PUBLIC Boost::headers Threads::Threads OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(pdr_net PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
                                           BOOST_ASIO_NO_DEPRECATED)
 

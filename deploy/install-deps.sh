@@ -8,17 +8,18 @@
 #                                             # (deploy/run.sh: PDR_BUILD_TESTS=OFF)
 set -euo pipefail
 # What CMakeLists.txt REQUIRES with PDR_BUILD_TESTS=OFF: the build tools, Boost (Asio, Beast),
-# Eigen, nlohmann-json, libsvm, spdlog and SQLite.
+# Eigen, nlohmann-json, libsvm, spdlog, SQLite and OpenSSL.
 daemon=(
   cmake ninja-build g++
   libboost1.74-dev
-  libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev libsqlite3-dev
+  libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev libsqlite3-dev libssl-dev
 )
 # The tests, the benchmarks, the format check and the fuzzers.
 tests=(
   make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format  # tests/check-format.sh
+  openssl       # the TLS test makes itself a certificate
   clang libclang-rt-14-dev  # tests/fuzz: libFuzzer and the sanitizer runtimes are in clang's runtime package
 )
 # The dashboard's browser test runs headless Chromium.

@@ -110,6 +110,10 @@ const std::vector<Setting>& settings() {
       {"port-file", "write 'http=<port> udp=<port> hyperimu=<port or 0>' to this file once listening (empty: don't)",
        PDR_STRING(port_file)},
       {"threads", "I/O and pipeline threads; 0 = one per core", PDR_UINT(threads, 1024)},
+      {"tls-certificate",
+       "PEM certificate chain: with tls-key, port also serves HTTPS and WSS (empty: plain HTTP and WS only)",
+       PDR_STRING(tls_certificate)},
+      {"tls-key", "PEM private key of tls-certificate, unencrypted", PDR_STRING(tls_key)},
       {"phone-tokens", "comma-separated tokens phones present to send samples (empty: anyone)", PDR_LIST(phone_tokens)},
       {"dashboard-tokens", "comma-separated tokens for subscribing and REST reads (empty: anyone)",
        PDR_LIST(dashboard_tokens)},
@@ -380,6 +384,9 @@ void validate(const Config& config) {
                       "' is not one of trace, debug, info, warn, error, critical, off");
   }
   if (config.data_dir.empty()) throw ConfigError("data-dir: must not be empty");
+  if (config.tls_certificate.empty() != config.tls_key.empty()) {
+    throw ConfigError("tls-certificate and tls-key: set both, or neither");
+  }
   for (const auto& entry : config.phone_token_users) {
     const auto eq = entry.find('=');
     if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) ||

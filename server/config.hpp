@@ -19,6 +19,10 @@ struct Config {
   std::uint16_t udp_port = 8781;  // UDP ingest; 0 = any free port
   std::string port_file;  // if set, "http=<port> udp=<port> hyperimu=<port or 0>" is written there once listening
   unsigned threads = 0;   // I/O and pipeline threads; 0 = one per core
+  // TLS: with both set (PEM files), `port` serves HTTPS and WSS beside plain HTTP and WS, told
+  // apart by the client's first bytes. Read at start.
+  std::string tls_certificate;  // the certificate chain, the server's first
+  std::string tls_key;          // its private key, unencrypted
 
   // Authentication. Empty lists allow anyone, which pdrd accepts only on a loopback address.
   std::vector<std::string> phone_tokens;      // may send samples

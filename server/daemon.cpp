@@ -8,10 +8,12 @@
 #include <thread>
 
 #include "server/app_ingest.hpp"
+#include "server/http_session.hpp"
 #include "server/hyperimu_listener.hpp"
 #include "server/listener.hpp"
 #include "server/sensor_server_connector.hpp"
 #include "server/shared_state.hpp"
+#include "server/tls_detector.hpp"
 #include "server/udp_listener.hpp"
 
 namespace pdr::server {
@@ -71,7 +73,15 @@ int run_daemon(const Config& config) {
   SharedState state(config, store, io);
 
   const auto address = net::ip::make_address(config.listen_address);
-  auto listener = std::make_shared<Listener>(state, tcp::endpoint(address, config.port));
+  Listener::OnConnection http = [&state](tcp::socket socket) {
+    std::make_shared<HttpSession>(state, HttpStream(std::in_place_type<beast::tcp_stream>, std::move(socket)))->run();
+  };
+  if (!config.tls_certificate.empty()) {
+    http = [&state, tls = load_tls_context(config.tls_certificate, config.tls_key)](tcp::socket socket) {
+      std::make_shared<TlsDetector>(state, std::move(socket), tls)->run();
+    };
+  }
+  auto listener = std::make_shared<Listener>(state, tcp::endpoint(address, config.port), std::move(http));
   auto udp_listener = std::make_shared<UdpListener>(state, net::ip::udp::endpoint(address, config.udp_port));
   std::shared_ptr<Listener> hyperimu_listener;  // off unless a port is set: HyperIMU has no token
   if (config.hyperimu_port != 0) {
@@ -93,9 +103,9 @@ int run_daemon(const Config& config) {
   const auto udp_port = udp_listener->local_endpoint().port();
   const unsigned short hyperimu_port = hyperimu_listener ? hyperimu_listener->local_endpoint().port() : 0;
   if (!config.port_file.empty()) write_port_file(config.port_file, http_port, udp_port, hyperimu_port);
-  spdlog::info("pdrd listening on {} http/ws {} udp {} hyperimu {}, {} sensorserver phones, data in {}, {} threads",
-               config.listen_address, http_port, udp_port, hyperimu_port, sensor_server_phones.size(), config.data_dir,
-               threads);
+  spdlog::info("pdrd listening on {} {} {} udp {} hyperimu {}, {} sensorserver phones, data in {}, {} threads",
+               config.listen_address, config.tls_certificate.empty() ? "http/ws" : "http/ws/https/wss", http_port,
+               udp_port, hyperimu_port, sensor_server_phones.size(), config.data_dir, threads);
 
   // Shutdown: stop taking input, save every session, commit everything, then stop.
   auto signals = std::make_unique<net::signal_set>(io.control(), SIGINT, SIGTERM);

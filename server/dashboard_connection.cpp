@@ -12,8 +12,8 @@ constexpr std::size_t kDashboardMessageMax = 4096;  // dashboards send nothing b
 
 }  // namespace
 
-DashboardConnection::DashboardConnection(SharedState& state, tcp::socket&& socket, const std::string& target)
-    : WebSocketConnection(state, std::move(socket), kDashboardMessageMax, "subscriber read") {
+DashboardConnection::DashboardConnection(SharedState& state, HttpStream&& stream, const std::string& target)
+    : WebSocketConnection(state, std::move(stream), kDashboardMessageMax, "subscriber read") {
   const std::string list = query_parameter(target, "users");
   for (std::size_t b = 0; b < list.size();) {
     const auto e = std::min(list.find(',', b), list.size());
@@ -45,7 +45,7 @@ bool DashboardConnection::wants(const std::string& user) const { return users_.e
 
 void DashboardConnection::deliver(const std::string& user, bool is_position,
                                   std::shared_ptr<const std::string> message) {
-  net::post(ws_.get_executor(), [self = self(), user, is_position, message = std::move(message)] {
+  net::post(executor(), [self = self(), user, is_position, message = std::move(message)] {
     if (self->closed_) return;
     if (is_position) {
       // Past the limit, a slow reader gets only the latest position of a user it has one

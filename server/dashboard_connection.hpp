@@ -18,7 +18,7 @@ namespace pdr::server {
 class DashboardConnection final : public WebSocketConnection, public Subscriber {
  public:
   /// `target`: the upgrade request's target, whose query says which users and how.
-  DashboardConnection(SharedState& state, tcp::socket&& socket, const std::string& target);
+  DashboardConnection(SharedState& state, HttpStream&& stream, const std::string& target);
   ~DashboardConnection() override;
 
   bool wants(const std::string& user) const override;

@@ -13,14 +13,16 @@
 
 namespace pdr::server {
 
-HttpSession::HttpSession(SharedState& state, tcp::socket&& socket) : state_(state), stream_(std::move(socket)) {
+HttpSession::HttpSession(SharedState& state, HttpStream&& stream, beast::flat_buffer&& buffer)
+    : state_(state), stream_(std::move(stream)), buffer_(std::move(buffer)) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
 }
 
 HttpSession::~HttpSession() { state_.metrics().connections.fetch_sub(1, std::memory_order_relaxed); }
 
 void HttpSession::run() {
-  net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  net::dispatch(tcp_layer(stream_).get_executor(),
+                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
 }
 
 void HttpSession::do_read() {
@@ -31,9 +33,13 @@ void HttpSession::do_read() {
   parser_->body_limit(
       std::max<std::uint64_t>(state_.config().http_body_limit_bytes, protocol::kMaxSensorLoggerBodyBytes));
   parser_->header_limit(16 * 1024);
-  stream_.expires_after(seconds(state_.config().read_timeout_s));
-  http::async_read_header(stream_, buffer_, *parser_,
-                          beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+  tcp_layer(stream_).expires_after(seconds(state_.config().read_timeout_s));
+  std::visit(
+      [this](auto& s) {
+        http::async_read_header(s, buffer_, *parser_,
+                                beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+      },
+      stream_);
 }
 
 void HttpSession::on_header(beast::error_code ec, std::size_t bytes) {
@@ -45,7 +51,11 @@ void HttpSession::on_header(beast::error_code ec, std::size_t bytes) {
                                   : state_.config().http_body_limit_bytes;
   if (parser_->content_length().value_or(0) > limit) return on_read(http::error::body_limit, bytes);
   parser_->body_limit(limit);  // what is left of a chunked body
-  http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  std::visit(
+      [this](auto& s) {
+        http::async_read(s, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+      },
+      stream_);
 }
 
 void HttpSession::on_read(beast::error_code ec, std::size_t) {
@@ -59,8 +69,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     response_->body() = header ? R"({"error":"too_large","detail":"request header fields larger than 16 KiB"})"
                                : R"({"error":"too_large","detail":"request body larger than the configured limit"})";
     response_->prepare_payload();
-    return http::async_write(stream_, *response_,
-                             beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
+    return write(false);
   }
   if (ec) return fail(ec, "http read");
 
@@ -70,16 +79,14 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   const std::string target(req.target());
   if (const auto* file = find_static_file(target.substr(0, target.find('?')))) {
     response_ = static_response(req, *file);
-    return http::async_write(
-        stream_, *response_,
-        beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), response_->keep_alive()));
+    return write(response_->keep_alive());
   }
   const unsigned version = req.version();
   const bool keep_alive = req.keep_alive(), head = req.method() == http::verb::head;
   HttpRequest request{std::string(req.method_string()), std::string(req.target()), req.body(),
                       std::string(req[http::field::authorization]),
                       [self = shared_from_this(), version, keep_alive, head](HttpResponse later) {
-                        net::post(self->stream_.get_executor(),
+                        net::post(tcp_layer(self->stream_).get_executor(),
                                   [self, later = std::move(later), version, keep_alive, head]() mutable {
                                     self->respond(std::move(later), version, keep_alive, head);
                                   });
@@ -100,8 +107,16 @@ void HttpSession::respond(HttpResponse answer, unsigned version, bool keep_alive
   response_->body() = std::move(answer.body);
   response_->prepare_payload();
   if (head) response_->body().clear();  // Content-Length stays the GET's (RFC 9110 9.3.2)
-  http::async_write(stream_, *response_,
-                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), response_->keep_alive()));
+  write(response_->keep_alive());
+}
+
+void HttpSession::write(bool keep_alive) {
+  std::visit(
+      [this, keep_alive](auto& s) {
+        http::async_write(s, *response_,
+                          beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
+      },
+      stream_);
 }
 
 void HttpSession::upgrade() {
@@ -120,12 +135,12 @@ void HttpSession::upgrade() {
     return respond(refuse_credentials(state_, tokens, phone ? "phone token required" : "dashboard token required"),
                    req.version(), false, false);
   }
-  stream_.expires_never();  // the websocket stream sets its own timeouts
+  tcp_layer(stream_).expires_never();  // the websocket stream sets its own timeouts
   std::shared_ptr<WebSocketConnection> connection;
   if (phone) {
-    connection = std::make_shared<PhoneConnection>(state_, stream_.release_socket(), tokens);
+    connection = std::make_shared<PhoneConnection>(state_, std::move(stream_), tokens);
   } else {
-    connection = std::make_shared<DashboardConnection>(state_, stream_.release_socket(), target);
+    connection = std::make_shared<DashboardConnection>(state_, std::move(stream_), target);
   }
   connection->run(std::move(req));
 }
@@ -138,19 +153,24 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
 }
 
 void HttpSession::do_close() {
+  tcp_layer(stream_).expires_after(kLingerTime);
+  if (auto* tls = std::get_if<TlsStream>(&stream_)) {
+    // TLS ends with close_notify both ways; the peer's answer bounds the wait as the drain does.
+    return tls->async_shutdown([self = shared_from_this()](beast::error_code) {});
+  }
   beast::error_code ec;
-  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  tcp_layer(stream_).socket().shutdown(tcp::socket::shutdown_send, ec);
   // Lingering close: a peer still sending a body we refused (413) would get a reset that
   // can destroy our answer in its receive buffer. Read and discard until it closes, for a
   // bounded time.
-  stream_.expires_after(kLingerTime);
   drain();
 }
 
 void HttpSession::drain() {
-  stream_.async_read_some(net::buffer(drain_buffer_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    if (!ec) self->drain();
-  });
+  tcp_layer(stream_).async_read_some(net::buffer(drain_buffer_),
+                                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                                       if (!ec) self->drain();
+                                     });
 }
 
 }  // namespace pdr::server

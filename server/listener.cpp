@@ -2,14 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
-#include "server/http_session.hpp"
 #include "server/shared_state.hpp"
 
 namespace pdr::server {
 
 void fail(beast::error_code ec, std::string_view what) {
   if (ec == net::error::operation_aborted || ec == websocket::error::closed || ec == http::error::end_of_stream ||
-      ec == beast::error::timeout || ec == net::error::eof) {
+      ec == beast::error::timeout || ec == net::error::eof || ec == net::ssl::error::stream_truncated) {
     spdlog::debug("{}: {}", what, ec.message());
     return;
   }
@@ -53,10 +52,8 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   if (!ec) send_small_messages_at_once(socket, ec);
   if (ec) {
     fail(ec, "accept");
-  } else if (on_connection_) {
-    on_connection_(std::move(socket));
   } else {
-    std::make_shared<HttpSession>(state_, std::move(socket))->run();
+    on_connection_(std::move(socket));
   }
   do_accept();
 }

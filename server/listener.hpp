@@ -1,6 +1,6 @@
 #pragma once
-// Accepts TCP connections, each on its own strand, and hands them to an http_session (or
-// to another connection type: the HyperIMU listener).
+// Accepts TCP connections, each on its own strand, and hands each to what the listener is
+// for: HTTP (plain or TLS), or HyperIMU's stream.
 
 #include <functional>
 #include <memory>
@@ -15,8 +15,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
  public:
   /// Opens, binds and listens; throws boost::system::system_error naming the step that failed.
   using OnConnection = std::function<void(tcp::socket)>;
-  /// Without on_connection, each connection becomes an HttpSession.
-  Listener(SharedState& state, tcp::endpoint endpoint, OnConnection on_connection = {});
+  Listener(SharedState& state, tcp::endpoint endpoint, OnConnection on_connection);
   void run();
   void stop();
   tcp::endpoint local_endpoint() const { return acceptor_.local_endpoint(); }

@@ -44,6 +44,7 @@ std::string_view drop_name(DropReason reason) {
     case DropReason::phone_conflict: return "phone_conflict";
     case DropReason::bad_utf8: return "bad_utf8";
     case DropReason::bad_request: return "bad_request";
+    case DropReason::tls_handshake: return "tls_handshake";
     default: return "unknown";
   }
 }

@@ -38,6 +38,7 @@ enum class DropReason {
   phone_conflict,       // a batch from a second phone session while another streams for the user
   bad_utf8,             // a WebSocket text frame that is not UTF-8 (closed with 1007)
   bad_request,          // a REST request refused as malformed (400, 413, 431)
+  tls_handshake,        // a TLS handshake that failed: an untrusted certificate, or not TLS after all
   count_
 };
 std::string_view drop_name(DropReason reason);

@@ -6,8 +6,8 @@
 
 namespace pdr::server {
 
-PhoneConnection::PhoneConnection(SharedState& state, tcp::socket&& socket, std::vector<std::string> tokens)
-    : WebSocketConnection(state, std::move(socket), protocol::kMaxBatchBytes, "ingest read"),
+PhoneConnection::PhoneConnection(SharedState& state, HttpStream&& stream, std::vector<std::string> tokens)
+    : WebSocketConnection(state, std::move(stream), protocol::kMaxBatchBytes, "ingest read"),
       tokens_(std::move(tokens)) {}
 
 PhoneConnection::~PhoneConnection() {
@@ -39,9 +39,9 @@ void PhoneConnection::on_message(std::string_view text) {
   state_.metrics().ack_queue_depth.fetch_add(1, std::memory_order_relaxed);
   // The ack comes from the store's thread: hop back onto this connection's strand.
   std::weak_ptr<PhoneConnection> weak = std::static_pointer_cast<PhoneConnection>(shared_from_this());
-  auto executor = ws_.get_executor();
-  session_->ingest({std::move(batch), Transport::websocket, read_at, [weak, executor](const protocol::Reply& reply) {
-                      net::post(executor, [weak, reply] {
+  auto strand = executor();
+  session_->ingest({std::move(batch), Transport::websocket, read_at, [weak, strand](const protocol::Reply& reply) {
+                      net::post(strand, [weak, reply] {
                         if (auto self = weak.lock()) self->on_reply(reply);
                       });
                     }});

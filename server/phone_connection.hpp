@@ -15,7 +15,7 @@ namespace pdr::server {
 class PhoneConnection final : public WebSocketConnection {
  public:
   /// `tokens`: what the upgrade request presented (rest_api.hpp's request_tokens).
-  PhoneConnection(SharedState& state, tcp::socket&& socket, std::vector<std::string> tokens);
+  PhoneConnection(SharedState& state, HttpStream&& stream, std::vector<std::string> tokens);
   ~PhoneConnection() override;
 
  private:

@@ -6,11 +6,25 @@
 
 namespace pdr::server {
 
-WebSocketConnection::WebSocketConnection(SharedState& state, tcp::socket&& socket, std::size_t max_message_bytes,
+namespace {
+
+// The WebSocket stream over the upgraded connection's stream, plain or TLS.
+WebSocketStream over(HttpStream&& stream) {
+  return std::visit(
+      [](auto&& s) {
+        using Next = std::decay_t<decltype(s)>;
+        return WebSocketStream(std::in_place_type<websocket::stream<Next>>, std::move(s));
+      },
+      std::move(stream));
+}
+
+}  // namespace
+
+WebSocketConnection::WebSocketConnection(SharedState& state, HttpStream&& stream, std::size_t max_message_bytes,
                                          const char* read_what)
     : state_(state),
-      ws_(std::move(socket)),
-      home_(state.io().of(ws_.get_executor())),
+      ws_(over(std::move(stream))),
+      home_(state.io().of(executor())),
       max_message_bytes_(max_message_bytes),
       read_what_(read_what) {
   state_.metrics().connections.fetch_add(1, std::memory_order_relaxed);
@@ -18,20 +32,28 @@ WebSocketConnection::WebSocketConnection(SharedState& state, tcp::socket&& socke
 
 WebSocketConnection::~WebSocketConnection() { state_.metrics().connections.fetch_sub(1, std::memory_order_relaxed); }
 
+net::any_io_executor WebSocketConnection::executor() {
+  return std::visit([](auto& ws) { return net::any_io_executor(ws.get_executor()); }, ws_);
+}
+
 void WebSocketConnection::run(http::request<http::string_body> req) {
   websocket::stream_base::timeout timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
   timeout.handshake_timeout = seconds(state_.config().read_timeout_s);
   timeout.idle_timeout = seconds(state_.config().read_timeout_s);  // pings at half of it keep a quiet peer alive
-  ws_.set_option(timeout);
-  ws_.read_message_max(max_message_bytes_);
-  ws_.set_option(
-      websocket::stream_base::decorator([](websocket::response_type& res) { res.set(http::field::server, "pdrd"); }));
-  ws_.async_accept(req, beast::bind_front_handler(&WebSocketConnection::on_accept, shared_from_this()));
+  std::visit(
+      [&](auto& ws) {
+        ws.set_option(timeout);
+        ws.read_message_max(max_message_bytes_);
+        ws.set_option(websocket::stream_base::decorator(
+            [](websocket::response_type& res) { res.set(http::field::server, "pdrd"); }));
+        ws.async_accept(req, beast::bind_front_handler(&WebSocketConnection::on_accept, shared_from_this()));
+      },
+      ws_);
 }
 
 void WebSocketConnection::on_accept(beast::error_code ec) {
   if (ec) return fail(ec, "websocket accept");
-  ws_.text(true);
+  std::visit([](auto& ws) { ws.text(true); }, ws_);
   state_.add_connection(shared_from_this());
   on_open();
   do_read();
@@ -40,7 +62,11 @@ void WebSocketConnection::on_accept(beast::error_code ec) {
 void WebSocketConnection::do_read() {
   if (reading_ || closed_ || read_paused()) return;
   reading_ = true;
-  ws_.async_read(buffer_, beast::bind_front_handler(&WebSocketConnection::on_read, shared_from_this()));
+  std::visit(
+      [this](auto& ws) {
+        ws.async_read(buffer_, beast::bind_front_handler(&WebSocketConnection::on_read, shared_from_this()));
+      },
+      ws_);
 }
 
 void WebSocketConnection::on_read(beast::error_code ec, std::size_t) {
@@ -71,8 +97,12 @@ std::string_view WebSocketConnection::compose(std::size_t& slots) {
 
 void WebSocketConnection::do_write() {
   const std::string_view message = compose(writing_);
-  ws_.async_write(net::buffer(message.data(), message.size()),
-                  beast::bind_front_handler(&WebSocketConnection::on_write, shared_from_this()));
+  std::visit(
+      [&](auto& ws) {
+        ws.async_write(net::buffer(message.data(), message.size()),
+                       beast::bind_front_handler(&WebSocketConnection::on_write, shared_from_this()));
+      },
+      ws_);
 }
 
 void WebSocketConnection::on_write(beast::error_code ec, std::size_t) {
@@ -93,7 +123,7 @@ void WebSocketConnection::on_write(beast::error_code ec, std::size_t) {
 }
 
 void WebSocketConnection::shut_down() {
-  net::post(ws_.get_executor(), [self = shared_from_this()] {
+  net::post(executor(), [self = shared_from_this()] {
     self->shutting_down_ = true;
     if (self->queue_.empty()) self->close_now();  // else on_write closes after the last message
   });
@@ -109,9 +139,13 @@ void WebSocketConnection::close_now() {
   if (closed_) return;
   mark_closed();
   // A pending read completes with websocket::error::closed once the peer answers.
-  ws_.async_close(websocket::close_code::going_away, [self = shared_from_this()](beast::error_code ec) {
-    if (ec) fail(ec, "websocket close");
-  });
+  std::visit(
+      [this](auto& ws) {
+        ws.async_close(websocket::close_code::going_away, [self = shared_from_this()](beast::error_code ec) {
+          if (ec) fail(ec, "websocket close");
+        });
+      },
+      ws_);
 }
 
 }  // namespace pdr::server

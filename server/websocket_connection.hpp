@@ -1,5 +1,5 @@
 #pragma once
-// One WebSocket connection on its connection's strand, whatever it carries: the handshake and
+// One WebSocket connection (ws or wss) on its connection's strand, whatever it carries: the handshake and
 // its timeouts, one read at a time, and one bounded write queue (one write in flight, the rest
 // queued). PhoneConnection (/v1/ingest) and DashboardConnection (/v1/subscribe) say what a
 // read means and what goes into the queue.
@@ -14,6 +14,9 @@
 #include "server/shared_state.hpp"
 
 namespace pdr::server {
+
+/// The WebSocket over an upgraded HTTP connection, plain or TLS.
+using WebSocketStream = std::variant<websocket::stream<beast::tcp_stream>, websocket::stream<TlsStream>>;
 
 class WebSocketConnection : public Connection, public std::enable_shared_from_this<WebSocketConnection> {
  public:
@@ -33,7 +36,7 @@ class WebSocketConnection : public Connection, public std::enable_shared_from_th
 
   /// `max_message_bytes`: the largest message the peer may send; `read_what`: how a failed
   /// read is logged.
-  WebSocketConnection(SharedState& state, tcp::socket&& socket, std::size_t max_message_bytes, const char* read_what);
+  WebSocketConnection(SharedState& state, HttpStream&& stream, std::size_t max_message_bytes, const char* read_what);
 
   /// Queues a message; it is written once those before it are.
   void send(std::shared_ptr<Slot> slot);
@@ -41,8 +44,11 @@ class WebSocketConnection : public Connection, public std::enable_shared_from_th
   /// read_paused().
   void do_read();
 
+  /// The connection's strand.
+  net::any_io_executor executor();
+
   SharedState& state_;
-  websocket::stream<beast::tcp_stream> ws_;
+  WebSocketStream ws_;
   net::io_context& home_;                    // the thread this connection runs on: a session it creates runs there too
   std::deque<std::shared_ptr<Slot>> queue_;  // its first writing_ slots are being written
   std::size_t writing_ = 0;

@@ -20,19 +20,6 @@ using pdr::protocol::IngestBatch;
 
 namespace {
 
-// Someone walking with the phone in front at two steps a second, for `seconds`, from `t0_s`.
-std::vector<pdr::RawSample> walk(double seconds, double t0_s = 10) {
-  std::vector<pdr::RawSample> samples;
-  for (int k = 0; k < static_cast<int>(seconds * 100); ++k) {
-    const double t = t0_s + k * 0.01;
-    const double bounce = 2.5 * std::sin(2 * std::numbers::pi * 2 * t);
-    samples.push_back({pdr::SensorType::Accelerometer, t, {0.3 * bounce, 0.2, 9.81 + bounce}});
-    samples.push_back({pdr::SensorType::Gyroscope, t + 0.002, {0.01, 0.0, 0.02 * std::sin(0.5 * t)}});
-    samples.push_back({pdr::SensorType::Magnetometer, t + 0.004, {20.0, 5.0, -40.0}});
-  }
-  return samples;
-}
-
 std::string drops(const std::string& reason) { return "pdrd_drops_total{reason=\"" + reason + "\"}"; }
 
 // The session took `batches` batches, each once (no gap counted), and stored each position

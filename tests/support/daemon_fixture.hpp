@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -144,6 +146,19 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(std::random_device{}()));
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// Someone walking with the phone in front at two steps a second, for `seconds`, from `t0_s`.
+inline std::vector<RawSample> walk(double seconds, double t0_s = 10) {
+  std::vector<RawSample> samples;
+  for (int k = 0; k < static_cast<int>(seconds * 100); ++k) {
+    const double t = t0_s + k * 0.01;
+    const double bounce = 2.5 * std::sin(2 * std::numbers::pi * 2 * t);
+    samples.push_back({SensorType::Accelerometer, t, {0.3 * bounce, 0.2, 9.81 + bounce}});
+    samples.push_back({SensorType::Gyroscope, t + 0.002, {0.01, 0.0, 0.02 * std::sin(0.5 * t)}});
+    samples.push_back({SensorType::Magnetometer, t + 0.004, {20.0, 5.0, -40.0}});
+  }
+  return samples;
 }
 
 inline std::vector<protocol::IngestBatch> make_batches(const std::string& user, const std::vector<RawSample>& samples,
