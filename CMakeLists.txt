@@ -69,6 +69,9 @@ find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # TLS: HTTPS and WSS
+# libmosquitto (Debian's libmosquitto-dev ships no CMake package): publishing to MQTT.
+find_path(MOSQUITTO_INCLUDE_DIR mosquitto.h REQUIRED)
+find_library(MOSQUITTO_LIBRARY mosquitto REQUIRED)
 
 # net: Asio and Beast compiled once (server/boost_sources.cpp) and the phone-side client of the
 # wire protocol, shared by pdrd and by `pdr replay` and `pdr load`, which need no SQLite.
@@ -83,7 +86,8 @@ file(GLOB PDR_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
 list(REMOVE_ITEM PDR_SERVER_SOURCES ${CMAKE_SOURCE_DIR}/server/main.cpp ${CMAKE_SOURCE_DIR}/server/boost_sources.cpp
                  ${CMAKE_SOURCE_DIR}/server/client.cpp)
 add_library(pdr_server STATIC ${PDR_SERVER_SOURCES})
-target_link_libraries(pdr_server PUBLIC pdr_protocol pdr_net spdlog::spdlog SQLite::SQLite3)
+target_link_libraries(pdr_server PUBLIC pdr_protocol pdr_net spdlog::spdlog SQLite::SQLite3 ${MOSQUITTO_LIBRARY})
+target_include_directories(pdr_server PRIVATE ${MOSQUITTO_INCLUDE_DIR})
 target_compile_definitions(pdr_server PUBLIC PDR_VERSION="${PROJECT_VERSION}")  # --version, pdrd_build_info
 # The web dashboard (clients/dashboard/) is compiled into pdr_server: an installed pdrd needs no path.
 file(GLOB PDR_DASHBOARD_FILES CONFIGURE_DEPENDS clients/dashboard/*)

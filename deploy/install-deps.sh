@@ -8,11 +8,11 @@
 #                                             # (deploy/run.sh: PDR_BUILD_TESTS=OFF)
 set -euo pipefail
 # What CMakeLists.txt REQUIRES with PDR_BUILD_TESTS=OFF: the build tools, Boost (Asio, Beast),
-# Eigen, nlohmann-json, libsvm, spdlog, SQLite and OpenSSL.
+# Eigen, nlohmann-json, libsvm, spdlog, SQLite, OpenSSL and libmosquitto.
 daemon=(
   cmake ninja-build g++
   libboost1.74-dev
-  libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev libsqlite3-dev libssl-dev
+  libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev libsqlite3-dev libssl-dev libmosquitto-dev
 )
 # The tests, the benchmarks, the format check and the fuzzers.
 tests=(
@@ -20,6 +20,7 @@ tests=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format  # tests/check-format.sh
   openssl       # the TLS test makes itself a certificate
+  mosquitto     # the MQTT test starts a broker of its own
   clang libclang-rt-14-dev  # tests/fuzz: libFuzzer and the sanitizer runtimes are in clang's runtime package
 )
 # The dashboard's browser test runs headless Chromium.

@@ -1,5 +1,7 @@
 #include "protocol/track_formats.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace pdr::protocol {
@@ -40,6 +42,31 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
                                 {"properties", {{"name", "track"}}}};
   features.insert(features.begin(), std::move(whole_track));
   return {{"type", "FeatureCollection"}, {"features", features}};
+}
+
+nlohmann::json owntracks_location(std::string_view user, const PositionEvent& position,
+                                  const std::optional<GeoPoint>& origin, std::int64_t unix_s) {
+  // tid: the two characters OwnTracks' maps print on the marker.
+  nlohmann::json out = {{"_type", "location"},
+                        {"tid", std::string(user.substr(0, 2))},
+                        {"tst", unix_s},
+                        {"user", user},
+                        {"t_s", position.t_s},
+                        {"east_m", position.east_m},
+                        {"north_m", position.north_m},
+                        {"heading_deg", position.heading_deg},
+                        {"height_m", position.height_m},
+                        {"state", to_string(position.mode.state)},
+                        {"pose", to_string(position.mode.pose)}};
+  if (origin) {
+    const GeoPoint g = to_geographic(*origin, {position.east_m, position.north_m});
+    out["lat"] = g.lat_deg;
+    out["lon"] = g.lon_deg;
+    // OwnTracks' acc and cog are integers; an accuracy under a metre still reads 1.
+    out["acc"] = std::max<std::int64_t>(1, std::llround(position.position_sigma_m));
+    out["cog"] = std::llround(std::fmod(position.heading_deg + 360.0, 360.0)) % 360;
+  }
+  return out;
 }
 
 }  // namespace pdr::protocol

@@ -1,9 +1,12 @@
 #pragma once
-// Serialising an estimated track: the CSV of `pdr run` and GeoJSON (offline export and the
-// daemon's track endpoint).
+// Serialising an estimated track: the CSV of `pdr run`, GeoJSON (offline export and the
+// daemon's track endpoint), and one position as an OwnTracks location (pdrd's MQTT messages).
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/local_frame.hpp"
@@ -20,5 +23,14 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
 /// A FeatureCollection: one LineString of the whole track plus one Point per step or stride
 /// with its properties. East/north metres are placed around `origin` (WGS-84).
 nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin, double clock_offset_s);
+
+/// One position of `user` as OwnTracks' location message (what its apps publish and what Home
+/// Assistant's and OwnTracks Recorder's readers take): `_type` "location", `tid`, `tst` (Unix
+/// seconds, `unix_s`), and with a site's `origin` `lat`, `lon` (WGS-84), `acc` (metres, the
+/// position's 1-sigma) and `cog` (degrees); without one these are left out, as a position
+/// relative to the walk's start has no place on the globe. pdrd's own fields come beside them:
+/// `user`, `t_s`, `east_m`, `north_m`, `heading_deg`, `height_m`, `state`, `pose`.
+nlohmann::json owntracks_location(std::string_view user, const PositionEvent& position,
+                                  const std::optional<GeoPoint>& origin, std::int64_t unix_s);
 
 }  // namespace pdr::protocol

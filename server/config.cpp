@@ -185,6 +185,13 @@ const std::vector<Setting>& settings() {
        PDR_LIST(sensorserver_types)},
       {"sensorserver-max-backoff-s", "longest wait between reconnection attempts to a SensorServer phone, seconds",
        PDR_SECONDS(sensorserver_max_backoff_s)},
+      {"mqtt-url",
+       "publish positions to this MQTT broker, mqtt://[USER[:PASSWORD]@]HOST[:PORT] (port 1883 by default; empty: "
+       "off)",
+       PDR_STRING(mqtt_url)},
+      {"mqtt-topic",
+       "topic of a user's positions, {user} standing for the id; e.g. owntracks/{user}/pdrd for OwnTracks readers",
+       PDR_STRING(mqtt_topic)},
       {"mode-model", "motion-mode model file from `pdr train` (empty: no recognition, Walking/Holding assumed)",
        PDR_STRING(mode_model)},
       {"log-level", "trace, debug, info, warn, error, critical or off", PDR_STRING(log_level)},
@@ -341,6 +348,41 @@ SensorServerPhone parse_sensor_server_phone(const std::string& entry) {
   throw ConfigError("sensorserver-phones: '" + entry + "' is not USER@HOST:PORT (e.g. alice@192.168.1.20:8080)");
 }
 
+MqttBroker parse_mqtt_url(const std::string& url) {
+  const auto fail = [&url](const std::string& why) {
+    return ConfigError("mqtt-url: '" + url + "' " + why + " (mqtt://[USER[:PASSWORD]@]HOST[:PORT])");
+  };
+  constexpr std::string_view scheme = "mqtt://";
+  if (url.rfind(scheme, 0) != 0) {
+    throw fail(url.rfind("mqtts://", 0) == 0 ? "asks for TLS, which pdrd does not speak to brokers yet"
+                                             : "does not start with mqtt://");
+  }
+  std::string rest = url.substr(scheme.size());
+  if (!rest.empty() && rest.back() == '/') rest.pop_back();
+  if (rest.find('/') != std::string::npos) throw fail("has a path");
+  MqttBroker broker;
+  if (const auto at = rest.rfind('@'); at != std::string::npos) {
+    const std::string credentials = rest.substr(0, at);
+    const auto colon = credentials.find(':');
+    broker.username = credentials.substr(0, colon);
+    if (colon != std::string::npos) broker.password = credentials.substr(colon + 1);
+    if (broker.username.empty()) throw fail("has a password but no user");
+    rest = rest.substr(at + 1);
+  }
+  if (const auto colon = rest.rfind(':'); colon != std::string::npos && rest.find(']', colon) == std::string::npos) {
+    const std::string port = rest.substr(colon + 1);
+    unsigned long v = 0;
+    const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), v);
+    if (ec != std::errc() || end != port.data() + port.size() || v == 0 || v > 65535) throw fail("has a bad port");
+    broker.port = static_cast<std::uint16_t>(v);
+    rest = rest.substr(0, colon);
+  }
+  if (rest.size() > 2 && rest.front() == '[' && rest.back() == ']') rest = rest.substr(1, rest.size() - 2);  // [::1]
+  if (rest.empty()) throw fail("has no host");
+  broker.host = rest;
+  return broker;
+}
+
 std::string help_text() {
   std::ostringstream out;
   out << "usage: pdrd [--config FILE] [--NAME VALUE]... [--print-config] [--version] [--help]\n\n"
@@ -428,6 +470,14 @@ void validate(const Config& config) {
     }
   }
   if (config.sensorserver_types.empty()) throw ConfigError("sensorserver-types: must not be empty");
+  if (!config.mqtt_url.empty()) parse_mqtt_url(config.mqtt_url);
+  // A topic per user: without {user} every walker would overwrite the others' retained position.
+  const auto user_at = config.mqtt_topic.find("{user}");
+  if (user_at == std::string::npos || config.mqtt_topic.find_first_of("+#") != std::string::npos ||
+      config.mqtt_topic.find("{user}", user_at + 1) != std::string::npos) {
+    throw ConfigError("mqtt-topic: '" + config.mqtt_topic +
+                      "' must hold {user} once and no MQTT wildcard (+ #), e.g. pdrd/{user}");
+  }
 }
 
 }  // namespace pdr::server

@@ -85,6 +85,11 @@ struct Config {
                                               "android.sensor.magnetic_field_uncalibrated"};
   double sensorserver_max_backoff_s = 30;  // reconnect delay doubles from 0.5 s up to this
 
+  // MQTT: each position is published, retained, to mqtt-topic at this broker,
+  // "mqtt://[USER[:PASSWORD]@]HOST[:PORT]" (port 1883 by default). Empty: off.
+  std::string mqtt_url;
+  std::string mqtt_topic = "pdrd/{user}";  // {user}: the walker's id
+
   // Motion-mode model file (written by `pdr train`; the project ships deploy/models/modes-default.json).
   // Empty: no recognition, every walk is taken as Walking with the phone held in front.
   std::string mode_model;
@@ -125,6 +130,15 @@ struct SensorServerPhone {
 };
 /// Throws ConfigError naming the entry.
 SensorServerPhone parse_sensor_server_phone(const std::string& entry);
+
+/// An mqtt-url, taken apart.
+struct MqttBroker {
+  std::string host;
+  std::uint16_t port = 1883;
+  std::string username, password;  // empty: none
+};
+/// Throws ConfigError naming the setting.
+MqttBroker parse_mqtt_url(const std::string& url);
 
 /// `pdrd --help`.
 std::string help_text();

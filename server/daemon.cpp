@@ -11,6 +11,7 @@
 #include "server/http_session.hpp"
 #include "server/hyperimu_listener.hpp"
 #include "server/listener.hpp"
+#include "server/mqtt_publisher.hpp"
 #include "server/sensor_server_connector.hpp"
 #include "server/shared_state.hpp"
 #include "server/tls_detector.hpp"
@@ -89,6 +90,11 @@ int run_daemon(const Config& config) {
         state, tcp::endpoint(address, config.hyperimu_port),
         [&state](tcp::socket socket) { std::make_shared<HyperImuConnection>(state, std::move(socket))->run(); });
   }
+  std::shared_ptr<MqttPublisher> mqtt;
+  if (!config.mqtt_url.empty()) {
+    mqtt = std::make_shared<MqttPublisher>(config, state.metrics(), io.control());
+    state.subscribe(mqtt);
+  }
   std::vector<std::shared_ptr<SensorServerConnector>> sensor_server_phones;
   for (const auto& entry : config.sensorserver_phones) {
     sensor_server_phones.push_back(std::make_shared<SensorServerConnector>(state, parse_sensor_server_phone(entry)));
@@ -116,6 +122,7 @@ int run_daemon(const Config& config) {
     udp_listener->stop();
     if (hyperimu_listener) hyperimu_listener->stop();
     for (const auto& phone : sensor_server_phones) phone->stop();
+    if (mqtt) mqtt->stop();
     idle_flush->cancel();
     state.park_all([&] {
       store.flush();  // every ack is now queued on its connection
@@ -135,6 +142,7 @@ int run_daemon(const Config& config) {
   hyperimu_listener.reset();
   sensor_server_phones.clear();
   state.drop_sessions();
+  mqtt.reset();  // after the last position was published; its retry timer is on `io`
   io_owner.reset();
   spdlog::info("pdrd stopped; store flushed ({} commits)", store.stats().commits);
   return 0;

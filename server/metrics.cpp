@@ -93,10 +93,15 @@ std::string Metrics::render() const {
   single(out, "pdrd_sessions_live", "gauge", "Users with a pipeline in memory.", sessions_live);
   single(out, "pdrd_users_known", "gauge", "Users seen since start (live or idle).", users_known);
   single(out, "pdrd_connections", "gauge", "Open HTTP and WebSocket connections.", connections);
-  single(out, "pdrd_subscribers", "gauge", "Dashboard subscriptions.", subscribers);
+  single(out, "pdrd_subscribers", "gauge", "Dashboard subscriptions, and the MQTT publisher.", subscribers);
   single(out, "pdrd_subscriber_queue_depth", "gauge", "Messages queued for dashboards, all together.",
          subscriber_queue_depth);
   single(out, "pdrd_ack_queue_depth", "gauge", "Batches waiting for their ack, all phones together.", ack_queue_depth);
+  single(out, "pdrd_mqtt_connected", "gauge", "1 while connected to mqtt-url's broker.", mqtt_connected);
+  single(out, "pdrd_mqtt_published_total", "counter", "Positions published to MQTT.", mqtt_published);
+  header(out, "pdrd_mqtt_unsent_total", "counter", "Positions not published to MQTT, by reason.");
+  line(out, "pdrd_mqtt_unsent_total", "{reason=\"offline\"}", static_cast<double>(mqtt_unsent_offline.load(relaxed)));
+  line(out, "pdrd_mqtt_unsent_total", "{reason=\"backlog\"}", static_cast<double>(mqtt_unsent_backlog.load(relaxed)));
   header(out, "pdrd_drops_total", "counter", "Input not used, by reason.");
   for (std::size_t i = static_cast<std::size_t>(DropReason::too_large); i < drops.size(); ++i) {
     line(out, "pdrd_drops_total", "{reason=\"" + std::string(drop_name(static_cast<DropReason>(i))) + "\"}",

@@ -71,6 +71,10 @@ struct Metrics {
   std::atomic<std::int64_t> subscribers{0};
   std::atomic<std::int64_t> subscriber_queue_depth{0};  // messages queued, all dashboards
   std::atomic<std::int64_t> ack_queue_depth{0};         // batches awaiting their ack, all phones
+  std::atomic<std::int64_t> mqtt_connected{0};          // 1 while the MQTT broker has pdrd connected
+  std::atomic<std::uint64_t> mqtt_published{0};         // positions handed to the broker's connection
+  std::atomic<std::uint64_t> mqtt_unsent_offline{0};    // not published: the broker was not connected
+  std::atomic<std::uint64_t> mqtt_unsent_backlog{0};    // not published: too many still waiting to go out
   std::array<std::atomic<std::uint64_t>, static_cast<std::size_t>(DropReason::count_)> drops{};
   LatencyHistogram ingest_latency;  // batch read -> its events published to subscribers
   LatencyHistogram commit_latency;  // batch read -> its results committed (the ack can go)

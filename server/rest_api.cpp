@@ -88,7 +88,8 @@ bool known_user(SharedState& state, const std::string& user) {
 // order after what the session stored before, every row of the store.
 HttpResponse delete_user(SharedState& state, const std::string& user, const HttpRequest& request) {
   if (!request.answer_later) return json_error(500, "internal", "DELETE needs an asynchronous answer");
-  auto answer = [respond = request.answer_later, user](bool committed) {
+  auto answer = [&state, respond = request.answer_later, user](bool committed) {
+    if (committed) state.forget_everywhere(user);  // the MQTT broker's retained position too
     respond(committed ? ok({{"user", user}, {"deleted", true}})
                       : json_error(503, "store_unavailable", "the store could not commit the deletion"));
   };

@@ -123,6 +123,12 @@ void SharedState::publish(const std::string& user, bool is_position,
   }
 }
 
+void SharedState::forget_everywhere(const std::string& user) {
+  for (const auto& w : *subscribers_.load()) {
+    if (auto s = w.lock()) s->forget(user);
+  }
+}
+
 bool SharedState::authorized(Role role, std::string_view token) const {
   if (!config_.admin_token.empty() && token == config_.admin_token) return true;
   auto in = [&](const std::vector<std::string>& tokens) {

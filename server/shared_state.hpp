@@ -31,6 +31,8 @@ class Subscriber {
   virtual bool wants(const std::string& user) const = 0;
   /// Any thread. Positions of one user may replace each other in the subscriber's queue.
   virtual void deliver(const std::string& user, bool is_position, std::shared_ptr<const std::string> message) = 0;
+  /// Any thread: the user's data was deleted; a subscriber that keeps some elsewhere drops it.
+  virtual void forget(const std::string& user) { (void)user; }
 };
 
 /// A connection that closes politely when the daemon stops (WebSocket: a close frame).
@@ -79,6 +81,8 @@ class SharedState {
   void unsubscribe(const Subscriber* subscriber);
   /// Hands one serialized event to every subscriber that wants the user's events.
   void publish(const std::string& user, bool is_position, const std::shared_ptr<const std::string>& message);
+  /// Tells every subscriber that the user's data was deleted.
+  void forget_everywhere(const std::string& user);
 
   /// True when `token` grants `role` (admin grants everything, as do empty token lists).
   bool authorized(Role role, std::string_view token) const;

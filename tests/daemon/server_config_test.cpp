@@ -27,6 +27,16 @@ std::string error_of(std::vector<const char*> args, std::vector<const char*> env
   return "";
 }
 
+// What validate() says of the configuration the flags make ("" when it passes).
+std::string invalid(std::vector<const char*> args) {
+  try {
+    validate(parse(std::move(args)).config);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 TEST(ServerConfigTest, DefaultsWorkAndAreLoopbackOnly) {
@@ -74,6 +84,29 @@ TEST(ServerConfigTest, RejectsBadValuesNamingTheSetting) {
   bad = Config{};
   bad.admin_token = "has space";
   EXPECT_THROW(validate(bad), ConfigError);
+}
+
+TEST(ServerConfigTest, MqttUrlIsTakenApartAndBadOnesAreNamed) {
+  const MqttBroker full = parse_mqtt_url("mqtt://pdrd:s3cret@broker.lan:8883");
+  EXPECT_EQ(full.host, "broker.lan");
+  EXPECT_EQ(full.port, 8883);
+  EXPECT_EQ(full.username, "pdrd");
+  EXPECT_EQ(full.password, "s3cret");
+  const MqttBroker plain = parse_mqtt_url("mqtt://127.0.0.1/");
+  EXPECT_EQ(plain.host, "127.0.0.1");
+  EXPECT_EQ(plain.port, 1883);
+  EXPECT_TRUE(plain.username.empty());
+  EXPECT_EQ(parse_mqtt_url("mqtt://[::1]:1884").host, "::1");
+  EXPECT_EQ(parse_mqtt_url("mqtt://[::1]").port, 1883);
+  EXPECT_NE(invalid({"--mqtt-url", "mqtts://broker"}).find("TLS"), std::string::npos);
+  for (const char* bad : {"broker:1883", "mqtt://", "mqtt://h:0", "mqtt://h:x", "mqtt://h/topic", "mqtt://:pw@h"}) {
+    EXPECT_NE(invalid({"--mqtt-url", bad}).find("mqtt-url"), std::string::npos) << bad;
+  }
+  for (const char* bad : {"pdrd/all", "pdrd/{user}/{user}", "pdrd/+/{user}", "#/{user}"}) {
+    EXPECT_NE(invalid({"--mqtt-topic", bad}).find("mqtt-topic"), std::string::npos) << bad;
+  }
+  EXPECT_EQ(invalid({"--mqtt-topic", "owntracks/{user}/pdrd"}), "");
+  EXPECT_NE(invalid({"--tls-key", "key.pem"}).find("set both, or neither"), std::string::npos);
 }
 
 TEST(ServerConfigTest, GeoOriginIsLatitudeCommaLongitude) {

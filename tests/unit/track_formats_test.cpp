@@ -46,3 +46,28 @@ TEST(TrackFormatsTest, GeoJsonPlacesPointsAroundTheOrigin) {
   EXPECT_NEAR(en.y(), 2.5, 1e-6);
   EXPECT_EQ(j["features"][1]["properties"]["pose"], "Pocket");
 }
+
+TEST(TrackFormatsTest, OwnTracksLocationHasLatLonOnlyWhereTheSiteIsPlaced) {
+  PositionEvent p = two_strides()[1];
+  p.position_sigma_m = 2.6;
+  p.heading_deg = -90.4;  // the pipeline's range is (-180, 180]; OwnTracks' cog is 0-359
+  const GeoPoint origin{49.46, 11.11};
+  const auto placed = protocol::owntracks_location("alice", p, origin, 1766000000);
+  EXPECT_EQ(placed["_type"], "location");
+  EXPECT_EQ(placed["tid"], "al");
+  EXPECT_EQ(placed["tst"], 1766000000);
+  EXPECT_EQ(placed["acc"], 3);
+  EXPECT_EQ(placed["cog"], 270);
+  EXPECT_EQ(placed["user"], "alice");
+  EXPECT_EQ(placed["east_m"], 1.0);
+  EXPECT_EQ(placed["pose"], "Pocket");
+  const Eigen::Vector2d en = to_local(origin, {placed["lat"].get<double>(), placed["lon"].get<double>()});
+  EXPECT_NEAR(en.x(), 1.0, 1e-6);
+  EXPECT_NEAR(en.y(), 2.5, 1e-6);
+
+  const auto relative = protocol::owntracks_location("b", p, std::nullopt, 1766000000);
+  EXPECT_EQ(relative["_type"], "location");
+  EXPECT_EQ(relative["tid"], "b");
+  for (const char* key : {"lat", "lon", "acc", "cog"}) EXPECT_FALSE(relative.contains(key)) << key;
+  EXPECT_EQ(relative["north_m"], 2.5);
+}
