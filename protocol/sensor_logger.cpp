@@ -91,35 +91,59 @@ void read_xyz(const std::vector<const json*>& entries, SensorType sensor, Sensor
   }
 }
 
+// Readings of one stream by time, kept only while their times increase.
+using TimedReadings = std::vector<std::pair<std::int64_t, Eigen::Vector3d>>;
+
+// The entries' readings whose times increase; returns how many others were left out.
+std::size_t increasing(const std::vector<const json*>& entries, TimedReadings& out) {
+  std::size_t left_out = 0;
+  for (const json* e : entries) {
+    const auto t = time_ns(*e);
+    const auto v = values(*e, {"x", "y", "z"});
+    if (t && v && (out.empty() || *t > out.back().first)) {
+      out.emplace_back(*t, *v);
+    } else {
+      ++left_out;
+    }
+  }
+  return left_out;
+}
+
+// The latest of `readings` at or before `t` and at most `max_age_ns` older, or null. `at`
+// keeps its place between calls: times mostly increase, so it moves forward (a backward
+// time still finds the right one, at the cost of a short search back).
+const Eigen::Vector3d* latest(const TimedReadings& readings, std::int64_t t, std::int64_t max_age_ns, std::size_t& at) {
+  while (at + 1 < readings.size() && readings[at + 1].first <= t) ++at;
+  while (at > 0 && readings[at].first > t) --at;
+  if (readings.empty() || readings[at].first > t || t - readings[at].first > max_age_ns) return nullptr;
+  return &readings[at].second;
+}
+
 // iOS (and Android phones asked for no total acceleration) send acceleration without
 // gravity plus gravity: their sum is the accelerometer's reading. Each acceleration takes
 // the latest gravity at or before its time (iOS gives both at the same times).
 void read_acceleration_plus_gravity(const Entries& entries, SensorLoggerPush& push) {
-  std::vector<std::pair<std::int64_t, Eigen::Vector3d>> gravity;
-  for (const json* e : entries.gravity) {
-    const auto t = time_ns(*e);
-    const auto v = values(*e, {"x", "y", "z"});
-    if (t && v && (gravity.empty() || *t > gravity.back().first)) {
-      gravity.emplace_back(*t, *v);
-    } else {
-      ++push.dropped;
-    }
-  }
+  TimedReadings gravity;
+  push.dropped += increasing(entries.gravity, gravity);
   std::size_t g = 0;
   for (const json* e : entries.accelerometer) {
     const auto t = time_ns(*e);
     const auto v = values(*e, {"x", "y", "z"});
-    if (t) {
-      // Gravity times only increase: move forward to the latest one not after t (a backward
-      // acceleration time still finds the right one, at the cost of a short search back).
-      while (g + 1 < gravity.size() && gravity[g + 1].first <= *t) ++g;
-      while (g > 0 && gravity[g].first > *t) --g;
-    }
-    if (!t || !v || gravity.empty() || gravity[g].first > *t) {
+    const Eigen::Vector3d* down = t ? latest(gravity, *t, std::numeric_limits<std::int64_t>::max(), g) : nullptr;
+    if (!v || !down) {
       ++push.dropped;
       continue;
     }
-    push.readings.push_back({SensorType::Accelerometer, *t, *v + gravity[g].second});
+    push.readings.push_back({SensorType::Accelerometer, *t, *v + *down});
+  }
+  push.summed_gravity = !entries.accelerometer.empty();
+  // The evidence of the gravity's sign: each gravity reading against the latest calibrated
+  // field at most 100 ms before it.
+  TimedReadings field;
+  increasing(entries.magnetometer, field);  // its bad entries are counted where it is read, or ignored
+  std::size_t f = 0;
+  for (const auto& [t, g_value] : gravity) {
+    if (const auto* m = latest(field, t, 100'000'000, f)) push.gravity_sign.add(g_value, *m);
   }
 }
 
@@ -165,6 +189,7 @@ Parsed<SensorLoggerPush> parse_sensor_logger(std::string_view body) {
     }
     if (auto* list = entries.of(name->get<std::string>())) {
       list->push_back(&e);
+      push.android_fields = push.android_fields || e.contains("accuracy");
     } else {
       ++push.ignored;
     }

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/gravity_sign.hpp"
 #include "protocol/sample_assembler.hpp"
 #include "protocol/wire_messages.hpp"
 
@@ -27,6 +28,14 @@ struct SensorLoggerPush {
   std::vector<AppReading> readings;
   std::size_t ignored = 0;  // entries of sensors pdrd does not use (location, battery, ...)
   std::size_t dropped = 0;  // entries of used sensors with a missing, mistyped or non-finite field
+  /// The acceleration came as `accelerometer` + `gravity` (iOS; Android phones without total
+  /// acceleration). On iOS both are turned round (gravity reads down) unless the app's
+  /// "Standardise Units & Frames" is on, and nothing in the push says which: `gravity_sign`
+  /// holds this push's evidence (its gravity against the device-calibrated `magnetometer`),
+  /// `android_fields` whether an entry had the `accuracy` only Android's entries carry.
+  bool summed_gravity = false;
+  bool android_fields = false;
+  GravitySign gravity_sign;
 };
 
 /// Errors: too_large, malformed_json, wrong_type (not an object; payload not an array;

@@ -15,6 +15,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "core/gravity_sign.hpp"
 #include "protocol/sample_assembler.hpp"
 #include "server/user_session.hpp"
 
@@ -33,6 +34,16 @@ struct AppInput {
   /// not after the last one taken is a repeat and is not used again.
   std::optional<std::uint64_t> message_id;
   std::string token;  // the phone token it came with (server/shared_state.hpp, admit_live); "" for none
+  /// Set where the acceleration's sign is in doubt (Sensor Logger's accelerometer + gravity,
+  /// core/gravity_sign.hpp): this input's evidence, and the sign to take where the device's
+  /// evidence cannot tell. The first kFramesEvidence of an app session is held back until
+  /// its evidence is in; acceleration whose gravity reads down is turned round into
+  /// Android's frame, the pipeline's.
+  struct GravityDoubt {
+    GravitySign evidence;
+    int until_decided = 1;
+  };
+  std::optional<GravityDoubt> gravity_doubt{};
 };
 
 class AppIngest {
@@ -55,6 +66,9 @@ class AppIngest {
   /// Longer than any app's push interval (Sensor Logger's default is 1 s), so that a
   /// device still sending is never cut between two pushes.
   static constexpr std::chrono::seconds kIdleFlush{5};
+  /// Of app time: a verdict on a shorter stretch is wrong now and then where a magnet is near
+  /// (tests/dataset/gravity_sign_dataset_test.cpp); positions start this much later.
+  static constexpr double kFramesEvidenceS = 5;
   /// Drops every device and its session reference (after the io_context stopped).
   void forget_devices();
 
@@ -69,8 +83,17 @@ class AppIngest {
     Transport transport = Transport::sensor_logger;  // of the last readings
     std::string token;                               // of the last readings
     std::chrono::steady_clock::time_point last_input;
+    // Where the acceleration's sign is in doubt: the app session's evidence, its readings
+    // until the evidence is in, then the sign (+1 as sent, -1 turned round).
+    GravitySign gravity_evidence;
+    int gravity_prior = 1;
+    std::vector<protocol::AppReading> held_for_frames;
+    int gravity_verdict = 0;
   };
   void hand_over(Device& device, std::vector<protocol::IngestBatch>& batches);
+  static void add(Device& device, std::span<const protocol::AppReading> readings, int acceleration_sign);
+  /// Decides the sign from what the device's app session has shown, and adds what was held.
+  void release_held(Device& device, const std::string& id);
 
   SharedState& state_;
   std::mutex mutex_;

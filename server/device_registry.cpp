@@ -43,6 +43,12 @@ void DeviceRegistry::refused(const std::string& device, const std::string& user,
   d.last_error_unix_s = now;
 }
 
+void DeviceRegistry::frames(const std::string& device, const std::string& user, Transport transport, std::string how) {
+  const double now = unix_now_s();
+  std::lock_guard lock(mutex_);
+  entry(device, user, transport, now).frames = std::move(how);
+}
+
 std::vector<DeviceReport> DeviceRegistry::reports() const {
   std::lock_guard lock(mutex_);
   std::vector<DeviceReport> out;

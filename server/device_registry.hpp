@@ -24,6 +24,7 @@ struct DeviceReport {
   std::uint64_t refused = 0;   // samples, readings, lines or messages refused
   std::string last_error;      // why the last refusal, in words; empty when none
   double last_error_unix_s = 0;
+  std::string frames;  // how its axes were read, where the app does not say (Sensor Logger on iOS)
 };
 
 class DeviceRegistry {
@@ -34,6 +35,8 @@ class DeviceRegistry {
   void accepted(const std::string& device, const std::string& user, Transport transport, std::uint64_t count);
   void refused(const std::string& device, const std::string& user, Transport transport, std::uint64_t count,
                std::string why);
+  /// How the device's axes are read, in words.
+  void frames(const std::string& device, const std::string& user, Transport transport, std::string how);
   /// Every device, by id.
   std::vector<DeviceReport> reports() const;
 

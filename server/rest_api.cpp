@@ -371,7 +371,8 @@ HttpResponse devices(SharedState& state) {
                     {"accepted", d.accepted},
                     {"refused", d.refused},
                     {"last_error", d.last_error.empty() ? json(nullptr) : json(d.last_error)},
-                    {"last_error_unix_s", d.last_error.empty() ? json(nullptr) : json(d.last_error_unix_s)}});
+                    {"last_error_unix_s", d.last_error.empty() ? json(nullptr) : json(d.last_error_unix_s)},
+                    {"frames", d.frames.empty() ? json(nullptr) : json(d.frames)}});
   }
   return ok({{"devices", std::move(list)}});
 }

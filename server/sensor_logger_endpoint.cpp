@@ -39,9 +39,11 @@ HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& re
     state.metrics().drop(DropReason::unauthorized);
     return json_error(403, "forbidden", "this token may not stream for " + user);
   }
-  const auto outcome =
-      state.app_ingest().ingest({Transport::sensor_logger, user, device, protocol::sanitize_id(push.session_id),
-                                 push.readings, push.message_id, *token});
+  AppInput input{Transport::sensor_logger, user,   device,      protocol::sanitize_id(push.session_id), push.readings,
+                 push.message_id,          *token, std::nullopt};
+  // Before a verdict, a push without Android's `accuracy` is taken as iOS's default frame.
+  if (push.summed_gravity) input.gravity_doubt = {push.gravity_sign, push.android_fields ? 1 : -1};
+  const auto outcome = state.app_ingest().ingest(input);
   if (outcome == AppIngest::Outcome::refused) {
     return json_error(503, "too_many_users", "the server's user limit is reached");
   }

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -301,6 +302,99 @@ TEST(ServerAdaptersTest, DevicesSayWhyAHyperImuPhoneIsRefused) {
   EXPECT_EQ(device.at("last_error"),
             "11 values per line, hyperimu-format 'timestamp,accelerometer,gyroscope,magnetometer' expects 10: set "
             "hyperimu-format (or the phone's hyperimu-device-formats) to the app's sensors in its order");
+  std::filesystem::remove_all(dir);
+}
+
+// Sensor Logger on iOS sends acceleration without gravity plus gravity, both turned round
+// unless its "Standardise Units & Frames" is on (off by default), and nothing in the push
+// says which. The same walk pushed as Android's total acceleration, as iOS with the switch
+// on and as iOS with it off must give one track: pdrd tells the frames from the magnetic
+// dip (the walk's field points below the horizon, as in the north), and without the
+// calibrated field to tell, takes the app's default.
+TEST(ServerAdaptersTest, SensorLoggerOnIosGivesOneTrackWhateverItsFramesSwitch) {
+  const auto samples = walk(30);
+  // Gravity of 8 m/s^2 up the screen: acc - g + g is acc again to the bit (Sterbenz), so that
+  // the three tracks can be compared exactly.
+  const Eigen::Vector3d g{0, 0, 8};
+  enum class App { android, ios_standardised, ios_default, ios_default_raw_field_only };
+  const auto pushes = [&](App app) {
+    std::vector<std::string> out;
+    const double t0 = samples.front().t_s;
+    json payload = json::array();
+    std::size_t k = 0;
+    const auto xyz = [](const Eigen::Vector3d& v) { return json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; };
+    for (std::size_t i = 0; i <= samples.size(); ++i) {
+      if (i == samples.size() || samples[i].t_s >= t0 + static_cast<double>(k + 1)) {
+        out.push_back(json{{"messageId", k}, {"sessionId", "s1"}, {"deviceId", "phone"}, {"payload", payload}}.dump());
+        payload = json::array();
+        ++k;
+        if (i == samples.size()) break;
+      }
+      const auto& s = samples[i];
+      const std::int64_t t = kUtcBaseNs + ns_of(s.t_s);
+      if (s.sensor == SensorType::Accelerometer) {
+        if (app == App::android) {
+          payload.push_back({{"name", "totalacceleration"}, {"time", t}, {"values", xyz(s.value)}, {"accuracy", 3}});
+        } else {
+          const double turn = app == App::ios_standardised ? 1 : -1;
+          payload.push_back({{"name", "accelerometer"}, {"time", t}, {"values", xyz(turn * (s.value - g))}});
+          payload.push_back({{"name", "gravity"}, {"time", t}, {"values", xyz(turn * g)}});
+        }
+      } else if (s.sensor == SensorType::Gyroscope) {
+        payload.push_back({{"name", "gyroscope"}, {"time", t}, {"values", xyz(s.value)}});
+      } else {
+        payload.push_back({{"name", "magnetometeruncalibrated"}, {"time", t}, {"values", xyz(s.value)}});
+        if (app != App::ios_default_raw_field_only) {
+          payload.push_back({{"name", "magnetometer"}, {"time", t}, {"values", xyz(s.value)}});
+        }
+      }
+    }
+    return out;
+  };
+  const auto dir = fresh_dir("pdrd-sensorlogger-ios");
+  Daemon daemon(dir);
+  const std::map<std::string, App> users{{"andy", App::android},
+                                         {"ines", App::ios_standardised},
+                                         {"iris", App::ios_default},
+                                         {"ivan", App::ios_default_raw_field_only}};
+  for (const auto& [user, app] : users) {
+    const std::string target = std::string("/v1/ingest/sensorlogger?token=") + kPhoneToken + "&user=" + user;
+    for (auto body : pushes(app)) {
+      body.replace(body.find("\"phone\""), 7, "\"phone-" + user + "\"");  // a device per user
+      const auto r = pdr::client::http_request(kHost, daemon.http_port, "POST", target, body);
+      ASSERT_EQ(r.status, 200) << r.body;
+    }
+  }
+  // A session shorter than the evidence pdrd waits for: the app stops pushing, and what was
+  // held reaches the pipeline all the same.
+  const auto short_session = pushes(App::ios_default);
+  for (std::size_t k = 0; k < 3; ++k) {
+    std::string body = short_session[k];
+    body.replace(body.find("\"phone\""), 7, "\"phone-isla\"");
+    const std::string target = std::string("/v1/ingest/sensorlogger?token=") + kPhoneToken + "&user=isla";
+    ASSERT_EQ(pdr::client::http_request(kHost, daemon.http_port, "POST", target, body).status, 200);
+  }
+  for (const auto& [user, app] : users) wait_for_samples(daemon, user, samples.size());
+  std::size_t short_samples = 0;
+  for (const auto& r : samples) short_samples += r.t_s < samples.front().t_s + 3;
+  EXPECT_EQ(wait_for_samples(daemon, "isla", short_samples).at("samples_in"), short_samples);
+  const auto android = stored_positions(daemon, "andy");
+  ASSERT_GE(android.size(), 40u);
+  expect_same_positions(stored_positions(daemon, "ines"), android, "iOS, Standardise Units & Frames on");
+  expect_same_positions(stored_positions(daemon, "iris"), android, "iOS, Standardise Units & Frames off");
+  // Without the calibrated field the dip cannot tell: iOS's default is taken.
+  expect_same_positions(stored_positions(daemon, "ivan"), android, "iOS, switch off, no calibrated field");
+
+  std::map<std::string, json> frames;
+  const json devices = daemon.get_json("/v1/devices");
+  for (const auto& d : devices.at("devices")) frames[d.at("user").get<std::string>()] = d.at("frames");
+  ASSERT_EQ(frames.size(), 5u) << devices;
+  EXPECT_TRUE(frames.at("andy").is_null());
+  EXPECT_NE(frames.at("ines").get<std::string>().find("taken as sent"), std::string::npos) << frames.at("ines");
+  EXPECT_NE(frames.at("iris").get<std::string>().find("turned round, by the magnetic dip"), std::string::npos)
+      << frames.at("iris");
+  EXPECT_NE(frames.at("ivan").get<std::string>().find("turned round, by default"), std::string::npos)
+      << frames.at("ivan");
   std::filesystem::remove_all(dir);
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using pdr::SensorType;
 using namespace pdr::protocol;
 
@@ -123,4 +125,31 @@ TEST(SensorLoggerTest, AccelerationWithoutGravityAloneIsNotUsable) {
   ASSERT_TRUE(parsed);
   EXPECT_TRUE(parsed.value->readings.empty());
   EXPECT_EQ(parsed.value->dropped, 1u);  // no gravity to add
+}
+
+TEST(SensorLoggerTest, GravityIsPairedWithTheCalibratedFieldForItsSign) {
+  // An iPhone upright in the north with the app's default frames: gravity reads down (-y),
+  // the field dips below the horizon (-y too).
+  const auto parsed = parse_sensor_logger(R"({"messageId": 0, "sessionId": "s", "deviceId": "iphone", "payload": [
+    {"name": "magnetometer", "time": 995000000, "values": {"x": 0.0, "y": -40.0, "z": 20.0}},
+    {"name": "magnetometer", "time": 1005000000, "values": {"x": 1.0, "y": -40.0, "z": 20.0}},
+    {"name": "magnetometeruncalibrated", "time": 1005000000, "values": {"x": 300.0, "y": 80.0, "z": -90.0}},
+    {"name": "gravity", "time": 1000000000, "values": {"x": 0.0, "y": -9.8, "z": 0.0}},
+    {"name": "gravity", "time": 1010000000, "values": {"x": 0.1, "y": -9.7, "z": 0.0}},
+    {"name": "gravity", "time": 1300000000, "values": {"x": 0.1, "y": -9.7, "z": 0.0}},
+    {"name": "accelerometer", "time": 1000000000, "values": {"x": 0.5, "y": 0.25, "z": -0.5}}]})");
+  ASSERT_TRUE(parsed) << parsed.error.detail;
+  const auto& push = *parsed.value;
+  EXPECT_TRUE(push.summed_gravity);
+  EXPECT_FALSE(push.android_fields);
+  // The third gravity reading's latest field is 295 ms old: not paired. The raw field, whose
+  // offset here outweighs the Earth's, is not used.
+  EXPECT_EQ(push.gravity_sign.pairs(), 2u);
+  EXPECT_NEAR(push.gravity_sign.mean_cosine(), 40.0 / std::hypot(40.0, 20.0), 0.01);
+
+  const auto android = parse_sensor_logger(kAndroidPush);
+  ASSERT_TRUE(android);
+  EXPECT_FALSE(android.value->summed_gravity);
+  EXPECT_TRUE(android.value->android_fields);
+  EXPECT_EQ(android.value->gravity_sign.pairs(), 0u);
 }
