@@ -7,6 +7,20 @@
 
 namespace pdr::server {
 
+namespace {
+
+// A label value as the exposition format quotes it.
+std::string label_value(const std::string& raw) {
+  std::string out;
+  for (const char c : raw) {
+    if (c == '\\' || c == '"') out += '\\';
+    out += c == '\n' ? std::string("\\n") : std::string(1, c);
+  }
+  return out;
+}
+
+}  // namespace
+
 DeviceReport& DeviceRegistry::entry(const std::string& device, const std::string& user, Transport transport,
                                     double now) {
   auto it = devices_.find(device);
@@ -55,6 +69,22 @@ std::vector<DeviceReport> DeviceRegistry::reports() const {
   out.reserve(devices_.size());
   for (const auto& [id, d] : devices_) out.push_back(d);
   return out;
+}
+
+std::string DeviceRegistry::render_metrics() const {
+  std::string accepted =
+      "# HELP pdrd_device_accepted_total Samples (phone apps: readings) taken, per device.\n"
+      "# TYPE pdrd_device_accepted_total counter\n";
+  std::string refused =
+      "# HELP pdrd_device_refused_total Samples, readings, lines or messages refused, per device "
+      "(why: GET /v1/devices).\n# TYPE pdrd_device_refused_total counter\n";
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, d] : devices_) {
+    const std::string labels = "{device=\"" + label_value(id) + "\",transport=\"" + label_value(d.transport) + "\"}";
+    accepted += "pdrd_device_accepted_total" + labels + " " + std::to_string(d.accepted) + "\n";
+    refused += "pdrd_device_refused_total" + labels + " " + std::to_string(d.refused) + "\n";
+  }
+  return accepted + refused;
 }
 
 }  // namespace pdr::server

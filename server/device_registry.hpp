@@ -39,6 +39,9 @@ class DeviceRegistry {
   void frames(const std::string& device, const std::string& user, Transport transport, std::string how);
   /// Every device, by id.
   std::vector<DeviceReport> reports() const;
+  /// pdrd_device_accepted_total and pdrd_device_refused_total, one series per device, in the
+  /// Prometheus exposition text.
+  std::string render_metrics() const;
 
  private:
   DeviceReport& entry(const std::string& device, const std::string& user, Transport transport, double now);

@@ -342,6 +342,7 @@ HttpResponse metrics(SharedState& state) {
       "# HELP pdrd_store_purged_rows_total Rows deleted for being older than retention-days.\n"
       "# TYPE pdrd_store_purged_rows_total counter\npdrd_store_purged_rows_total " +
       std::to_string(store.purged) + "\n";
+  body += state.devices().render_metrics();
   return {200, "text/plain; version=0.0.4", std::move(body), {}};
 }
 

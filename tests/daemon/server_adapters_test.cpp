@@ -299,6 +299,8 @@ TEST(ServerAdaptersTest, DevicesSayWhyAHyperImuPhoneIsRefused) {
   EXPECT_EQ(device.at("user"), "dan");
   EXPECT_EQ(device.at("transport"), "hyperimu");
   EXPECT_EQ(device.at("accepted"), 0);
+  EXPECT_EQ(metric(daemon, R"(pdrd_device_refused_total{device="hyperimu-127.0.0.1",transport="hyperimu"})"), 50u);
+  EXPECT_EQ(metric(daemon, R"(pdrd_device_accepted_total{device="hyperimu-127.0.0.1",transport="hyperimu"})"), 0u);
   EXPECT_EQ(device.at("last_error"),
             "11 values per line, hyperimu-format 'timestamp,accelerometer,gyroscope,magnetometer' expects 10: set "
             "hyperimu-format (or the phone's hyperimu-device-formats) to the app's sensors in its order");
