@@ -59,7 +59,9 @@ target_compile_definitions(pdr_io PRIVATE PDR_DEFAULT_DATASETS_DIR="${PDR_DATASE
 file(GLOB PDR_CLI_SOURCES CONFIGURE_DEPENDS clients/pdr/*.cpp)
 list(REMOVE_ITEM PDR_CLI_SOURCES ${CMAKE_SOURCE_DIR}/clients/pdr/main.cpp)
 add_library(pdr_cli STATIC ${PDR_CLI_SOURCES})
+find_package(CLI11 REQUIRED)  # clients/pdr/args.cpp
 target_link_libraries(pdr_cli PUBLIC pdr_io pdr_offline pdr_net)  # replay and load use server/client.hpp
+target_link_libraries(pdr_cli PRIVATE CLI11::CLI11)
 add_executable(pdr clients/pdr/main.cpp)
 target_link_libraries(pdr PRIVATE pdr_cli)
 target_compile_definitions(pdr PRIVATE PDR_VERSION="${PROJECT_VERSION}")  # pdr --version

@@ -8,11 +8,12 @@
 #                                             # (deploy/run.sh: PDR_BUILD_TESTS=OFF)
 set -euo pipefail
 # What CMakeLists.txt REQUIRES with PDR_BUILD_TESTS=OFF: the build tools, Boost (Asio, Beast),
-# Eigen, nlohmann-json, libsvm, spdlog, SQLite, OpenSSL and libmosquitto.
+# Eigen, nlohmann-json, libsvm, spdlog, SQLite, OpenSSL, libmosquitto and CLI11.
 daemon=(
   cmake ninja-build g++
   libboost1.74-dev
   libeigen3-dev nlohmann-json3-dev libsvm-dev libspdlog-dev libsqlite3-dev libssl-dev libmosquitto-dev
+  libcli11-dev
 )
 # The tests, the benchmarks, the format check and the fuzzers.
 tests=(

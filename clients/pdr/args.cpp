@@ -1,43 +1,51 @@
 #include "clients/pdr/args.hpp"
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 
 namespace pdr::cli {
 
-std::set<std::string> operator+(std::set<std::string> a, const std::set<std::string>& b) {
-  a.insert(b.begin(), b.end());
+Options operator+(Options a, const Options& b) {
+  a.insert(a.end(), b.begin(), b.end());
   return a;
 }
 
-Args::Args(const std::vector<std::string>& words, const std::set<std::string>& valued,
-           const std::set<std::string>& flags) {
-  for (const auto& w : words) {
-    if (w != "--help" && w != "-h") continue;
-    std::string listing = "options:";
-    for (const auto& name : valued) listing += " --" + name + " VALUE";
-    for (const auto& name : flags) listing += " --" + name;
-    throw HelpRequested(valued.empty() && flags.empty() ? "no options" : listing);
+Args::Args(const std::vector<std::string>& words, const Options& options) {
+  CLI::App app;
+  app.set_help_flag("-h,--help", "this list");
+  app.add_option("ARGS", positionals_)->group("");  // the command's usage line names them
+  std::vector<std::pair<const Option*, CLI::Option*>> declared;
+  for (const auto& o : options) {
+    CLI::Option* added = o.value.empty() ? app.add_flag("--" + o.name)->description(o.help)
+                                         : app.add_option("--" + o.name, o.help)->type_name(o.value);
+    declared.emplace_back(&o, added);
   }
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    const std::string& w = words[i];
-    if (w.size() <= 2 || w.rfind("--", 0) != 0) {
-      positionals_.push_back(w);
-      continue;
+  for (const auto& w : words) {
+    if (w == "--help" || w == "-h") {
+      // The options only: the command's own usage line says the rest.
+      std::string help = app.help();
+      help.erase(0, std::min(help.find("Options:"), help.size()));
+      help.erase(help.find_last_not_of('\n') + 1);
+      throw HelpRequested(help);
     }
-    std::string name = w.substr(2);
-    std::optional<std::string> value;
-    if (const auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name.resize(eq);
+    // CLI11 would take --json=yes as a flag's value; a flag has none.
+    for (const auto& o : options) {
+      if (o.value.empty() && w.rfind("--" + o.name + "=", 0) == 0) throw UsageError("--" + o.name + " takes no value");
     }
-    if (valued.count(name)) {
-      if (!value && i + 1 >= words.size()) throw UsageError("option --" + name + " needs a value");
-      options_[name] = value ? *value : words[++i];
-    } else if (flags.count(name)) {
-      if (value) throw UsageError("option --" + name + " takes no value");
-      flags_.insert(name);
+  }
+  std::vector<std::string> reversed(words.rbegin(), words.rend());  // as CLI11 takes them
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(std::string(e.what()) + " (--help lists the options)");
+  }
+  for (const auto& [o, added] : declared) {
+    if (added->count() == 0) continue;
+    if (o->value.empty()) {
+      flags_.insert(o->name);
     } else {
-      throw UsageError("unknown option --" + name + " (--help lists the options)");
+      options_[o->name] = added->as<std::string>();
     }
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
-// Command-line arguments of one `pdr` subcommand: positionals, `--name value` options and
-// `--flag` switches. Every subcommand declares its options and flags, so that a mistyped
-// one is an error before any work starts, and `--help` lists them.
+// Command-line arguments of one `pdr` subcommand: positionals, `--name VALUE` options and
+// `--flag` switches, parsed by CLI11. Every subcommand declares its options with a line of
+// help each, so that a mistyped one is an error before any work starts and `--help` says
+// what each does. CLI11 stays inside args.cpp: the commands see only this.
 
 #include <map>
 #include <optional>
@@ -21,15 +22,23 @@ struct HelpRequested : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The union of two sets of option names.
-std::set<std::string> operator+(std::set<std::string> a, const std::set<std::string>& b);
+/// One option: `--name VALUE`, `value` naming what it takes (e.g. "FILE"); or, with `value`
+/// empty, a flag. `help`: what it does, and its default.
+struct Option {
+  std::string name;
+  std::string value;
+  std::string help;
+};
+using Options = std::vector<Option>;
+/// Both commands' options (those shared by several commands, added to one's own).
+Options operator+(Options a, const Options& b);
 
 class Args {
  public:
-  /// Parses argv after the subcommand name. Options in `valued` consume the next word (or
-  /// take `--name=value`), the ones in `flags` none. Throws UsageError for a missing value,
-  /// an option in neither set or a flag given a value; HelpRequested for --help or -h.
-  Args(const std::vector<std::string>& words, const std::set<std::string>& valued, const std::set<std::string>& flags);
+  /// Parses argv after the subcommand name. Throws UsageError for a missing value, an
+  /// undeclared option or a flag given a value; HelpRequested for --help or -h, whatever
+  /// else the words hold.
+  Args(const std::vector<std::string>& words, const Options& options);
 
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }

@@ -82,7 +82,9 @@ json fit_json(const StrideFit& fit) {
 }  // namespace
 
 int cmd_calibrate_stride(const Words& words) {
-  const Args args(words, {"pose", "out"}, {"json"});
+  const Args args(words, {{"pose", "P", "take every walk as this pose: Holding, Calling, Swinging or Pocket"},
+                          {"out", "FILE", "write the fitted parameters there (JSON), for pdr steps --stride-params"},
+                          {"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1000, "pdr calibrate-stride RECORDING... [--pose P] [--out params.json] [--json]");
   const std::optional<Pose> forced = pose_option(args);
   if (const auto out = args.option("out")) io::check_writable(*out);

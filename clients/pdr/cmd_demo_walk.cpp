@@ -12,7 +12,8 @@
 namespace pdr::cli {
 
 int cmd_demo_walk(const Words& words) {
-  const Args args(words, {"laps", "side"}, {});
+  const Args args(words, {{"laps", "N", "laps of the square, 1 to 100 (default 2)"},
+                          {"side", "METRES", "side of the square, 2 to 200 m (default 8)"}});
   args.expect_positionals(1, 1, "pdr demo-walk OUT.pdrrec [--laps N] [--side METRES]");
   DemoWalkSettings settings;
   if (const auto laps = args.number("laps")) {

@@ -623,7 +623,12 @@ void print_backwards(const json& recordings) {
 }  // namespace
 
 int eval_heading(const Words& words) {
-  Args args(words, {"plot", "only", "gravity"}, {"json", "no-compass-check", "phone-calibration"});
+  Args args(words, {{"only", "TEXT", "only the tyrex recordings whose name holds TEXT"},
+                    {"gravity", "gyro|mean|filter", "where the vertical comes from (default: the pipeline's)"},
+                    {"phone-calibration", "", "calibrate the magnetometer from the dataset's calib_mag sessions"},
+                    {"no-compass-check", "", "use the compass even when it does not turn with the gyroscope"},
+                    {"plot", "OUT.svg", "write the heading errors' plot there"},
+                    {"json", "", "print JSON instead of text"}});
   args.expect_positionals(0, 0,
                           "pdr eval heading [--only TEXT] [--gravity gyro|mean|filter] [--phone-calibration] "
                           "[--no-compass-check] [--plot OUT.svg] "

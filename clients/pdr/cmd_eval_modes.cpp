@@ -128,7 +128,9 @@ void run_folds(ModeMethod method, const std::vector<LabelledWindow>& windows, co
 }  // namespace
 
 int eval_modes(const Words& words) {
-  Args args(words, {"datasets"}, {"json", "no-select"});
+  Args args(words, {{"datasets", "DIR", "the datasets folder (default: ../shared/datasets or $PDR_DATASETS)"},
+                    {"no-select", "", "skip the feature and hyper-parameter selection: the built-in defaults"},
+                    {"json", "", "print JSON instead of text"}});
   args.expect_positionals(0, 0, "pdr eval modes [--datasets DIR] [--no-select] [--json]");
   const auto datasets =
       args.option("datasets") ? std::optional<fs::path>(*args.option("datasets")) : io::datasets_dir();

@@ -146,7 +146,7 @@ json evaluate_tyrex_steps(const fs::path& folder) {
 }
 
 int eval_steps(const Words& words) {
-  const Args args(words, {}, {"json"});
+  const Args args(words, {{"json", "", "print JSON instead of text"}});
   args.expect_positionals(0, 0, "pdr eval steps [--json]");
   const auto datasets = io::datasets_dir();
   if (!datasets) throw std::runtime_error("no datasets folder (set PDR_DATASETS)");

@@ -161,8 +161,12 @@ void write_plot(const fs::path& dir, const TrackResult& r) {
 }  // namespace
 
 int eval_track(const Words& words) {
-  Args args(words, std::set<std::string>{"datasets", "plot-dir", "calibration"} + kPipelineValued,
-            std::set<std::string>{"json", "phone-calibration"} + kPipelineFlags);
+  Args args(words, Options{{"datasets", "DIR", "the datasets folder (default: ../shared/datasets or $PDR_DATASETS)"},
+                           {"plot-dir", "DIR", "write each track's plot there (SVG)"},
+                           {"calibration", "FILE", "one user calibration (JSON) for every recording"},
+                           {"phone-calibration", "", "calibrate tyrex's magnetometer from its calib_mag sessions"},
+                           {"json", "", "print JSON instead of text"}} +
+                       kPipelineOptions);
   args.expect_positionals(
       0, 0,
       std::string("pdr eval track [--datasets DIR] [--plot-dir DIR] [--calibration FILE | --phone-calibration] ") +

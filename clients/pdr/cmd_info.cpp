@@ -136,7 +136,7 @@ std::filesystem::path resolve(const std::filesystem::path& path) {
 }  // namespace
 
 int cmd_info(const Words& words) {
-  Args args(words, {}, {"json"});
+  Args args(words, {{"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1, "pdr info PATH [--json]");
   const Recording recording = io::load_recording(resolve(args.positionals()[0]));
   if (args.flag("json")) {

@@ -46,11 +46,22 @@ std::string cell(const std::optional<double>& v) {
 }  // namespace
 
 int cmd_load(const Words& words) {
-  Args args(words,
-            std::set<std::string>{"phones", "duration", "host", "port", "udp-port", "transport", "token",
-                                  "dashboard-token", "pid", "batch-s", "threads", "variants", "grace-s"} +
-                kPipelineValued,
-            std::set<std::string>{"json", "event-per-message"} + kPipelineFlags);
+  Args args(words, Options{{"phones", "N", "phones streaming at once, 1 to 99999 (required)"},
+                           {"duration", "S", "seconds of streaming once all are connected (required)"},
+                           {"host", "H", "pdrd's address (default 127.0.0.1)"},
+                           {"port", "P", "pdrd's HTTP/WebSocket port (default 8780)"},
+                           {"udp-port", "P", "pdrd's UDP port (default 8781)"},
+                           {"transport", "ws|udp", "WebSocket with acks, or UDP datagrams (default ws)"},
+                           {"token", "T", "phone token"},
+                           {"dashboard-token", "T", "token of the subscriber that measures latency, and of /metrics"},
+                           {"pid", "PDRD_PID", "pdrd's process id, to report its CPU and memory"},
+                           {"batch-s", "S", "one batch per phone this often (default 0.1)"},
+                           {"threads", "K", "sending threads, 1 to 64 (default 1)"},
+                           {"variants", "V", "distinct time shifts of the recordings (default 16)"},
+                           {"grace-s", "S", "wait for acks and positions after sending stops (default 3)"},
+                           {"event-per-message", "", "subscribe for one event per message instead of arrays"},
+                           {"json", "", "print JSON instead of text"}} +
+                       kPipelineOptions);
   args.expect_positionals(1, 1000, kUsage);
   if (!args.option("phones") || !args.option("duration")) throw UsageError("usage: " + kUsage);
   LoadOptions o;

@@ -60,7 +60,7 @@ void print_table(const Recording& r, const MagCalibration& c, double cv_raw, std
 }  // namespace
 
 int cmd_magcal(const Words& words) {
-  Args args(words, {}, {"json"});
+  Args args(words, {{"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1, "pdr magcal PATH [--json]");
   const Recording r = io::load_recording(args.positionals()[0]);
   if (r.magnetometer.empty()) throw std::runtime_error(r.name + " has no magnetometer readings");

@@ -14,7 +14,8 @@
 namespace pdr::cli {
 
 int cmd_modes(const Words& words) {
-  Args args(words, {"model"}, {"json"});
+  Args args(words, {{"model", "FILE", "motion-mode model (default: deploy/models/modes-default.json)"},
+                    {"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1, "pdr modes RECORDING [--model MODEL] [--json]");
   const std::filesystem::path model_path = args.option_or("model", default_mode_model_path().string());
   auto model = std::make_shared<const ModeModel>(load_mode_model(model_path));

@@ -172,10 +172,21 @@ std::string two_decimals(double v) {
 }  // namespace
 
 int cmd_replay(const Words& words) {
-  Args args(words,
-            {"host", "port", "udp-port", "transport", "user", "device", "session", "token", "dashboard-token", "speed",
-             "batch-s", "loss", "jitter-ms", "seed"},
-            {"json"});
+  Args args(words, {{"host", "H", "pdrd's address (default 127.0.0.1)"},
+                    {"port", "P", "pdrd's HTTP/WebSocket port (default 8780)"},
+                    {"udp-port", "P", "pdrd's UDP port (default 8781)"},
+                    {"transport", "ws|udp", "WebSocket batches with acks, or UDP datagrams (default ws)"},
+                    {"user", "U", "the walker (default replay)"},
+                    {"device", "D", "the phone's id (default pdr-replay)"},
+                    {"session", "S", "the phone session (default replay-<unix time>)"},
+                    {"token", "T", "phone token"},
+                    {"dashboard-token", "T", "token to read the positions back (default: --token)"},
+                    {"speed", "N", "times real time; 0: as fast as pdrd acknowledges (default 1)"},
+                    {"batch-s", "S", "seconds of samples per batch (default 0.1)"},
+                    {"loss", "P", "share of UDP datagrams dropped on purpose, 0 to 1 (default 0)"},
+                    {"jitter-ms", "J", "random delay of each batch, ms (default 0)"},
+                    {"seed", "K", "seed of the loss and jitter (default 1)"},
+                    {"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1, kUsage);
   const std::string host = args.option_or("host", "127.0.0.1");
   const std::uint16_t port = port_option(args, "port", 8780);

@@ -23,8 +23,13 @@ std::string geojson_path_for(const std::string& csv_path) {
 }  // namespace
 
 int cmd_run(const Words& words) {
-  Args args(words, std::set<std::string>{"calibration", "out", "geojson"} + kPipelineValued,
-            std::set<std::string>{"json"} + kPipelineFlags);
+  Args args(words,
+            Options{{"out", "TRACK.csv", "write the track there (required)"},
+                    {"calibration", "FILE", "the user's calibration (JSON: stride, magnetometer, declination)"},
+                    {"geojson", "FILE",
+                     "the track as GeoJSON, around the recording's own origin (default: --out's name, .geojson)"},
+                    {"json", "", "print JSON instead of text"}} +
+                kPipelineOptions);
   const std::string usage = std::string("pdr run RECORDING [--calibration FILE] ") + kPipelineOptionsUsage +
                             " --out TRACK.csv [--geojson FILE] [--json]";
   args.expect_positionals(1, 1, usage);

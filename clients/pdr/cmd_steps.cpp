@@ -12,7 +12,10 @@
 namespace pdr::cli {
 
 int cmd_steps(const Words& words) {
-  const Args args(words, {"pose", "stride-params"}, {"json"});
+  const Args args(words,
+                  {{"pose", "P", "take the walk as this pose: Holding, Calling, Swinging or Pocket"},
+                   {"stride-params", "FILE", "stride model from pdr calibrate-stride (default: the population's)"},
+                   {"json", "", "print JSON instead of text"}});
   args.expect_positionals(1, 1, "pdr steps RECORDING [--pose P] [--stride-params FILE] [--json]");
   const Recording recording = io::load_recording(args.positionals()[0]);
   const Pose pose = recording_pose(recording, pose_option(args));

@@ -60,7 +60,11 @@ Selected select(const std::vector<LabelledWindow>& windows, bool enabled) {
 }  // namespace
 
 int cmd_train(const Words& words) {
-  Args args(words, {"out", "datasets"}, {"json", "no-select", "shared"});
+  Args args(words, {{"out", "MODEL", "write the model there (JSON)"},
+                    {"datasets", "DIR", "the datasets folder for --shared (default: ../shared/datasets)"},
+                    {"shared", "", "add the shared datasets with their built-in labels"},
+                    {"no-select", "", "skip the feature and hyper-parameter selection: the built-in defaults"},
+                    {"json", "", "print JSON instead of text"}});
   const auto out = args.option("out");
   if (!out) throw UsageError(std::string("missing --out\nusage: ") + kUsage);
   io::check_writable(*out);

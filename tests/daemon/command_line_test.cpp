@@ -21,17 +21,19 @@ TEST(CommandLineTest, HelpAndVersionExitZero) {
   const auto track_help = run_binary(PDR_BINARY, "eval track --help");
   EXPECT_EQ(track_help.exit_code, 0) << track_help.out;
   EXPECT_NE(track_help.out.find("--phone-calibration"), std::string::npos) << track_help.out;
-  EXPECT_NE(track_help.out.find("--calibration VALUE"), std::string::npos) << track_help.out;
+  EXPECT_NE(track_help.out.find("--calibration FILE"), std::string::npos) << track_help.out;
   const auto run_help = run_binary(PDR_BINARY, "run --help");
   EXPECT_EQ(run_help.exit_code, 0);
   EXPECT_NE(run_help.out.find("--no-hard-iron-refinement"), std::string::npos) << run_help.out;
+  // Each option says what it does.
+  EXPECT_NE(run_help.out.find("without refining its offset"), std::string::npos) << run_help.out;
   EXPECT_EQ(run_binary(PDR_BINARY, "eval --help").exit_code, 0);
 }
 
 TEST(CommandLineTest, AMistypedOptionIsRefusedByName) {
   const auto r = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --no-hardiron-refinement");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("unknown option --no-hardiron-refinement"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not expected: --no-hardiron-refinement"), std::string::npos) << r.out;
   EXPECT_EQ(run_binary(PDR_BINARY, "info --jsn nowhere").exit_code, 2);
 }
 
