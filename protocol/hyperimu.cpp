@@ -1,6 +1,7 @@
 #include "protocol/hyperimu.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -107,12 +108,39 @@ bool parse_hyperimu_line(std::string_view line, const HyperImuFormat& format, st
   return true;
 }
 
+namespace {
+
+// What the app's options put into a line that the format does not expect, where the fields
+// show it: a MAC address (six hex pairs), an NMEA sentence, a GPS fix's three numbers at the end.
+std::string option_hint(const std::vector<std::string_view>& fields, const HyperImuFormat& format) {
+  for (const auto f : fields) {
+    if (f.rfind("$G", 0) == 0) return " (an NMEA sentence: turn the app's GPS NMEA option off)";
+  }
+  for (std::size_t i = 0; i < fields.size() && i < 2; ++i) {
+    const auto f = fields[i];
+    if (f.size() == 17 && f[2] == ':' && f[5] == ':' && fields.size() == format.fields() + 1) {
+      return i == 0 ? " (it starts with a MAC address: put mac first in hyperimu-format)"
+                    : " (a MAC address after the timestamp: put mac second in hyperimu-format)";
+    }
+  }
+  if (fields.size() == format.fields() + 3) {
+    const auto lat = parse_double(fields[fields.size() - 3]), lon = parse_double(fields[fields.size() - 2]);
+    // A sensor's three zeros would pass for a fix at 0, 0: not that.
+    if (lat && lon && std::abs(*lat) <= 90 && std::abs(*lon) <= 180 && (*lat != 0 || *lon != 0)) {
+      return " (3 more at the end, as the app's GPS option adds: turn it off, or end hyperimu-format with skip3)";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 std::string hyperimu_line_problem(std::string_view line, const HyperImuFormat& format) {
   std::vector<std::string_view> fields;
   split_fields(line, ',', fields);
   if (fields.size() != format.fields()) {
     return std::to_string(fields.size()) + " values per line, hyperimu-format '" + to_string(format) + "' expects " +
-           std::to_string(format.fields()) +
+           std::to_string(format.fields()) + option_hint(fields, format) +
            ": set hyperimu-format (or the phone's hyperimu-device-formats) to the app's sensors in its order";
   }
   return "a value is not a finite number (or the timestamp not whole ms): '" + std::string(line.substr(0, 200)) + "'";

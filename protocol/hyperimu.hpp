@@ -46,7 +46,8 @@ bool parse_hyperimu_line(std::string_view line, const HyperImuFormat& format, st
                          std::vector<AppReading>& out);
 
 /// Why parse_hyperimu_line refused `line`, in words for the log: its count of values against
-/// the format's, or that a value is not a number.
+/// the format's (with the app's option that added values, where the fields show which), or
+/// that a value is not a number.
 std::string hyperimu_line_problem(std::string_view line, const HyperImuFormat& format);
 
 /// Cuts a byte stream (TCP reads, UDP datagrams) into lines ending in '\n' (an optional

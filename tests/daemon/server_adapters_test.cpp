@@ -302,8 +302,9 @@ TEST(ServerAdaptersTest, DevicesSayWhyAHyperImuPhoneIsRefused) {
   EXPECT_EQ(metric(daemon, R"(pdrd_device_refused_total{device="hyperimu-127.0.0.1",transport="hyperimu"})"), 50u);
   EXPECT_EQ(metric(daemon, R"(pdrd_device_accepted_total{device="hyperimu-127.0.0.1",transport="hyperimu"})"), 0u);
   EXPECT_EQ(device.at("last_error"),
-            "11 values per line, hyperimu-format 'timestamp,accelerometer,gyroscope,magnetometer' expects 10: set "
-            "hyperimu-format (or the phone's hyperimu-device-formats) to the app's sensors in its order");
+            "11 values per line, hyperimu-format 'timestamp,accelerometer,gyroscope,magnetometer' expects 10 (it "
+            "starts with a MAC address: put mac first in hyperimu-format): set hyperimu-format (or the phone's "
+            "hyperimu-device-formats) to the app's sensors in its order");
   std::filesystem::remove_all(dir);
 }
 

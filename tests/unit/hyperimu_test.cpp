@@ -77,6 +77,13 @@ TEST(HyperImuTest, RefusesLinesWithTheWrongFieldsAppendingNothing) {
             "6 values per line, hyperimu-format 'timestamp,accelerometer,gyroscope' expects 7: set hyperimu-format "
             "(or the phone's hyperimu-device-formats) to the app's sensors in its order");
   EXPECT_EQ(hyperimu_line_problem("1,0.1,9.7,1.0,0,0,abc", f).rfind("a value is not a finite number", 0), 0u);
+  // Where the fields show which of the app's options added them, the message says it.
+  EXPECT_NE(hyperimu_line_problem("a4:50:46:12:9b:01,1,0.1,9.7,1.0,0,0,0", f).find("put mac first"), std::string::npos);
+  EXPECT_NE(hyperimu_line_problem("1,a4:50:46:12:9b:01,0.1,9.7,1.0,0,0,0", f).find("put mac second"),
+            std::string::npos);
+  EXPECT_NE(hyperimu_line_problem("1,0.1,9.7,1.0,0,0,0,48.85,2.35,35.0", f).find("GPS option"), std::string::npos);
+  EXPECT_NE(hyperimu_line_problem("1,0.1,9.7,1.0,0,0,0,$GPGGA,123519,4807.038", f).find("NMEA"), std::string::npos);
+  EXPECT_EQ(hyperimu_line_problem("1,0.1,9.7,1.0,0,0,0,0,0,0", f).find("GPS"), std::string::npos);  // a sensor more?
 }
 
 TEST(HyperImuTest, SplitterSurvivesAnyReadBoundaryAndEitherTerminator) {
