@@ -27,6 +27,10 @@ struct DeviceReport {
   std::string frames;  // how its axes were read, where the app does not say (Sensor Logger on iOS)
 };
 
+/// How often a device's refusals are logged, at most: the first at once, then the count since
+/// with the last reason. A phone in the wrong format sends a hundred lines a second.
+inline constexpr double kRefusalLogIntervalS = 60;
+
 class DeviceRegistry {
  public:
   /// Devices kept; a new one beyond this replaces the one seen longest ago.
@@ -44,10 +48,15 @@ class DeviceRegistry {
   std::string render_metrics() const;
 
  private:
-  DeviceReport& entry(const std::string& device, const std::string& user, Transport transport, double now);
+  struct Entry {
+    DeviceReport report;
+    std::uint64_t refused_unlogged = 0;
+    double last_logged_unix_s = -kRefusalLogIntervalS;
+  };
+  Entry& entry(const std::string& device, const std::string& user, Transport transport, double now);
 
   mutable std::mutex mutex_;
-  std::map<std::string, DeviceReport> devices_;
+  std::map<std::string, Entry> devices_;
 };
 
 }  // namespace pdr::server

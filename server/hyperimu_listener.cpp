@@ -1,7 +1,5 @@
 #include "server/hyperimu_listener.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include "server/app_ingest.hpp"
 #include "server/shared_state.hpp"
 
@@ -73,16 +71,6 @@ void HyperImuConnection::on_read(beast::error_code ec, std::size_t bytes) {
   if (bad) {
     state_.devices().refused(device_, user_, Transport::hyperimu, bad, chunk_problem);
     state_.metrics().drop(DropReason::bad_reading, bad);
-    dropped_since_log_ += bad;
-    // The first refusal at once, then at most one a minute: a phone in the wrong format sends
-    // a hundred lines a second.
-    const auto now = std::chrono::steady_clock::now();
-    if (!logged_once_ || now - last_log_ >= std::chrono::minutes(1)) {
-      spdlog::warn("hyperimu {} ({}): {} line(s) dropped: {}", device_, user_, dropped_since_log_, chunk_problem);
-      logged_once_ = true;
-      last_log_ = now;
-      dropped_since_log_ = 0;
-    }
   }
   if (!readings_.empty() && state_.app_ingest().ingest({Transport::hyperimu, user_, device_, app_session_, readings_,
                                                         std::nullopt, ""}) == AppIngest::Outcome::refused) {

@@ -35,10 +35,6 @@ class HyperImuConnection : public std::enable_shared_from_this<HyperImuConnectio
   protocol::LineSplitter lines_;
   std::vector<protocol::AppReading> readings_;  // scratch, reused
   std::uint64_t line_count_ = 0;
-  // Dropped lines, logged in words (hyperimu_line_problem) at most once a minute.
-  std::uint64_t dropped_since_log_ = 0;
-  bool logged_once_ = false;
-  std::chrono::steady_clock::time_point last_log_;
 };
 
 }  // namespace pdr::server

@@ -1,7 +1,9 @@
-// server/device_registry: the per-device counts as /metrics shows them.
+// server/device_registry: the per-device counts as /metrics shows them, and its log of refusals.
 #include "server/device_registry.hpp"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "server/user_session.hpp"
 
@@ -23,4 +25,18 @@ TEST(DeviceRegistryTest, MetricsHaveASeriesPerDeviceWithItsLabelsQuoted) {
   EXPECT_NE(text.find("\npdrd_device_refused_total{device=\"odd\\\"one\\\\\\n\",transport=\"websocket\"} 1\n"),
             std::string::npos)
       << text;
+}
+
+TEST(DeviceRegistryTest, RefusalsAreLoggedAtOnceThenAtMostOnceAnInterval) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  DeviceRegistry registry;
+  for (int i = 0; i < 100; ++i) registry.refused("hyperimu-10.0.0.2", "bob", Transport::hyperimu, 1, "13 values");
+  registry.refused("pixel-7", "alice", Transport::sensor_logger, 2, "2 entries with a missing field");
+  spdlog::set_default_logger(previous);
+  const auto lines = sink->last_formatted();
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_NE(lines[0].find("hyperimu hyperimu-10.0.0.2 (bob): 1 refused: 13 values"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("sensor_logger pixel-7 (alice): 2 refused"), std::string::npos) << lines[1];
 }
