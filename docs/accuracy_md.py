@@ -73,6 +73,23 @@ def track_section(results):
             + against("p75_m_absolute", "{:.1f} m"),
         ]
 
+    # The mall map-matched on its floor plans (pdr run --map-match): from the first waypoint as
+    # the only fix, against the same pipeline unmatched; and from no fix at all.
+    matched, unmatched = plain["landmarks"]["ms-matched"], plain["landmarks"]["ms"]
+    ratio = matched["median_mean_pct_absolute"] / unmatched["median_mean_pct_absolute"]
+    no_fix = plain["ms_matched_without_fix"]
+    rows += [
+        ["ms-indoor-site1 (mall), map-matched on the floor plan from the first waypoint: median mean "
+         "error / distance, against the same pipeline unmatched"]
+        + [f"{matched['median_mean_pct_absolute']:.2f} % against {unmatched['median_mean_pct_absolute']:.2f} % "
+           f"({ratio:.2f}x)", none_to_give],
+        ["ms-indoor-site1 (mall), map-matched: 75 % landmark error, against unmatched"]
+        + [f"{matched['p75_m_absolute']:.1f} m against {unmatched['p75_m_absolute']:.1f} m", none_to_give],
+        [f"ms-indoor-site1 (mall), map-matched with no fix: share of walks whose particles converge "
+         f"within {no_fix['converged_within_s']:.0f} s"]
+        + [f"{100 * no_fix['converged_share']:.0f} %", none_to_give],
+    ]
+
     # Per tyrex group: the mean over its recordings of mean error / distance.
     def by_group(r):
         groups = {}

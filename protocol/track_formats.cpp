@@ -6,14 +6,22 @@
 
 namespace pdr::protocol {
 
-std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s) {
-  std::string out = std::string(kTrackCsvHeader) + "\n";
+std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s,
+                      const std::optional<GeoPoint>& origin) {
+  std::string out = std::string(kTrackCsvHeader) + (origin ? std::string(",") + kPlacedTrackCsvColumns : "") + "\n";
   char line[256];
   for (const PositionEvent& e : track) {
-    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s\n", e.t_s + clock_offset_s, e.east_m, e.north_m,
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s", e.t_s + clock_offset_s, e.east_m, e.north_m,
                   e.heading_deg, e.length_m, e.steps, std::string(to_string(e.mode.state)).c_str(),
                   std::string(to_string(e.mode.pose)).c_str());
     out += line;
+    if (origin) {
+      // Nine decimals of a degree: a tenth of a millimetre, finer than any position here.
+      const GeoPoint g = to_geographic(*origin, {e.east_m, e.north_m});
+      std::snprintf(line, sizeof line, ",%.9f,%.9f", g.lat_deg, g.lon_deg);
+      out += line;
+    }
+    out += "\n";
   }
   return out;
 }

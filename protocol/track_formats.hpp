@@ -15,10 +15,14 @@
 namespace pdr::protocol {
 
 inline constexpr const char* kTrackCsvHeader = "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose";
+/// The columns a track placed on the globe adds after kTrackCsvHeader's (WGS-84 degrees).
+inline constexpr const char* kPlacedTrackCsvColumns = "lat_deg,lon_deg";
 
 /// One row per step or stride under kTrackCsvHeader; t_s = event time + clock_offset_s
-/// (to put it on the recording's common clock).
-std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s);
+/// (to put it on the recording's common clock). With an `origin` (where x_m, y_m = 0, 0 is), each
+/// row also has kPlacedTrackCsvColumns.
+std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s,
+                      const std::optional<GeoPoint>& origin = std::nullopt);
 
 /// A FeatureCollection: one LineString of the whole track plus one Point per step or stride
 /// with its properties. East/north metres are placed around `origin` (WGS-84).

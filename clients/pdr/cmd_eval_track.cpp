@@ -16,10 +16,12 @@
 #include "clients/pdr/ahrs_baseline.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
+#include "clients/pdr/map_matching.hpp"
 #include "clients/pdr/pipeline_options.hpp"
 #include "clients/pdr/pipeline_positions.hpp"
 #include "core/error_stats.hpp"
 #include "core/offline/track_alignment.hpp"
+#include "protocol/floor_plan_geojson.hpp"
 #include "protocol/magnetometer_calibration_json.hpp"
 
 namespace pdr::cli {
@@ -65,15 +67,66 @@ nlohmann::json tyrex_phone_calibration(const fs::path& tyrex_dir) {
   return {{"magnetometer", *nearest}};
 }
 
-std::vector<TimedPoint> estimated_track(const Recording& recording, const PipelineSettings& settings,
-                                        const nlohmann::json& calibration) {
+std::vector<TimedPoint> timed_points(const Recording& recording, const std::vector<PositionEvent>& positions) {
   std::vector<TimedPoint> track;
   const double t0 = recording.accelerometer.empty() ? 0.0 : recording.accelerometer.front().t_s;
   track.push_back({t0, {0, 0}});
-  for (const PositionEvent& p : pipeline_positions(recording, settings, calibration)) {
-    track.push_back({p.t_s, {p.east_m, p.north_m}});
-  }
+  for (const PositionEvent& p : positions) track.push_back({p.t_s, {p.east_m, p.north_m}});
   return track;
+}
+
+std::vector<TimedPoint> estimated_track(const Recording& recording, const PipelineSettings& settings,
+                                        const nlohmann::json& calibration) {
+  return timed_points(recording, pipeline_positions(recording, settings, calibration));
+}
+
+std::vector<TimedPoint> timed_points(const std::vector<MatchedPoint>& matched) {
+  std::vector<TimedPoint> track;
+  for (const auto& m : matched) track.push_back({m.t_s, m.position.xy});
+  return track;
+}
+
+// A mall walk map-matched from nothing: when the particles first converged (seconds from the
+// first stride; negative: never) and the absolute errors at the landmarks after that.
+struct UnfixedMatch {
+  double converged_after_s = -1;
+  std::vector<double> errors_m;
+};
+
+UnfixedMatch match_without_fix(const Recording& recording, const std::vector<MatchedPoint>& matched) {
+  UnfixedMatch u;
+  if (matched.empty()) return u;
+  const auto first =
+      std::find_if(matched.begin(), matched.end(), [](const MatchedPoint& m) { return m.position.converged; });
+  if (first == matched.end()) return u;
+  u.converged_after_s = first->t_s - matched.front().t_s;
+  const std::vector<TimedPoint> track = timed_points(matched);
+  for (const Landmark& mark : recording.landmarks) {
+    const double t = mark.t_s - recording.common_minus_sensor_s;
+    if (t < first->t_s || t > matched.back().t_s) continue;
+    u.errors_m.push_back((position_at(track, t) - Eigen::Vector2d(mark.east_m, mark.north_m)).norm());
+  }
+  return u;
+}
+
+// Over the walks: the share that converged within `within_s`, and the errors after convergence
+// pooled (NaN where none converged).
+struct UnfixedSummary {
+  std::size_t walks = 0;
+  double within_s = 0;
+  double converged_share = 0;
+  double p50_m = 0, p75_m = 0;
+};
+
+UnfixedSummary unfixed_summary(const std::vector<UnfixedMatch>& walks, double within_s) {
+  std::size_t converged = 0;
+  std::vector<double> errors;
+  for (const auto& w : walks) {
+    if (w.converged_after_s >= 0 && w.converged_after_s <= within_s) ++converged;
+    errors.insert(errors.end(), w.errors_m.begin(), w.errors_m.end());
+  }
+  return {walks.size(), within_s, walks.empty() ? 0.0 : static_cast<double>(converged) / walks.size(),
+          percentile(errors, 50), percentile(errors, 75)};
 }
 
 // Motion capture: start on the truth at the first event, fit one rotation, error at each event.
@@ -212,13 +265,31 @@ int eval_track(const Words& words) {
     }
   }
   std::sort(logs.begin(), logs.end());
+  // The mall's walks also map-matched on their floor's plan: from the first landmark as the only
+  // fix (dataset "ms-matched", absolute heading only), and from no fix at all.
+  const MapMatcherSettings matcher_settings;
+  std::vector<UnfixedMatch> unfixed;
   for (const auto& [path, dataset] : logs) {
     const Recording rec = io::load_recording(path);
     PipelineSettings recording_settings = settings;
     if (true_modes) recording_settings.forced_mode = MotionMode{MovementState::Walking, Pose::Holding};
     const std::string group = dataset == "ms" ? "floor " + path.parent_path().filename().string() : "Walking/Holding";
-    for (auto& r : evaluate_landmarks(rec, estimated_track(rec, recording_settings, given), dataset, group)) {
+    const std::vector<PositionEvent> positions = pipeline_positions(rec, recording_settings, given);
+    for (auto& r : evaluate_landmarks(rec, timed_points(rec, positions), dataset, group)) {
       results.push_back(std::move(r));
+    }
+    const fs::path plan_path = path.parent_path() / "geojson_map.json";
+    if (dataset == "ms" && fs::exists(plan_path) && !rec.landmarks.empty()) {
+      const GeoPoint origin{rec.landmark_origin_lat_deg, rec.landmark_origin_lon_deg};
+      const auto plan = std::make_shared<const FloorPlan>(
+          protocol::parse_floor_plan_geojson(io::read_file(plan_path), origin, plan_path.string()).plan);
+      const Fix fix{rec.landmarks.front().t_s - rec.common_minus_sensor_s, {0, 0}, kSurveyedFixSigma_m};
+      const auto matched = map_match(positions, plan, std::span(&fix, 1), matcher_settings).points;
+      // Absolute only: one rotation fitted in hindsight would turn a track the walls hold.
+      for (auto& r : evaluate_landmarks(rec, timed_points(matched), "ms-matched", group)) {
+        if (r.alignment == "absolute heading") results.push_back(std::move(r));
+      }
+      unfixed.push_back(match_without_fix(rec, map_match(positions, plan, {}, matcher_settings).points));
     }
     for (auto& r : evaluate_landmarks(rec, ahrs_baseline_track(rec), dataset + "-ahrs", group)) {
       results.push_back(std::move(r));
@@ -241,12 +312,15 @@ int eval_track(const Words& words) {
   const nlohmann::json summaries = {{"ipin", landmark_summary(results, "ipin", "")},
                                     {"ipin-ahrs", landmark_summary(results, "ipin-ahrs", "")},
                                     {"ms", landmark_summary(results, "ms", "")},
-                                    {"ms-ahrs", landmark_summary(results, "ms-ahrs", "")}};
+                                    {"ms-ahrs", landmark_summary(results, "ms-ahrs", "")},
+                                    {"ms-matched", landmark_summary(results, "ms-matched", "")}};
+  const UnfixedSummary ms_without_fix = unfixed_summary(unfixed, 60.0);
   nlohmann::json ms_floors;
   for (const auto& r : results) {
     if (r.dataset == "ms" && !ms_floors.contains(r.group)) {
       ms_floors[r.group] = {{"pipeline", landmark_summary(results, "ms", r.group)},
-                            {"ahrs", landmark_summary(results, "ms-ahrs", r.group)}};
+                            {"ahrs", landmark_summary(results, "ms-ahrs", r.group)},
+                            {"matched", landmark_summary(results, "ms-matched", r.group)}};
     }
   }
   const double ipin_median_pct = summaries["ipin"]["median_mean_pct_fitted"].get<double>();
@@ -273,7 +347,13 @@ int eval_track(const Words& words) {
                                 {"ipin_p75_m_absolute", ipin_abs_p75},
                                 {"tyrex_walking_mean_pct", tyrex_mean_pct},
                                 {"landmarks", summaries},
-                                {"ms_floors", ms_floors}}
+                                {"ms_floors", ms_floors},
+                                {"ms_matched_without_fix",
+                                 {{"walks", ms_without_fix.walks},
+                                  {"converged_within_s", ms_without_fix.within_s},
+                                  {"converged_share", ms_without_fix.converged_share},
+                                  {"p50_m_after_convergence", ms_without_fix.p50_m},
+                                  {"p75_m_after_convergence", ms_without_fix.p75_m}}}}
                      .dump(2)
               << "\n";
     return 0;
@@ -308,6 +388,13 @@ int eval_track(const Words& words) {
     std::printf("  %-10s %3zu walks  %6.2f%%  %6.2f%%  %6.1f m\n", name.c_str(), sum["walks"].get<std::size_t>(),
                 sum["median_mean_pct_absolute"].get<double>(), sum["median_mean_pct_fitted"].get<double>(),
                 sum["p75_m_absolute"].get<double>());
+  }
+  if (ms_without_fix.walks > 0) {
+    std::printf(
+        "ms-indoor-site1 map-matched with no fix: %.0f%% of %zu walks converge within %.0f s; after it, "
+        "p50 %.1f m, p75 %.1f m\n",
+        100.0 * ms_without_fix.converged_share, ms_without_fix.walks, ms_without_fix.within_s, ms_without_fix.p50_m,
+        ms_without_fix.p75_m);
   }
   return 0;
 }

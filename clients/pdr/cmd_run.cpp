@@ -4,8 +4,10 @@
 #include "clients/io/load_recording.hpp"
 #include "clients/pdr/args.hpp"
 #include "clients/pdr/commands.hpp"
+#include "clients/pdr/map_matching.hpp"
 #include "clients/pdr/pipeline_options.hpp"
 #include "core/recording_replay.hpp"
+#include "protocol/floor_plan_geojson.hpp"
 #include "protocol/track_formats.hpp"
 #include "protocol/user_calibration_json.hpp"
 
@@ -28,18 +30,57 @@ int cmd_run(const Words& words) {
                     {"calibration", "FILE", "the user's calibration (JSON: stride, magnetometer, declination)"},
                     {"geojson", "FILE",
                      "the track as GeoJSON, around the recording's own origin (default: --out's name, .geojson)"},
+                    {"fixes", "first|every|none",
+                     "first: the recording's first position fix (IPIN POSI) places the walk, which then starts "
+                     "there; every: with --map-match, each later one is a measurement too (default: none)"},
+                    {"floor-plan", "GEOJSON",
+                     "the floor's plan for --map-match: first feature its outline, the "
+                     "others its rooms"},
+                    {"map-match", "", "keep the track in the floor plan's corridors"},
                     {"json", "", "print JSON instead of text"}} +
                 kPipelineOptions);
   const std::string usage = std::string("pdr run RECORDING [--calibration FILE] ") + kPipelineOptionsUsage +
-                            " --out TRACK.csv [--geojson FILE] [--json]";
+                            " [--fixes first|every|none] [--floor-plan GEOJSON --map-match] --out TRACK.csv"
+                            " [--geojson FILE] [--json]";
   args.expect_positionals(1, 1, usage);
   const auto out_path = args.option("out");
   if (!out_path) throw UsageError("usage: " + usage);
+  const std::string fixes = args.option_or("fixes", "none");
+  if (fixes != "first" && fixes != "every" && fixes != "none") {
+    throw UsageError("--fixes takes first, every or none, not '" + fixes + "'");
+  }
+  const auto plan_path = args.option("floor-plan");
+  if (args.flag("map-match") != plan_path.has_value()) throw UsageError("--map-match and --floor-plan go together");
+  if (fixes == "every" && !plan_path) throw UsageError("--fixes every needs --map-match: the matcher takes the fixes");
 
   const std::string geojson_path = args.option_or("geojson", geojson_path_for(*out_path));
   io::check_writable(*out_path);
   io::check_writable(geojson_path);
   const Recording recording = io::load_recording(args.positionals()[0]);
+  const double offset = recording.common_minus_sensor_s;
+  std::vector<Fix> fix_list;
+  if (fixes != "none") {
+    if (recording.landmarks.empty()) {
+      throw std::runtime_error(recording.name + ": --fixes " + fixes +
+                               ": the recording has no position fix (IPIN POSI)");
+    }
+    for (const Landmark& mark : recording.landmarks) {
+      fix_list.push_back({mark.t_s - offset, {mark.east_m, mark.north_m}, kSurveyedFixSigma_m});
+      if (fixes == "first") break;
+    }
+  }
+  // The frame: around the first fix, else around the plan's south-west corner, else the
+  // recording's own origin (0, 0 where it has none).
+  std::optional<GeoPoint> placed_origin;
+  if (!fix_list.empty()) {
+    placed_origin = GeoPoint{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
+  }
+  std::shared_ptr<const FloorPlan> plan;
+  if (plan_path) {
+    auto file = protocol::parse_floor_plan_geojson(io::read_file(*plan_path), placed_origin, *plan_path);
+    plan = std::make_shared<const FloorPlan>(std::move(file.plan));
+    placed_origin = file.origin;
+  }
   Pipeline pipeline(pipeline_settings(args));
   if (auto calibration = args.option("calibration")) {
     pipeline.apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(io::read_file(*calibration))));
@@ -55,9 +96,15 @@ int cmd_run(const Words& words) {
     }
   }
 
-  const double offset = recording.common_minus_sensor_s;
-  io::write_file(*out_path, protocol::track_csv(track, offset));
-  const GeoPoint origin{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
+  std::size_t inconsistent_fixes = 0;
+  if (!fix_list.empty() || plan) {
+    PlacedTrack placed = placed_track(track, fix_list, plan, MapMatcherSettings{});
+    track = std::move(placed.events);
+    inconsistent_fixes = placed.inconsistent_fixes;
+  }
+  io::write_file(*out_path, protocol::track_csv(track, offset, placed_origin));
+  const GeoPoint origin =
+      placed_origin.value_or(GeoPoint{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg});
   io::write_file(geojson_path, protocol::track_geojson(track, origin, offset).dump() + "\n");
 
   int steps = 0;
@@ -77,7 +124,9 @@ int cmd_run(const Words& words) {
                                 {"mode_changes", mode_changes},
                                 {"notices", notices},
                                 {"samples_in", diagnostics.samples_in},
-                                {"samples_dropped", diagnostics.samples_dropped}}
+                                {"samples_dropped", diagnostics.samples_dropped},
+                                {"fixes", fix_list.size()},
+                                {"inconsistent_fixes", inconsistent_fixes}}
                      .dump(2)
               << "\n";
   } else {
@@ -85,6 +134,10 @@ int cmd_run(const Words& words) {
               << " m; " << mode_changes << " mode changes; " << diagnostics.samples_dropped << " of "
               << diagnostics.samples_in << " samples dropped\n"
               << "track: " << *out_path << ", " << geojson_path << "\n";
+    if (inconsistent_fixes > 0) {
+      std::cout << inconsistent_fixes << " of " << fix_list.size()
+                << " fixes disagreed with the walk beyond their uncertainty and were taken over it\n";
+    }
   }
   return 0;
 }

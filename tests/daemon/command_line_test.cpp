@@ -1,6 +1,6 @@
 // pdr and pdrd as a user meets them on the command line: --help and --version answer and exit
-// 0 without doing any work, a mistyped option is refused by name (exit 2), and an output path
-// that cannot be written is refused before the run.
+// 0 without doing any work, a mistyped option or a combination that cannot work is refused by
+// name (exit 2), and an output path that cannot be written is refused before the run.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,6 +35,16 @@ TEST(CommandLineTest, AMistypedOptionIsRefusedByName) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("not expected: --no-hardiron-refinement"), std::string::npos) << r.out;
   EXPECT_EQ(run_binary(PDR_BINARY, "info --jsn nowhere").exit_code, 2);
+  const auto no_plan = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --map-match");
+  EXPECT_EQ(no_plan.exit_code, 2);
+  EXPECT_NE(no_plan.out.find("--map-match and --floor-plan go together"), std::string::npos) << no_plan.out;
+  EXPECT_EQ(run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --floor-plan plan.geojson").exit_code, 2);
+  const auto fixes = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --fixes all");
+  EXPECT_EQ(fixes.exit_code, 2);
+  EXPECT_NE(fixes.out.find("--fixes takes first, every or none, not 'all'"), std::string::npos) << fixes.out;
+  const auto every = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --fixes every");
+  EXPECT_EQ(every.exit_code, 2);
+  EXPECT_NE(every.out.find("--fixes every needs --map-match"), std::string::npos) << every.out;
 }
 
 TEST(CommandLineTest, AnUnwritableOutputIsRefusedBeforeTheRun) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using namespace pdr;
 
 namespace {
@@ -30,6 +32,19 @@ TEST(TrackFormatsTest, CsvHasHeaderAndOneRowPerEventOnTheCommonClock) {
             "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose\n"
             "11.000,0.500,1.250,21.8,1.346,2,Walking,Pocket\n"
             "12.100,1.000,2.500,21.8,1.346,2,Walking,Pocket\n");
+}
+
+TEST(TrackFormatsTest, APlacedCsvAddsEachRowsLatitudeAndLongitude) {
+  const GeoPoint origin{49.46, 11.11};
+  const auto rows = protocol::track_csv(two_strides(), 0.0, origin);
+  const auto second_line = rows.find('\n') + 1;
+  EXPECT_EQ(rows.substr(0, second_line), "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg\n");
+  const auto last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("2.100,1.000,2.500,21.8,1.346,2,Walking,Pocket,", 0), 0u) << last;
+  const GeoPoint g = to_geographic(origin, {1.0, 2.5});
+  char expected[64];
+  std::snprintf(expected, sizeof expected, ",%.9f,%.9f\n", g.lat_deg, g.lon_deg);
+  EXPECT_EQ(last.substr(last.size() - std::string(expected).size()), expected);
 }
 
 TEST(TrackFormatsTest, GeoJsonPlacesPointsAroundTheOrigin) {
