@@ -22,10 +22,13 @@ constexpr double kClockJumpBack_s = 2.0;
 // not one a phone could have.
 constexpr double kMaxLearntHardIron_ut = 5000;
 
-// Barometric height difference (international standard atmosphere), metres.
-double height_above(double pressure_hpa, double reference_hpa) {
-  return 44330.0 * (1.0 - std::pow(pressure_hpa / reference_hpa, 1.0 / 5.255));
-}
+// A floor changes by stairs when a step was taken this recently; else by lift. Steps come out
+// of the detector a little after the pressure that goes with them, and a lift moves only once
+// its doors have closed behind the last step.
+constexpr double kStairsStepWithin_s = 3.0;
+// Climbing or going down stairs moves a walker 0.15-0.3 m up or down a second; a walk on one
+// floor, with the phone's own bobbing and the barometer's noise, stays well under this.
+constexpr double kStairsRate_m_s = 0.1;
 
 }  // namespace
 
@@ -36,6 +39,7 @@ Pipeline::Pipeline(const PipelineSettings& settings)
       hard_iron_(settings.hard_iron),
       step_detector_(settings.steps),
       step_sway_(settings.step_sway),
+      floors_(settings.floors),
       recent_frames_(kRecentFrames) {
   stride_scratch_.reserve(kRecentFrames);
   restart_stages();
@@ -81,16 +85,13 @@ void Pipeline::push(const RawSample& s) {
     case SensorType::Accelerometer: conditioner_.push_accelerometer(s.t_s, s.value); break;
     case SensorType::Gyroscope: conditioner_.push_gyroscope(s.t_s, s.value); break;
     case SensorType::Magnetometer: conditioner_.push_magnetometer(s.t_s, s.value); break;
-    case SensorType::Pressure: {
-      const double hpa = s.value.x();
-      if (!(hpa > 300 && hpa < 1100)) {
+    case SensorType::Pressure:
+      if (!FloorTracker::plausible(s.value.x())) {
         ++counters_.samples_dropped;
-        return;
+      } else if (const auto change = floors_.push(s.t_s, s.value.x())) {
+        on_floor_change(*change);
       }
-      if (!reference_pressure_hpa_) reference_pressure_hpa_ = hpa;
-      height_m_ = height_above(hpa, *reference_pressure_hpa_);
       return;
-    }
   }
   drain_conditioner();
 }
@@ -119,7 +120,7 @@ void Pipeline::on_frame(ImuFrame frame) {
   watch_sensors(frame);
   if (frame.has_mag) calibrate_magnetometer(frame);
   if (recognizer_) {
-    if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, decision->smoothed);
+    if (auto decision = recognizer_->update(frame)) set_mode(frame.t_s, with_barometer(frame.t_s, decision->smoothed));
   }
   recent_frames_.push_back(frame);
   heading_.feed(frame);
@@ -186,6 +187,22 @@ void Pipeline::calibrate_magnetometer(ImuFrame& frame) {
     hard_iron_.update(frame.mag);
     frame.mag = hard_iron_.apply(frame.mag);
   }
+}
+
+// Walking, upstairs or downstairs, where a barometer streams: the height's slope says which,
+// as long as steps go with it (else it is a lift, and the recogniser's state stands). Still
+// and Running are the recogniser's alone.
+MotionMode Pipeline::with_barometer(double t_s, MotionMode mode) const {
+  const MovementState s = mode.state;
+  const bool walking = s == MovementState::Walking || s == MovementState::Upstairs || s == MovementState::Downstairs;
+  if (!walking || !floors_.has_pressure() || !last_step_t_s_ || t_s - *last_step_t_s_ > kStairsStepWithin_s) {
+    return mode;
+  }
+  const double rate = floors_.vertical_rate_m_s();
+  mode.state = rate > kStairsRate_m_s    ? MovementState::Upstairs
+               : rate < -kStairsRate_m_s ? MovementState::Downstairs
+                                         : MovementState::Walking;
+  return mode;
 }
 
 void Pipeline::set_mode(double t_s, MotionMode mode) {
@@ -285,11 +302,20 @@ void Pipeline::advance(const StepEvent& step, double length_m, double direction_
   e.mode = mode_;
   e.position_sigma_m = std::sqrt(position_variance_m2_);
   e.heading_sigma_deg = rad_to_deg(heading_sigma);
-  e.height_m = height_m_;
+  e.height_m = floors_.height_m();
+  e.floor = floors_.floor();
   ++counters_.positions_out;
   counters_.steps += static_cast<std::size_t>(step.steps);
   counters_.distance_m += length_m;
   pending_.push_back(e);
+}
+
+void Pipeline::on_floor_change(const FloorChange& change) {
+  ++counters_.floor_changes;
+  const bool stairs = last_step_t_s_ && change.t_s - *last_step_t_s_ < kStairsStepWithin_s;
+  notice(change.t_s, "floor_change",
+         "floor " + std::to_string(change.from) + " to " + std::to_string(change.to) +
+             (stairs ? " by stairs" : " by lift"));
 }
 
 void Pipeline::notice(double t_s, std::string code, std::string text) {
@@ -324,6 +350,7 @@ void Pipeline::reset(const StartState& start) {
   heading_offset_rad_ = 0;
   heading_offset_pending_ = start.heading_known;
   last_heading_deg_ = start.heading_deg;
+  floors_.reset(start.floor);
   pending_.clear();
   restart_stages();
 }
@@ -343,6 +370,8 @@ Pipeline::Diagnostics Pipeline::diagnostics() const {
                                                                      : "none";
   d.gyro_iron = gyro_iron_.state();
   d.compass_trusted = compass_trusted_;
+  d.floor = floors_.floor();
+  d.floor_source = floors_.has_pressure() ? "barometer" : "start";
   return d;
 }
 
@@ -359,7 +388,8 @@ PipelineSnapshot Pipeline::snapshot() const {
           counters_.steps,
           counters_.distance_m,
           calibration_,
-          learnt_hard_iron()};
+          learnt_hard_iron(),
+          floors_.floor()};
 }
 
 std::optional<Eigen::Vector3d> Pipeline::learnt_hard_iron() const {
@@ -383,6 +413,7 @@ void Pipeline::restore(const PipelineSnapshot& snapshot) {
   }
   calibration_ = snapshot.calibration;
   reset(snapshot.start);
+  floors_.reset(snapshot.floor);
   east_m_ = snapshot.east_m;
   north_m_ = snapshot.north_m;
   position_variance_m2_ = snapshot.position_variance_m2;
@@ -408,9 +439,8 @@ void Pipeline::visit_state(A& a) {
   if (recognizer_) a(*recognizer_);
   a(start_, conditioner_, online_mag_, gyro_iron_, gyro_iron_in_use_, gyro_iron_announced_, hard_iron_, step_detector_,
     heading_, step_sway_, recent_frames_, mode_, east_m_, north_m_, position_variance_m2_, heading_offset_rad_,
-    heading_offset_pending_, last_heading_deg_, newest_t_s_, last_step_t_s_, disturbed_, compass_trusted_,
-    reference_pressure_hpa_, height_m_, gyro_missing_since_s_, mag_missing_since_s_, gyro_notice_sent_,
-    mag_notice_sent_, counters_);
+    heading_offset_pending_, last_heading_deg_, newest_t_s_, last_step_t_s_, disturbed_, compass_trusted_, floors_,
+    gyro_missing_since_s_, mag_missing_since_s_, gyro_notice_sent_, mag_notice_sent_, counters_);
 }
 
 std::string Pipeline::state() const {

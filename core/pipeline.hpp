@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "core/conditioning.hpp"
+#include "core/floor_tracker.hpp"
 #include "core/gyro_hard_iron.hpp"
 #include "core/hard_iron_refiner.hpp"
 #include "core/heading_estimator.hpp"
@@ -68,7 +69,8 @@ struct PositionEvent {
   MotionMode mode;
   double position_sigma_m = 0;   // 1-sigma horizontal position uncertainty
   double heading_sigma_deg = 0;  // 1-sigma heading uncertainty
-  double height_m = 0;           // barometric height above the start (0 without a barometer)
+  double height_m = 0;           // barometric height above the start, smoothed (0 without a barometer)
+  int floor = 0;                 // the start's floor, changed by the barometer (core/floor_tracker)
 };
 
 struct ModeChangeEvent {
@@ -80,7 +82,9 @@ struct ModeChangeEvent {
 /// Calibration, disturbance, missing sensor, gap... A short code and a sentence.
 struct NoticeEvent {
   double t_s = 0;
-  std::string code;  // "gap", "no_gyroscope", "no_magnetometer", "mag_calibrated", "mag_disturbed", "mag_clean"
+  // "gap", "no_gyroscope", "no_magnetometer", "mag_calibrated", "mag_disturbed", "mag_clean",
+  // "floor_change"...
+  std::string code;
   std::string text;
 };
 
@@ -92,10 +96,11 @@ struct StartState {
   double north_m = 0;
   double heading_deg = 0;
   bool heading_known = false;  // false: the magnetometer gives the absolute heading
+  int floor = 0;               // the floor number the walk starts on
 
   template <class A>
   void visit_state(A& a) {
-    a(east_m, north_m, heading_deg, heading_known);
+    a(east_m, north_m, heading_deg, heading_known, floor);
   }
 };
 
@@ -126,6 +131,7 @@ struct PipelineSnapshot {
   double distance_m = 0;
   UserCalibration calibration;
   std::optional<Eigen::Vector3d> learnt_hard_iron_ut;
+  int floor = 0;  // the floor the walk is on
 };
 
 struct PipelineSettings {
@@ -152,6 +158,9 @@ struct PipelineSettings {
   // Consecutive single steps are freed of the trunk's left-right sway (core/step_sway_filter);
   // max_gap_s = 0 turns it off.
   StepSwayFilterSettings step_sway = kDefaultStepSwayFilterSettings;
+  // The floor from the barometer, counted from the start's (core/floor_tracker); a site sets
+  // its storey height.
+  FloorTrackerSettings floors = kDefaultFloorTrackerSettings;
 };
 
 class Pipeline {
@@ -219,11 +228,16 @@ class Pipeline {
     std::string mag_source = "none";
     GyroHardIron::State gyro_iron;  // the gyroscope's estimate, whether applied or not
     bool compass_trusted = true;    // the compass turns with the gyroscope (core/compass_check)
+    int floor = 0;
+    // Where the floor comes from: "barometer" once one streams, else "start" (the start's
+    // floor, held).
+    std::string floor_source = "start";
+    std::size_t floor_changes = 0;
 
     template <class A>
     void visit_state(A& a) {
       a(samples_in, samples_dropped, frames, clock_jumps, positions_out, steps, distance_m, mode, has_gyro, has_mag,
-        mag_model, mag_refinement_ut, mag_source, gyro_iron, compass_trusted);
+        mag_model, mag_refinement_ut, mag_source, gyro_iron, compass_trusted, floor, floor_source, floor_changes);
     }
   };
   Diagnostics diagnostics() const;
@@ -243,6 +257,8 @@ class Pipeline {
                               std::span<const ImuFrame> since_start);
   void advance(const StepEvent& step, double length_m, double direction_deg, const HeadingEstimate& h);
   void set_mode(double t_s, MotionMode mode);
+  MotionMode with_barometer(double t_s, MotionMode mode) const;
+  void on_floor_change(const FloorChange& change);
   void notice(double t_s, std::string code, std::string text);
   void restart_stages();
   void restart_heading();  // a fresh heading estimator for the calibration's declination
@@ -263,6 +279,7 @@ class Pipeline {
   StepDetector step_detector_;
   HeadingEstimator heading_;
   StepSwayFilter step_sway_;
+  FloorTracker floors_;
   RingBuffer<ImuFrame> recent_frames_;    // the last few seconds, for the stride's heading
   std::vector<ImuFrame> stride_scratch_;  // reserved once
 
@@ -276,8 +293,6 @@ class Pipeline {
   std::optional<double> last_step_t_s_;
   bool disturbed_ = false;
   bool compass_trusted_ = true;
-  std::optional<double> reference_pressure_hpa_;
-  double height_m_ = 0;
   std::optional<double> gyro_missing_since_s_, mag_missing_since_s_;
   bool gyro_notice_sent_ = false, mag_notice_sent_ = false;
 

@@ -218,6 +218,46 @@ def modes_section(results):
     ])
 
 
+def floors_section(results):
+    cmd, floors = find(results, "eval", "floors")
+    s = floors["summary"]
+    scored = [log for log in floors["logs"] if "points" in log]
+    changing = [log for log in scored if log["true_floor_changes"] > 0]
+    rows = [
+        ["surveyed points on the right floor", NOCAL, f"{s['right_floor']} of {s['points']} ({pct(s['share_right'])})"],
+        ["false / missed floor changes", NOCAL, f"{s['false_floor_changes']} / {s['missed_floor_changes']}"],
+    ]
+    log_rows = [[log["recording"], f"{log['right_floor']} of {log['points']}",
+                 f"{log['floor_changes']} ({log['by_stairs']} by stairs, {log['by_lift']} by lift)",
+                 str(log["true_floor_changes"]),
+                 f"{log['passing_with_stairs_state']} of {log['floor_passing_positions']}",
+                 f"{log['stairs_positions']} of {log['positions']}"] for log in changing]
+    flat = [log for log in scored if log["true_floor_changes"] == 0]
+    return "\n".join([
+        "## Floors: the barometer's floor at ipin2023-track3's surveyed points",
+        "",
+        f"    {cmd}",
+        "",
+        f"{s['logs_scored']} logs with a barometer, a storey of {s['floor_height_m']:g} m (the default). The first",
+        "surveyed point gives the start's floor, as a first fix would; each later one is scored by the",
+        "floor of the last position before it. The barometer needs no calibration: every figure is",
+        f"{NOCAL}.",
+        "",
+        table(["what", "calibration", "result"], rows),
+        "",
+        "The logs whose floor changes (the movement state where a position passes a floor, and how many",
+        "positions are Upstairs or Downstairs at all):",
+        "",
+        table(["log", "right floor", "floor changes", "true changes", "passing positions with the stairs state",
+               "stairs positions"], log_rows),
+        "",
+        f"On the {len(flat)} logs that stay on one floor: "
+        f"{sum(log['floor_changes'] for log in flat)} floor changes and "
+        f"{sum(log['stairs_positions'] for log in flat)} of {sum(log['positions'] for log in flat)} positions "
+        "called stairs.",
+    ])
+
+
 def headline_section(results):
     _, track = find(results, "eval", "track")
     _, track_cal = find(results, "eval", "track", calibrated=True)
@@ -225,6 +265,7 @@ def headline_section(results):
     _, heading_cal = find(results, "eval", "heading", calibrated=True)
     _, steps = find(results, "eval", "steps")
     _, modes = find(results, "eval", "modes")
+    _, floors = find(results, "eval", "floors")
     vote = next(r for r in modes["results"]
                 if r["method"] == "svm+trees" and r["split"].startswith("leave-one-subject-out, vote"))
     nodist = [p50_p75(named(h["pooled"], "NoDist walking")["methods"]["pipeline"]) for h in (heading, heading_cal)]
@@ -242,6 +283,8 @@ def headline_section(results):
          pct(steps["oxford_steps"]["summary"]["median_accuracy"]), "none to give"],
         ["modes, walking/running x pose, leave-one-subject-out, after the vote",
          pct(vote["walking_running_combined_accuracy"]), "none to give"],
+        ["floors, ipin2023-track3, surveyed points on the right floor (barometer)",
+         pct(floors["summary"]["share_right"]), "none to give"],
     ]
     return "\n".join(["## Headline", "", table(["what", NOCAL, CAL], rows)])
 
@@ -259,6 +302,7 @@ def main():
         heading_section(results),
         steps_section(results),
         modes_section(results),
+        floors_section(results),
     ]))
 
 

@@ -28,6 +28,7 @@ evaluations=(
   "eval heading --phone-calibration --json"
   "eval steps --json"
   "eval modes --datasets $DATASETS --json"
+  "eval floors --datasets $DATASETS --json"
 )
 
 out=$(mktemp -d)

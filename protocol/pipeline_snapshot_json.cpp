@@ -1,5 +1,7 @@
 #include "protocol/pipeline_snapshot_json.hpp"
 
+#include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -7,23 +9,40 @@
 
 namespace pdr::protocol {
 
+namespace {
+
+// A floor number: absent (a snapshot from before floors) is the ground floor, 0.
+int floor_number(const nlohmann::json& parent, const char* name) {
+  const auto it = parent.find("floor");
+  if (it == parent.end()) return 0;
+  if (!it->is_number_integer() || std::abs(it->get<std::int64_t>()) > kMaxFloorNumber) {
+    throw std::invalid_argument(std::string("snapshot: ") + name + ": a whole floor number within +-" +
+                                std::to_string(kMaxFloorNumber));
+  }
+  return static_cast<int>(it->get<std::int64_t>());
+}
+
+}  // namespace
+
 nlohmann::json to_json(const PipelineSnapshot& s) {
   const auto& learnt = s.learnt_hard_iron_ut;
-  return {{"version", 1},
-          {"start",
-           {{"east_m", s.start.east_m},
-            {"north_m", s.start.north_m},
-            {"heading_deg", s.start.heading_deg},
-            {"heading_known", s.start.heading_known}}},
-          {"position", {{"east_m", s.east_m}, {"north_m", s.north_m}, {"variance_m2", s.position_variance_m2}}},
-          {"heading_offset_rad", s.heading_offset_rad},
-          {"heading_offset_pending", s.heading_offset_pending},
-          {"last_heading_deg", s.last_heading_deg},
-          {"mode", {{"state", to_string(s.mode.state)}, {"pose", to_string(s.mode.pose)}}},
-          {"counters", {{"positions", s.positions}, {"steps", s.steps}, {"distance_m", s.distance_m}}},
-          {"calibration", to_json(s.calibration)},
-          {"learnt_hard_iron_ut",
-           learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)}};
+  return {
+      {"version", 1},
+      {"start",
+       {{"east_m", s.start.east_m},
+        {"north_m", s.start.north_m},
+        {"heading_deg", s.start.heading_deg},
+        {"heading_known", s.start.heading_known},
+        {"floor", s.start.floor}}},
+      {"position", {{"east_m", s.east_m}, {"north_m", s.north_m}, {"variance_m2", s.position_variance_m2}}},
+      {"heading_offset_rad", s.heading_offset_rad},
+      {"heading_offset_pending", s.heading_offset_pending},
+      {"last_heading_deg", s.last_heading_deg},
+      {"mode", {{"state", to_string(s.mode.state)}, {"pose", to_string(s.mode.pose)}}},
+      {"counters", {{"positions", s.positions}, {"steps", s.steps}, {"distance_m", s.distance_m}}},
+      {"calibration", to_json(s.calibration)},
+      {"learnt_hard_iron_ut", learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)},
+      {"floor", s.floor}};
 }
 
 PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
@@ -33,7 +52,8 @@ PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
     s.calibration = parse_user_calibration(j.at("calibration"));
     const auto& start = j.at("start");
     s.start = {start.at("east_m").get<double>(), start.at("north_m").get<double>(),
-               start.at("heading_deg").get<double>(), start.at("heading_known").get<bool>()};
+               start.at("heading_deg").get<double>(), start.at("heading_known").get<bool>(),
+               floor_number(start, "start.floor")};
     const auto& p = j.at("position");
     s.east_m = p.at("east_m").get<double>();
     s.north_m = p.at("north_m").get<double>();
@@ -49,6 +69,7 @@ PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
     s.positions = c.at("positions").get<std::size_t>();
     s.steps = c.at("steps").get<std::size_t>();
     s.distance_m = c.at("distance_m").get<double>();
+    s.floor = floor_number(j, "floor");
     if (const auto learnt = j.find("learnt_hard_iron_ut"); learnt != j.end() && !learnt->is_null()) {
       if (!learnt->is_array() || learnt->size() != 3) {
         throw std::invalid_argument("snapshot: learnt_hard_iron_ut: three microtesla values");

@@ -18,7 +18,7 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
     if (origin) {
       // Nine decimals of a degree: a tenth of a millimetre, finer than any position here.
       const GeoPoint g = to_geographic(*origin, {e.east_m, e.north_m});
-      std::snprintf(line, sizeof line, ",%.9f,%.9f", g.lat_deg, g.lon_deg);
+      std::snprintf(line, sizeof line, ",%.9f,%.9f,%d", g.lat_deg, g.lon_deg, e.floor);
       out += line;
     }
     out += "\n";
@@ -42,6 +42,7 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
                           {"heading_deg", e.heading_deg},
                           {"length_m", e.length_m},
                           {"steps", e.steps},
+                          {"floor", e.floor},
                           {"state", to_string(e.mode.state)},
                           {"pose", to_string(e.mode.pose)}}}});
   }
@@ -64,6 +65,7 @@ nlohmann::json owntracks_location(std::string_view user, const PositionEvent& po
                         {"north_m", position.north_m},
                         {"heading_deg", position.heading_deg},
                         {"height_m", position.height_m},
+                        {"floor", position.floor},
                         {"state", to_string(position.mode.state)},
                         {"pose", to_string(position.mode.pose)}};
   if (origin) {

@@ -15,8 +15,9 @@
 namespace pdr::protocol {
 
 inline constexpr const char* kTrackCsvHeader = "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose";
-/// The columns a track placed on the globe adds after kTrackCsvHeader's (WGS-84 degrees).
-inline constexpr const char* kPlacedTrackCsvColumns = "lat_deg,lon_deg";
+/// The columns a track placed on the globe adds after kTrackCsvHeader's (WGS-84 degrees, and
+/// the floor number).
+inline constexpr const char* kPlacedTrackCsvColumns = "lat_deg,lon_deg,floor";
 
 /// One row per step or stride under kTrackCsvHeader; t_s = event time + clock_offset_s
 /// (to put it on the recording's common clock). With an `origin` (where x_m, y_m = 0, 0 is), each
@@ -33,7 +34,7 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
 /// seconds, `unix_s`), and with a site's `origin` `lat`, `lon` (WGS-84), `acc` (metres, the
 /// position's 1-sigma) and `cog` (degrees); without one these are left out, as a position
 /// relative to the walk's start has no place on the globe. pdrd's own fields come beside them:
-/// `user`, `t_s`, `east_m`, `north_m`, `heading_deg`, `height_m`, `state`, `pose`.
+/// `user`, `t_s`, `east_m`, `north_m`, `heading_deg`, `height_m`, `floor`, `state`, `pose`.
 nlohmann::json owntracks_location(std::string_view user, const PositionEvent& position,
                                   const std::optional<GeoPoint>& origin, std::int64_t unix_s);
 

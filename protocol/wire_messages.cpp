@@ -555,7 +555,9 @@ std::string serialize_event(std::string_view user, const PipelineEvent& event) {
            {"state", std::string(to_string(p->mode.state))},
            {"pose", std::string(to_string(p->mode.pose))},
            {"position_sigma_m", p->position_sigma_m},
-           {"heading_sigma_deg", p->heading_sigma_deg}};
+           {"heading_sigma_deg", p->heading_sigma_deg},
+           {"height_m", p->height_m},
+           {"floor", p->floor}};
   } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
     doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
   } else {
@@ -600,8 +602,19 @@ Parsed<PushEvent> event_from(const json& doc) {
     if (!(steps >= 0 && steps <= 1000) || steps != std::floor(steps)) {
       return failure<PushEvent>(WireError::wrong_type, "position: steps must be a whole number from 0 to 1000");
     }
+    // height_m and floor are newer than the rest: a daemon from before them sends neither.
+    double floor = 0;
+    if (find(doc, "height_m") && !number("height_m", p.height_m)) {
+      return failure<PushEvent>(WireError::wrong_type, "position: height_m must be a number");
+    }
+    if (find(doc, "floor") &&
+        (!number("floor", floor) || std::abs(floor) > kMaxFloorNumber || floor != std::floor(floor))) {
+      return failure<PushEvent>(WireError::wrong_type,
+                                "position: floor must be a whole number within +-" + std::to_string(kMaxFloorNumber));
+    }
     p.mode = {*s, *ps};
     p.steps = static_cast<int>(steps);
+    p.floor = static_cast<int>(floor);
     out.event = p;
   } else if (*type == "mode") {
     auto from = parse_mode(find(doc, "from"));

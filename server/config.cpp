@@ -36,11 +36,11 @@ T parse_integer(const std::string& text, T max = std::numeric_limits<T>::max()) 
   return static_cast<T>(v);
 }
 
-double parse_seconds(const std::string& text) {
+double parse_positive(const std::string& text, const char* unit) {
   double v = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || end != text.data() + text.size() || text.empty() || !std::isfinite(v) || v <= 0) {
-    throw std::invalid_argument("expected a positive number of seconds, got '" + text + "'");
+    throw std::invalid_argument(std::string("expected a positive number of ") + unit + ", got '" + text + "'");
   }
   return v;
 }
@@ -94,8 +94,8 @@ std::string format_geo_point(const std::optional<GeoPoint>& p) {
 #define PDR_UINT(field, max)                                                                   \
   [](Config& c, const std::string& v) { c.field = parse_integer<decltype(c.field)>(v, max); }, \
       [](const Config& c) { return std::to_string(c.field); }
-#define PDR_SECONDS(field)                                             \
-  [](Config& c, const std::string& v) { c.field = parse_seconds(v); }, \
+#define PDR_SECONDS(field)                                                         \
+  [](Config& c, const std::string& v) { c.field = parse_positive(v, "seconds"); }, \
       [](const Config& c) { return format_number(c.field); }
 #define PDR_STRING(field) [](Config& c, const std::string& v) { c.field = v; }, [](const Config& c) { return c.field; }
 #define PDR_LIST(field) \
@@ -163,6 +163,14 @@ const std::vector<Setting>& settings() {
        "latitude,longitude (degrees, WGS-84) of the site's east/north origin, for GeoJSON tracks (empty: JSON only)",
        [](Config& c, const std::string& v) { c.geo_origin = parse_geo_point(v); },
        [](const Config& c) { return format_geo_point(c.geo_origin); }},
+      {"floor-height-m", "one storey, floor to floor, metres (1-20): the barometer's height change per floor",
+       [](Config& c, const std::string& v) {
+         c.floor_height_m = parse_positive(v, "metres");
+         if (c.floor_height_m < 1 || c.floor_height_m > 20) {
+           throw std::invalid_argument("expected 1 to 20 metres, got '" + v + "'");
+         }
+       },
+       [](const Config& c) { return format_number(c.floor_height_m); }},
       {"device-users", "comma-separated DEVICE=USER: the user a phone app's device walks as (default: its device id)",
        PDR_LIST(device_users)},
       {"hyperimu-port",

@@ -70,6 +70,9 @@ struct Config {
   // Where the site's local frame (east/north metres, the frame resets are given in) sits on
   // the globe, for GeoJSON tracks in WGS-84. Unset: tracks are served as JSON only.
   std::optional<GeoPoint> geo_origin;
+  // One storey, floor to floor, metres: how far the barometer's height goes for the floor to
+  // change (core/floor_tracker).
+  double floor_height_m = 3.0;
 
   // Phone apps (protocol/PHONE_APPS.md). Sensor Logger posts to /v1/ingest/sensorlogger on `port`.
   std::vector<std::string> device_users;  // DEVICE=USER: the user an app's device walks as (default: its device id)

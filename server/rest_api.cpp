@@ -134,8 +134,11 @@ json status_json(const SessionStatus& s) {
                              {"rotation_seen_deg", g.rotation_seen_deg},
                              {"residual_ut", g.residual_ut},
                              {"variance_ratio", g.variance_ratio}}}};
+    out["floor"] = {
+        {"number", s.pipeline->floor}, {"source", s.pipeline->floor_source}, {"changes", s.pipeline->floor_changes}};
   } else {
     out["magnetometer"] = nullptr;
+    out["floor"] = nullptr;
   }
   return out;
 }
@@ -256,6 +259,13 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
       *field = it->get<double>();
     }
     start.heading_known = doc.contains("heading_deg");
+    if (const auto it = doc.find("floor"); it != doc.end()) {
+      if (!it->is_number_integer() || std::abs(it->get<std::int64_t>()) > kMaxFloorNumber) {
+        return json_error(400, "wrong_type",
+                          "floor: must be a whole floor number within +-" + std::to_string(kMaxFloorNumber));
+      }
+      start.floor = static_cast<int>(it->get<std::int64_t>());
+    }
   }
   auto session = state.session(user, true);
   if (!session) return json_error(503, "too_many_users", "max-known-users reached");
@@ -265,7 +275,8 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
               {{"east_m", start.east_m},
                {"north_m", start.north_m},
                {"heading_deg", start.heading_deg},
-               {"heading_known", start.heading_known}}}});
+               {"heading_known", start.heading_known},
+               {"floor", start.floor}}}});
 }
 
 HttpResponse get_track(SharedState& state, const std::string& user, const std::string& target) {

@@ -13,6 +13,7 @@ namespace {
 // Throws ConfigError naming the file when the model cannot be read or parsed.
 PipelineSettings load_pipeline_settings(const Config& config) {
   PipelineSettings settings;
+  settings.floors.floor_height_m = config.floor_height_m;
   if (config.mode_model.empty()) return settings;
   std::ifstream in(config.mode_model, std::ios::binary);
   if (!in) throw ConfigError("mode-model: cannot read '" + config.mode_model + "'");

@@ -57,6 +57,7 @@ function makeUser(name) {
     points: [],          // [east_m, north_m]
     steps: 0, distance_m: 0,
     state: null, pose: null, heading_deg: null, sigma_m: null,
+    floor: null,         // the floor number of the newest position (a daemon before floors: none)
     sessionMode: null,   // {state, pose} from /v1/sessions: newer than the stored track's last step
     lastT: -Infinity,    // sensor time of the newest event applied
     lastSeenMs: 0,       // wall clock of the newest event (browser's clock)
@@ -91,6 +92,7 @@ function applyPosition(u, e) {
   u.pose = e.pose;
   u.heading_deg = e.heading_deg;
   u.sigma_m = e.position_sigma_m;
+  if (Number.isInteger(e.floor)) u.floor = e.floor;
   u.lastT = e.t_s;
   addHistory(u, e.t_s, e.state, e.pose);
 }
@@ -432,7 +434,7 @@ function makeRow(u) {
   who.append(swatch, el("span", "name", u.name), el("div", "notice"));
   const mode = el("td", "mode");
   mode.append(el("span", "badge state"), el("span", "badge pose"), el("canvas", "strip"));
-  tr.append(who, mode, el("td", "num steps"), el("td", "num distance"), el("td", "seen"));
+  tr.append(who, mode, el("td", "num floor"), el("td", "num steps"), el("td", "num distance"), el("td", "seen"));
   tr.addEventListener("click", () => { setFollow(u.name); changed(); });
   tr.title = "click to follow";
   return tr;
@@ -478,6 +480,7 @@ function renderTable() {
     r.dataset.state = u.state || "";
     r.dataset.pose = u.pose || "";
     r.dataset.steps = u.steps;
+    r.dataset.floor = u.floor === null ? "" : u.floor;
     r.dataset.points = u.points.length;
     r.dataset.stale = stale;
     r.classList.toggle("stale", stale);
@@ -485,6 +488,7 @@ function renderTable() {
     setBadge(r.querySelector(".state"), u.state, STATE_COLORS);
     setBadge(r.querySelector(".pose"), u.pose, POSE_COLORS);
     drawStrip(r.querySelector(".strip"), u);
+    r.querySelector(".floor").textContent = u.floor === null ? "–" : String(u.floor);
     r.querySelector(".steps").textContent = u.steps.toLocaleString("en");
     r.querySelector(".distance").textContent = u.distance_m >= 1000 ? `${(u.distance_m / 1000).toFixed(2)} km`
                                                                      : `${u.distance_m.toFixed(1)} m`;

@@ -15,10 +15,8 @@ struct Evaluation {
 };
 
 constexpr Evaluation kEvaluations[] = {
-    {"track", eval_track},
-    {"heading", eval_heading},
-    {"modes", eval_modes},
-    {"steps", eval_steps},
+    {"track", eval_track}, {"heading", eval_heading}, {"modes", eval_modes},
+    {"steps", eval_steps}, {"floors", eval_floors},
 };
 
 }  // namespace

@@ -85,6 +85,13 @@ int cmd_run(const Words& words) {
   if (auto calibration = args.option("calibration")) {
     pipeline.apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(io::read_file(*calibration))));
   }
+  // The first fix's floor is the start's; the barometer, where the phone has one, counts on
+  // from it. Later fixes place the walk on the plan only.
+  if (!fix_list.empty()) {
+    StartState start;
+    start.floor = recording.landmarks.front().floor;
+    pipeline.reset(start);
+  }
   std::vector<PositionEvent> track;
   std::size_t mode_changes = 0, notices = 0;
   for (const PipelineEvent& event : run_recording(pipeline, recording)) {
@@ -126,6 +133,9 @@ int cmd_run(const Words& words) {
                                 {"samples_in", diagnostics.samples_in},
                                 {"samples_dropped", diagnostics.samples_dropped},
                                 {"fixes", fix_list.size()},
+                                {"floor", diagnostics.floor},
+                                {"floor_source", diagnostics.floor_source},
+                                {"floor_changes", diagnostics.floor_changes},
                                 {"inconsistent_fixes", inconsistent_fixes}}
                      .dump(2)
               << "\n";

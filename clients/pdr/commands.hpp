@@ -38,6 +38,8 @@ int cmd_modes(const Words& args);
 int cmd_steps(const Words& args);
 /// `pdr eval steps`: step counts on oxford-steps and tyrex-attitude (cmd_eval_steps.cpp).
 int eval_steps(const Words& args);
+/// `pdr eval floors`: the barometer's floor at ipin2023-track3's surveyed points (cmd_eval_floors.cpp).
+int eval_floors(const Words& args);
 /// `pdr calibrate-stride`: fits the step-length model to walks with ground truth.
 int cmd_calibrate_stride(const Words& args);
 

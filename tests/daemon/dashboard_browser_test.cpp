@@ -148,20 +148,33 @@ TEST(DashboardBrowserDatasetTest, ShowsTracksModesAndStepsOfReplayedWalks) {
   struct Expected {
     std::size_t points = 0;
     int steps = 0;
+    int floor = 0;
     std::string state, pose;
   };
   std::map<std::string, Expected> expected;
   for (const auto& w : walkers) {
     // As fast as acks allow (--speed 0), over WebSocket.
-    ASSERT_EQ(
-        pdr::cli::cmd_replay({(*datasets / w.recording).string(), "--port", std::to_string(daemon.http_port), "--user",
-                              w.user, "--token", kPhoneToken, "--dashboard-token", kDashboardToken, "--speed", "0"}),
-        0);
+    const auto replay = [&](const std::string& session) {
+      ASSERT_EQ(pdr::cli::cmd_replay({(*datasets / w.recording).string(), "--port", std::to_string(daemon.http_port),
+                                      "--user", w.user, "--session", session, "--token", kPhoneToken,
+                                      "--dashboard-token", kDashboardToken, "--speed", "0"}),
+                0);
+    };
+    replay("first");
+    if (w.user == "bob") {
+      // bob walks again from the second floor: the column shows the floor of the last position.
+      const auto reset = pdr::client::http_request(kHost, daemon.http_port, "POST", "/v1/users/bob/reset",
+                                                   R"({"floor":2})", kAdminToken);
+      ASSERT_EQ(reset.status, 200) << reset.body;
+      replay("second");
+    }
     const auto points = daemon.get_json("/v1/users/" + w.user + "/track").at("points");
     const auto mode = daemon.get_json("/v1/users/" + w.user).at("mode");
     Expected& e = expected[w.user];
     e.points = points.size();
     for (const auto& p : points) e.steps += p.at("steps").get<int>();
+    e.floor = points.back().at("floor").get<int>();
+    EXPECT_EQ(e.floor, w.user == "bob" ? 2 : 0) << "no barometer: the start's floor";
     e.state = mode.at("state");
     e.pose = mode.at("pose");
     ASSERT_GT(e.points, 20u) << w.user << ": the walk should give a track";
@@ -192,6 +205,7 @@ TEST(DashboardBrowserDatasetTest, ShowsTracksModesAndStepsOfReplayedWalks) {
       EXPECT_EQ(row.at("data-state"), want.state) << user;
       EXPECT_EQ(row.at("data-pose"), want.pose) << user;
       EXPECT_EQ(row.at("data-steps"), std::to_string(want.steps)) << user;
+      EXPECT_EQ(row.at("data-floor"), std::to_string(want.floor)) << user;
       EXPECT_EQ(row.at("data-points"), std::to_string(want.points)) << user;
       EXPECT_EQ(row.at("data-stale"), "false") << user;
       EXPECT_GT(want.steps, 0) << user;

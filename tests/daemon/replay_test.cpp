@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <set>
 
 #include "clients/io/datasets.hpp"
 #include "clients/io/files.hpp"
@@ -76,6 +77,7 @@ void expect_stored_track_matches(const Daemon& d, const std::string& user,
     EXPECT_EQ(points[i].at("t_s").get<double>(), want[i].t_s) << i;
     EXPECT_EQ(points[i].at("east_m").get<double>(), want[i].east_m) << i;
     EXPECT_EQ(points[i].at("north_m").get<double>(), want[i].north_m) << i;
+    EXPECT_EQ(points[i].at("floor").get<int>(), want[i].floor) << i;
   }
 }
 
@@ -200,6 +202,26 @@ TEST(ReplayDatasetTest, TyrexRecordingOverWebSocketMatchesTheOfflinePipeline) {
   EXPECT_EQ(r.at("acked"), r.at("batches"));
   EXPECT_EQ(r.at("missing_acks"), 0);
   expect_stored_track_matches(d, "tyrex", offline_positions(recording));
+}
+
+// The museum walk that goes down two floors by stairs and back, twice: pdrd gives each stored
+// position the floor the pipeline gives offline, and its status counts the same changes.
+TEST(ReplayDatasetTest, TheBarometersFloorsReachTheStoreAsOffline) {
+  const auto datasets = pdr::io::datasets_dir();
+  if (!datasets) GTEST_SKIP() << "no ../shared/datasets (or $PDR_DATASETS): skipping";
+  const auto recording = *datasets / "ipin2023-track3" / "IPIN2023_T3_TrainingTrial52_repetition01.txt";
+  Daemon d(fresh_dir("pdr-replay-floors"));
+  const json r = run_pdr_json("replay " + recording.string() + daemon_flags(d) + " --user dave --speed 0 --json");
+  EXPECT_EQ(r.at("acked"), r.at("batches"));
+  const auto want = offline_positions(recording);
+  expect_stored_track_matches(d, "dave", want);
+  std::set<int> floors;
+  for (const auto& p : want) floors.insert(p.floor);
+  EXPECT_EQ(floors, (std::set<int>{-2, -1, 0}));
+  const json floor = d.get_json("/v1/users/dave").at("floor");
+  EXPECT_EQ(floor.at("source"), "barometer");
+  EXPECT_EQ(floor.at("changes"), 8) << "down two and up two, twice";
+  EXPECT_EQ(floor.at("number"), 0);
 }
 
 }  // namespace

@@ -121,6 +121,14 @@ TEST(ServerConfigTest, GeoOriginIsLatitudeCommaLongitude) {
   }
 }
 
+TEST(ServerConfigTest, FloorHeightIsOneStoreyInMetres) {
+  EXPECT_DOUBLE_EQ(parse({}).config.floor_height_m, 3.0);
+  EXPECT_DOUBLE_EQ(parse({"--floor-height-m", "4.5"}).config.floor_height_m, 4.5);
+  for (const char* bad : {"0.5", "21", "x", "-3"}) {
+    EXPECT_NE(error_of({"--floor-height-m", bad}).find("metres"), std::string::npos) << bad;
+  }
+}
+
 TEST(ServerConfigTest, HelpAndPrintConfigListEverySetting) {
   const std::string help = help_text();
   const std::string printed = format_config(Config{});

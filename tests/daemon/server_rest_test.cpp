@@ -322,6 +322,23 @@ TEST_F(ServerRestTest, ResetValidatesItsBody) {
   const auto ok = call("POST", "/v1/users/alice/reset", R"({"east_m":5,"north_m":-2,"heading_deg":90})");
   ASSERT_EQ(ok.status, 200) << ok.body;
   EXPECT_EQ(json::parse(ok.body).at("start").at("heading_known"), true);
+  EXPECT_EQ(json::parse(ok.body).at("start").at("floor"), 0);
+}
+
+// A reset's floor is the walk's until a barometer says otherwise; the status says which.
+TEST_F(ServerRestTest, AResetSetsTheFloorTheStatusReports) {
+  ingest(1);
+  for (const char* bad : {R"({"floor":1.5})", R"({"floor":"2"})", R"({"floor":201})"}) {
+    const auto refused = call("POST", "/v1/users/alice/reset", bad);
+    EXPECT_EQ(refused.status, 400) << bad;
+    EXPECT_EQ(json::parse(refused.body).at("detail").get<std::string>().rfind("floor: ", 0), 0u) << refused.body;
+  }
+  const auto ok = call("POST", "/v1/users/alice/reset", R"({"floor":-2})");
+  ASSERT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(json::parse(ok.body).at("start").at("floor"), -2);
+  settle();
+  const json floor = json::parse(call("GET", "/v1/users/alice").body).at("floor");
+  EXPECT_EQ(floor, (json{{"number", -2}, {"source", "start"}, {"changes", 0}})) << floor;
 }
 
 TEST_F(ServerRestTest, UnknownAndMalformedTargets) {

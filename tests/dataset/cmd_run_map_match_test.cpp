@@ -66,7 +66,7 @@ TEST(CmdRunMapMatchDatasetTest, APlacedMatchedTrackStartsOnTheFixAndStaysInTheBu
   const auto rows = matched_rows(walk, floor, "first");
   ASSERT_GT(rows.size(), 20u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"t_s", "x_m", "y_m", "heading_deg", "length_m", "steps", "state", "pose",
-                                               "lat_deg", "lon_deg"}));
+                                               "lat_deg", "lon_deg", "floor"}));
   const pdr::Recording recording = pdr::io::load_recording(walk);
   const pdr::GeoPoint fix{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
   const auto plan =
@@ -78,6 +78,8 @@ TEST(CmdRunMapMatchDatasetTest, APlacedMatchedTrackStartsOnTheFixAndStaysInTheBu
   EXPECT_NEAR((first_geo - first).norm(), 0.0, 0.01);
   for (std::size_t i = 1; i < rows.size(); ++i) {
     EXPECT_TRUE(plan.plan.inside_outline({std::stod(rows[i][1]), std::stod(rows[i][2])})) << "row " << i;
+    // The mall's phone has no barometer: every row is on the first fix's floor.
+    EXPECT_EQ(rows[i][10], std::to_string(recording.landmarks.front().floor)) << "row " << i;
   }
 }
 

@@ -258,3 +258,85 @@ TEST(PipelineTest, SaysWhenTheGyroscopeIsMissing) {
   EXPECT_FALSE(has_notice(events, "no_magnetometer"));
   EXPECT_FALSE(positions(events).empty()) << "steps still come from the accelerometer";
 }
+
+namespace {
+
+// A barometer at 10 Hz over [t0_s, t0_s + duration_s), the phone `height(t)` metres above the
+// start (1000 hPa there).
+std::vector<RawSample> barometer(double t0_s, double duration_s, double (*height)(double)) {
+  std::vector<RawSample> out;
+  for (int i = 0; i < static_cast<int>(duration_s * 10); ++i) {
+    const double t = t0_s + i * 0.1;
+    out.push_back({SensorType::Pressure, t, {1000.0 * std::pow(1.0 - height(t) / 44330.0, 5.255), 0, 0}});
+  }
+  return out;
+}
+
+std::vector<RawSample> merged(std::vector<RawSample> a, const std::vector<RawSample>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::stable_sort(a.begin(), a.end(), [](const RawSample& x, const RawSample& y) { return x.t_s < y.t_s; });
+  return a;
+}
+
+double one_storey_down_from_10_s(double t) { return -std::clamp((t - 10) * 0.25, 0.0, 3.0); }
+
+std::vector<std::string> floor_notices(const std::vector<PipelineEvent>& events) {
+  std::vector<std::string> out;
+  for (const auto& e : events) {
+    if (const auto* n = std::get_if<NoticeEvent>(&e); n && n->code == "floor_change") out.push_back(n->text);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(PipelineTest, TheBarometerCarriesTheFloorIntoEveryPositionAndSaysHowItChanged) {
+  Pipeline p(holding());
+  StartState start;
+  start.floor = 1;
+  p.reset(start);
+  EXPECT_EQ(p.diagnostics().floor_source, "start");
+  const auto events = run(p, merged(synthetic_walk(40, 2.0), barometer(0, 40, one_storey_down_from_10_s)));
+  EXPECT_EQ(floor_notices(events), std::vector<std::string>{"floor 1 to 0 by stairs"});
+  const auto track = positions(events);
+  ASSERT_GT(track.size(), 40u);
+  for (const auto& e : track) {
+    if (e.t_s < 15) {
+      EXPECT_EQ(e.floor, 1) << e.t_s;
+    } else if (e.t_s > 20) {
+      EXPECT_EQ(e.floor, 0) << e.t_s;
+    }
+    if (e.t_s > 25) {
+      EXPECT_NEAR(e.height_m, -3.0, 0.2) << e.t_s;
+    }
+  }
+  const auto d = p.diagnostics();
+  EXPECT_EQ(d.floor, 0);
+  EXPECT_EQ(d.floor_source, "barometer");
+  EXPECT_EQ(d.floor_changes, 1u);
+}
+
+TEST(PipelineTest, AFloorChangeWithoutStepsIsALift) {
+  Pipeline p(holding());
+  const auto events = run(p, barometer(0, 30, one_storey_down_from_10_s));
+  EXPECT_EQ(floor_notices(events), std::vector<std::string>{"floor 0 to -1 by lift"});
+}
+
+TEST(PipelineTest, ASnapshotKeepsTheFloorAndOneFromBeforeFloorsStartsOnTheGround) {
+  Pipeline first(holding());
+  run(first, merged(synthetic_walk(30, 2.0), barometer(0, 30, one_storey_down_from_10_s)));
+  ASSERT_EQ(first.diagnostics().floor, -1);
+  nlohmann::json snap = protocol::to_json(first.snapshot());
+  Pipeline second(holding());
+  second.restore(protocol::parse_pipeline_snapshot(nlohmann::json::parse(snap.dump())));
+  EXPECT_EQ(second.diagnostics().floor, -1);
+  EXPECT_EQ(second.snapshot().start.floor, 0);
+
+  snap.erase("floor");
+  snap["start"].erase("floor");
+  EXPECT_EQ(protocol::parse_pipeline_snapshot(snap).floor, 0);
+  for (const nlohmann::json& bad : {nlohmann::json(1.5), nlohmann::json("2"), nlohmann::json(kMaxFloorNumber + 1)}) {
+    snap["floor"] = bad;
+    EXPECT_THROW(protocol::parse_pipeline_snapshot(snap), std::invalid_argument) << bad;
+  }
+}

@@ -21,6 +21,7 @@ std::vector<PositionEvent> two_strides() {
   b.t_s = 2.1;
   b.east_m = 1.0;
   b.north_m = 2.5;
+  b.floor = -1;
   return {a, b};
 }
 
@@ -34,16 +35,16 @@ TEST(TrackFormatsTest, CsvHasHeaderAndOneRowPerEventOnTheCommonClock) {
             "12.100,1.000,2.500,21.8,1.346,2,Walking,Pocket\n");
 }
 
-TEST(TrackFormatsTest, APlacedCsvAddsEachRowsLatitudeAndLongitude) {
+TEST(TrackFormatsTest, APlacedCsvAddsEachRowsLatitudeLongitudeAndFloor) {
   const GeoPoint origin{49.46, 11.11};
   const auto rows = protocol::track_csv(two_strides(), 0.0, origin);
   const auto second_line = rows.find('\n') + 1;
-  EXPECT_EQ(rows.substr(0, second_line), "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg\n");
+  EXPECT_EQ(rows.substr(0, second_line), "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg,floor\n");
   const auto last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
   EXPECT_EQ(last.rfind("2.100,1.000,2.500,21.8,1.346,2,Walking,Pocket,", 0), 0u) << last;
   const GeoPoint g = to_geographic(origin, {1.0, 2.5});
   char expected[64];
-  std::snprintf(expected, sizeof expected, ",%.9f,%.9f\n", g.lat_deg, g.lon_deg);
+  std::snprintf(expected, sizeof expected, ",%.9f,%.9f,-1\n", g.lat_deg, g.lon_deg);
   EXPECT_EQ(last.substr(last.size() - std::string(expected).size()), expected);
 }
 
@@ -60,6 +61,7 @@ TEST(TrackFormatsTest, GeoJsonPlacesPointsAroundTheOrigin) {
   EXPECT_NEAR(en.x(), 1.0, 1e-6);
   EXPECT_NEAR(en.y(), 2.5, 1e-6);
   EXPECT_EQ(j["features"][1]["properties"]["pose"], "Pocket");
+  EXPECT_EQ(j["features"][2]["properties"]["floor"], -1);
 }
 
 TEST(TrackFormatsTest, OwnTracksLocationHasLatLonOnlyWhereTheSiteIsPlaced) {

@@ -170,7 +170,7 @@ TEST(WireMessagesTest, RepliesRoundTrip) {
 }
 
 TEST(WireMessagesTest, EventsRoundTrip) {
-  PositionEvent p{12.5, 3.25, -4.5, 271.5, 0.72, 2, {MovementState::Walking, Pose::Swinging}, 0.8, 5.5};
+  PositionEvent p{12.5, 3.25, -4.5, 271.5, 0.72, 2, {MovementState::Walking, Pose::Swinging}, 0.8, 5.5, -6.1, -2};
   const auto e = parse_event(serialize_event("dave", p));
   ASSERT_TRUE(e) << e.error.detail;
   EXPECT_EQ(e.value->user, "dave");
@@ -184,6 +184,8 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   EXPECT_EQ(q.mode, p.mode);
   EXPECT_EQ(q.position_sigma_m, p.position_sigma_m);
   EXPECT_EQ(q.heading_sigma_deg, p.heading_sigma_deg);
+  EXPECT_EQ(q.height_m, -6.1);
+  EXPECT_EQ(q.floor, -2);
 
   const ModeChangeEvent m{3, {MovementState::Walking, Pose::Holding}, {MovementState::Running, Pose::Pocket}};
   const auto me = parse_event(serialize_event("dave", m));
@@ -204,6 +206,18 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   EXPECT_EQ(with_steps("1e300").error.code, WireError::wrong_type);
   EXPECT_EQ(with_steps("1.5").error.code, WireError::wrong_type);
   EXPECT_EQ(with_steps("-1").error.code, WireError::wrong_type);
+  // A daemon from before floors sends neither height_m nor floor: ground floor, no height.
+  const auto old = with_steps("1");
+  ASSERT_TRUE(old);
+  EXPECT_EQ(std::get<PositionEvent>(old.value->event).floor, 0);
+  auto with_floor = [&](const std::string& floor) {
+    return parse_event(std::string(position).replace(position.find("STEPS"), 5, "1,\"floor\":" + floor));
+  };
+  ASSERT_TRUE(with_floor("-3"));
+  EXPECT_EQ(std::get<PositionEvent>(with_floor("-3").value->event).floor, -3);
+  for (const char* bad : {"0.5", "201", "\"1\"", "1e300", "null"}) {
+    EXPECT_EQ(with_floor(bad).error.code, WireError::wrong_type) << bad;
+  }
 }
 
 TEST(WireMessagesTest, EventArraysKeepOrderAndRefuseABadElement) {
