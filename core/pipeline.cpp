@@ -1,6 +1,7 @@
 #include "core/pipeline.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/angle.hpp"
@@ -286,28 +287,61 @@ double Pipeline::stride_direction_deg(const StepEvent& step, double heading_deg,
 // Dead reckoning: east += L sin(psi), north += L cos(psi); the position's variance grows by the
 // stride's share of the heading and length errors.
 void Pipeline::advance(const StepEvent& step, double length_m, double direction_deg, const HeadingEstimate& h) {
-  PositionEvent e;
-  e.t_s = step.t_s;
-  e.heading_deg = direction_deg;
-  const double psi = deg_to_rad(e.heading_deg);
+  const double psi = deg_to_rad(direction_deg);
   east_m_ += length_m * std::sin(psi);
   north_m_ += length_m * std::cos(psi);
   const double heading_sigma = std::isfinite(h.uncertainty_rad) ? h.uncertainty_rad : M_PI;
   position_variance_m2_ +=
       std::pow(length_m * std::min(heading_sigma, 1.0), 2) + std::pow(kLengthSigmaFraction * length_m, 2);
-  e.east_m = east_m_;
-  e.north_m = north_m_;
+  last_heading_sigma_deg_ = rad_to_deg(heading_sigma);
+  PositionEvent e = position_now(step.t_s, direction_deg);
   e.length_m = length_m;
   e.steps = step.steps;
-  e.mode = mode_;
-  e.position_sigma_m = std::sqrt(position_variance_m2_);
-  e.heading_sigma_deg = rad_to_deg(heading_sigma);
-  e.height_m = floors_.height_m();
-  e.floor = floors_.floor();
-  ++counters_.positions_out;
   counters_.steps += static_cast<std::size_t>(step.steps);
   counters_.distance_m += length_m;
   pending_.push_back(e);
+}
+
+FixOutcome Pipeline::apply_fix(const PositionFix& fix) {
+  FixOutcome out = fuse_fix({east_m_, north_m_}, position_variance_m2_, fix, settings_.fixes);
+  if (!placed_) {  // the walk's own origin is no position to weigh a fix against
+    out.east_north_m = fix.east_north_m;
+    out.variance_m2 = fix.sigma_m * fix.sigma_m;
+    out.inconsistent = false;
+    out.taken = true;
+  }
+  const double t_s = newest_t_s_.value_or(0);
+  char text[160];
+  std::snprintf(text, sizeof text, "fix %.1f m from the walk (sigma %.1f m): %s", out.distance_m, fix.sigma_m,
+                !placed_           ? "the walk placed on it"
+                : !out.taken       ? "beyond both uncertainties, left"
+                : out.inconsistent ? "beyond both uncertainties, taken"
+                                   : "weighed in");
+  notice(t_s, out.inconsistent ? "fix_inconsistent" : "fix", text);
+  if (!out.taken) return out;
+  placed_ = true;
+  east_m_ = out.east_north_m.x();
+  north_m_ = out.east_north_m.y();
+  position_variance_m2_ = out.variance_m2;
+  if (fix.floor) floors_.reset(*fix.floor);
+  pending_.push_back(position_now(t_s, last_heading_deg_));
+  return out;
+}
+
+// A position event where the walk is now, counted; a step's caller adds its length and steps.
+PositionEvent Pipeline::position_now(double t_s, double heading_deg) {
+  PositionEvent e;
+  e.t_s = t_s;
+  e.east_m = east_m_;
+  e.north_m = north_m_;
+  e.heading_deg = heading_deg;
+  e.mode = mode_;
+  e.position_sigma_m = std::sqrt(position_variance_m2_);
+  e.heading_sigma_deg = last_heading_sigma_deg_;
+  e.height_m = floors_.height_m();
+  e.floor = floors_.floor();
+  ++counters_.positions_out;
+  return e;
 }
 
 void Pipeline::on_floor_change(const FloorChange& change) {
@@ -351,6 +385,8 @@ void Pipeline::reset(const StartState& start) {
   heading_offset_pending_ = start.heading_known;
   last_heading_deg_ = start.heading_deg;
   floors_.reset(start.floor);
+  placed_ = start.position_known;
+  last_heading_sigma_deg_ = 180;
   pending_.clear();
   restart_stages();
 }
@@ -389,7 +425,8 @@ PipelineSnapshot Pipeline::snapshot() const {
           counters_.distance_m,
           calibration_,
           learnt_hard_iron(),
-          floors_.floor()};
+          floors_.floor(),
+          placed_};
 }
 
 std::optional<Eigen::Vector3d> Pipeline::learnt_hard_iron() const {
@@ -414,6 +451,7 @@ void Pipeline::restore(const PipelineSnapshot& snapshot) {
   calibration_ = snapshot.calibration;
   reset(snapshot.start);
   floors_.reset(snapshot.floor);
+  placed_ = snapshot.placed;
   east_m_ = snapshot.east_m;
   north_m_ = snapshot.north_m;
   position_variance_m2_ = snapshot.position_variance_m2;
@@ -439,8 +477,9 @@ void Pipeline::visit_state(A& a) {
   if (recognizer_) a(*recognizer_);
   a(start_, conditioner_, online_mag_, gyro_iron_, gyro_iron_in_use_, gyro_iron_announced_, hard_iron_, step_detector_,
     heading_, step_sway_, recent_frames_, mode_, east_m_, north_m_, position_variance_m2_, heading_offset_rad_,
-    heading_offset_pending_, last_heading_deg_, newest_t_s_, last_step_t_s_, disturbed_, compass_trusted_, floors_,
-    gyro_missing_since_s_, mag_missing_since_s_, gyro_notice_sent_, mag_notice_sent_, counters_);
+    heading_offset_pending_, last_heading_deg_, last_heading_sigma_deg_, placed_, newest_t_s_, last_step_t_s_,
+    disturbed_, compass_trusted_, floors_, gyro_missing_since_s_, mag_missing_since_s_, gyro_notice_sent_,
+    mag_notice_sent_, counters_);
 }
 
 std::string Pipeline::state() const {

@@ -43,6 +43,7 @@
 #include "core/mode_model.hpp"
 #include "core/mode_recognizer.hpp"
 #include "core/motion_mode.hpp"
+#include "core/position_fix.hpp"
 #include "core/ring_buffer.hpp"
 #include "core/step_detector.hpp"
 #include "core/step_sway_filter.hpp"
@@ -97,10 +98,12 @@ struct StartState {
   double heading_deg = 0;
   bool heading_known = false;  // false: the magnetometer gives the absolute heading
   int floor = 0;               // the floor number the walk starts on
+  // false: east_m, north_m are only the walk's own origin, and its first fix places it.
+  bool position_known = false;
 
   template <class A>
   void visit_state(A& a) {
-    a(east_m, north_m, heading_deg, heading_known, floor);
+    a(east_m, north_m, heading_deg, heading_known, floor, position_known);
   }
 };
 
@@ -131,7 +134,8 @@ struct PipelineSnapshot {
   double distance_m = 0;
   UserCalibration calibration;
   std::optional<Eigen::Vector3d> learnt_hard_iron_ut;
-  int floor = 0;  // the floor the walk is on
+  int floor = 0;        // the floor the walk is on
+  bool placed = false;  // a known start or a fix has placed the walk in its frame
 };
 
 struct PipelineSettings {
@@ -161,6 +165,8 @@ struct PipelineSettings {
   // The floor from the barometer, counted from the start's (core/floor_tracker); a site sets
   // its storey height.
   FloorTrackerSettings floors = kDefaultFloorTrackerSettings;
+  // How position fixes are weighed against the walk (core/position_fix).
+  FixSettings fixes = kDefaultFixSettings;
 };
 
 class Pipeline {
@@ -183,6 +189,14 @@ class Pipeline {
 
   /// Starts over from `start`, keeping the calibration.
   void reset(const StartState& start);
+
+  /// A position fix (core/position_fix): the position moves towards it as the two
+  /// uncertainties say, and the fix's floor, when it has one, becomes the walk's. A walk not yet
+  /// placed (its start's position not known) takes its first fix as it is. Emits a position at
+  /// the newest sample's time (steps 0, length 0) and a notice, "fix" or "fix_inconsistent".
+  /// Throws std::invalid_argument for a fix that is not finite or has no positive sigma;
+  /// nothing is changed then.
+  FixOutcome apply_fix(const PositionFix& fix);
 
   /// Another phone streams now: forgets the hard iron learnt from the gyroscope for the
   /// previous one, and starts from `learnt_ut`, the new phone's own from an earlier session
@@ -259,6 +273,7 @@ class Pipeline {
   void set_mode(double t_s, MotionMode mode);
   MotionMode with_barometer(double t_s, MotionMode mode) const;
   void on_floor_change(const FloorChange& change);
+  PositionEvent position_now(double t_s, double heading_deg);
   void notice(double t_s, std::string code, std::string text);
   void restart_stages();
   void restart_heading();  // a fresh heading estimator for the calibration's declination
@@ -288,7 +303,9 @@ class Pipeline {
   double position_variance_m2_ = 0;
   double heading_offset_rad_ = 0;  // added to the estimated heading (known start heading)
   bool heading_offset_pending_ = false;
-  double last_heading_deg_ = 0;       // held while no heading estimate is usable
+  double last_heading_deg_ = 0;  // held while no heading estimate is usable
+  double last_heading_sigma_deg_ = 180;
+  bool placed_ = false;               // a known start or a fix put the walk in its frame
   std::optional<double> newest_t_s_;  // newest sample time seen, any sensor
   std::optional<double> last_step_t_s_;
   bool disturbed_ = false;

@@ -33,7 +33,8 @@ nlohmann::json to_json(const PipelineSnapshot& s) {
         {"north_m", s.start.north_m},
         {"heading_deg", s.start.heading_deg},
         {"heading_known", s.start.heading_known},
-        {"floor", s.start.floor}}},
+        {"floor", s.start.floor},
+        {"position_known", s.start.position_known}}},
       {"position", {{"east_m", s.east_m}, {"north_m", s.north_m}, {"variance_m2", s.position_variance_m2}}},
       {"heading_offset_rad", s.heading_offset_rad},
       {"heading_offset_pending", s.heading_offset_pending},
@@ -42,7 +43,8 @@ nlohmann::json to_json(const PipelineSnapshot& s) {
       {"counters", {{"positions", s.positions}, {"steps", s.steps}, {"distance_m", s.distance_m}}},
       {"calibration", to_json(s.calibration)},
       {"learnt_hard_iron_ut", learnt ? nlohmann::json{learnt->x(), learnt->y(), learnt->z()} : nlohmann::json(nullptr)},
-      {"floor", s.floor}};
+      {"floor", s.floor},
+      {"placed", s.placed}};
 }
 
 PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
@@ -51,9 +53,9 @@ PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
     PipelineSnapshot s;
     s.calibration = parse_user_calibration(j.at("calibration"));
     const auto& start = j.at("start");
-    s.start = {start.at("east_m").get<double>(), start.at("north_m").get<double>(),
+    s.start = {start.at("east_m").get<double>(),      start.at("north_m").get<double>(),
                start.at("heading_deg").get<double>(), start.at("heading_known").get<bool>(),
-               floor_number(start, "start.floor")};
+               floor_number(start, "start.floor"),    start.value("position_known", false)};
     const auto& p = j.at("position");
     s.east_m = p.at("east_m").get<double>();
     s.north_m = p.at("north_m").get<double>();
@@ -70,6 +72,7 @@ PipelineSnapshot parse_pipeline_snapshot(const nlohmann::json& j) {
     s.steps = c.at("steps").get<std::size_t>();
     s.distance_m = c.at("distance_m").get<double>();
     s.floor = floor_number(j, "floor");
+    s.placed = j.value("placed", false);
     if (const auto learnt = j.find("learnt_hard_iron_ut"); learnt != j.end() && !learnt->is_null()) {
       if (!learnt->is_array() || learnt->size() != 3) {
         throw std::invalid_argument("snapshot: learnt_hard_iron_ut: three microtesla values");

@@ -2,14 +2,14 @@
 // JSON form of a pipeline snapshot (core/pipeline.hpp's PipelineSnapshot), as the daemon's
 // store keeps it between runs:
 //   {"version": 1,
-//    "start": {"east_m", "north_m", "heading_deg", "heading_known", "floor"},
+//    "start": {"east_m", "north_m", "heading_deg", "heading_known", "floor", "position_known"},
 //    "position": {"east_m", "north_m", "variance_m2"},
 //    "heading_offset_rad", "heading_offset_pending", "last_heading_deg",
 //    "mode": {"state": "Walking", "pose": "Holding"},
 //    "counters": {"positions", "steps", "distance_m"},
 //    "calibration": { see protocol/user_calibration_json.hpp },
 //    "learnt_hard_iron_ut": [x, y, z] or null,   (absent in snapshots from before it was kept)
-//    "floor"}                                     (both floors absent before floors: 0)
+//    "floor", "placed"}   (absent in snapshots from before floors and fixes: 0, false)
 
 #include <nlohmann/json.hpp>
 

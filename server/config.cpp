@@ -171,6 +171,14 @@ const std::vector<Setting>& settings() {
          }
        },
        [](const Config& c) { return format_number(c.floor_height_m); }},
+      {"take-inconsistent-fixes",
+       "true or false: a position fix beyond both its and the walk's uncertainty is taken (the walk starts again on "
+       "it), or left",
+       [](Config& c, const std::string& v) {
+         if (v != "true" && v != "false") throw std::invalid_argument("expected true or false, got '" + v + "'");
+         c.take_inconsistent_fixes = v == "true";
+       },
+       [](const Config& c) { return std::string(c.take_inconsistent_fixes ? "true" : "false"); }},
       {"device-users", "comma-separated DEVICE=USER: the user a phone app's device walks as (default: its device id)",
        PDR_LIST(device_users)},
       {"hyperimu-port",

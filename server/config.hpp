@@ -73,6 +73,9 @@ struct Config {
   // One storey, floor to floor, metres: how far the barometer's height goes for the floor to
   // change (core/floor_tracker).
   double floor_height_m = 3.0;
+  // A position fix beyond both its own and the walk's uncertainty (POST /v1/users/{id}/fix):
+  // taken (the walk starts again on it), or left (core/position_fix).
+  bool take_inconsistent_fixes = true;
 
   // Phone apps (protocol/PHONE_APPS.md). Sensor Logger posts to /v1/ingest/sensorlogger on `port`.
   std::vector<std::string> device_users;  // DEVICE=USER: the user an app's device walks as (default: its device id)

@@ -60,7 +60,8 @@ std::optional<Resource> find_resource(const std::vector<std::string>& parts) {
   if (leaf.empty()) allow = "GET, HEAD, DELETE";
   if (leaf == "track") allow = get;
   if (leaf == "calibration") allow = "GET, HEAD, PUT";
-  if (leaf == "reset" || leaf == "calibration/magnetometer:start" || leaf == "calibration/magnetometer:finish") {
+  if (leaf == "reset" || leaf == "fix" || leaf == "calibration/magnetometer:start" ||
+      leaf == "calibration/magnetometer:finish") {
     allow = "POST";
   }
   if (allow.empty()) return std::nullopt;
@@ -243,6 +244,19 @@ HttpResponse get_calibration(SharedState& state, const std::string& user) {
              {"learnt", std::move(phones)}});
 }
 
+// A body's optional "floor" into `floor` (left as it is when absent); the 400 answer for one
+// that is not a whole floor number.
+std::optional<HttpResponse> read_floor(const json& doc, std::optional<int>& floor) {
+  const auto it = doc.find("floor");
+  if (it == doc.end()) return std::nullopt;
+  if (!it->is_number_integer() || std::abs(it->get<std::int64_t>()) > kMaxFloorNumber) {
+    return json_error(400, "wrong_type",
+                      "floor: must be a whole floor number within +-" + std::to_string(kMaxFloorNumber));
+  }
+  floor = static_cast<int>(it->get<std::int64_t>());
+  return std::nullopt;
+}
+
 HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {
   StartState start;
   if (!body.empty()) {
@@ -259,13 +273,10 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
       *field = it->get<double>();
     }
     start.heading_known = doc.contains("heading_deg");
-    if (const auto it = doc.find("floor"); it != doc.end()) {
-      if (!it->is_number_integer() || std::abs(it->get<std::int64_t>()) > kMaxFloorNumber) {
-        return json_error(400, "wrong_type",
-                          "floor: must be a whole floor number within +-" + std::to_string(kMaxFloorNumber));
-      }
-      start.floor = static_cast<int>(it->get<std::int64_t>());
-    }
+    start.position_known = doc.contains("east_m") || doc.contains("north_m");
+    std::optional<int> floor;
+    if (auto refused = read_floor(doc, floor)) return *refused;
+    start.floor = floor.value_or(0);
   }
   auto session = state.session(user, true);
   if (!session) return json_error(503, "too_many_users", "max-known-users reached");
@@ -277,6 +288,62 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
                {"heading_deg", start.heading_deg},
                {"heading_known", start.heading_known},
                {"floor", start.floor}}}});
+}
+
+// A position fix: site metres (east_m, north_m) or, where geo-origin places the site, WGS-84
+// (lat_deg, lon_deg); sigma_m, its 1-sigma uncertainty; optionally the floor. Answered once the
+// position it gives is stored.
+HttpResponse post_fix(SharedState& state, const std::string& user, const HttpRequest& request) {
+  if (!request.answer_later) return json_error(500, "internal", "a fix needs an asynchronous answer");
+  const json doc = protocol::json_depth_at_most(request.body) ? json::parse(request.body, nullptr, false)
+                                                              : json(json::value_t::discarded);
+  if (doc.is_discarded() || !doc.is_object()) return json_error(400, "malformed_json", "body: must be a JSON object");
+  auto number = [&](const char* key) -> std::optional<double> {
+    const auto it = doc.find(key);
+    if (it == doc.end() || !it->is_number() || !std::isfinite(it->get<double>())) return std::nullopt;
+    return it->get<double>();
+  };
+  PositionFix fix;
+  const bool metres = doc.contains("east_m") || doc.contains("north_m");
+  const bool degrees = doc.contains("lat_deg") || doc.contains("lon_deg");
+  if (metres == degrees) {
+    return json_error(400, "wrong_type", "a fix is east_m and north_m, or lat_deg and lon_deg (one of the two)");
+  }
+  if (metres) {
+    const auto e = number("east_m"), n = number("north_m");
+    if (!e || !n) return json_error(400, "wrong_type", "east_m, north_m: must both be finite numbers");
+    fix.east_north_m = {*e, *n};
+  } else {
+    const auto lat = number("lat_deg"), lon = number("lon_deg");
+    if (!lat || !lon || std::abs(*lat) > 90 || std::abs(*lon) > 180) {
+      return json_error(400, "wrong_type", "lat_deg, lon_deg: must both be degrees (WGS-84)");
+    }
+    if (!state.config().geo_origin) {
+      return json_error(409, "no_geo_origin",
+                        "a fix in degrees needs the site's position: set geo-origin in pdrd.conf");
+    }
+    fix.east_north_m = to_local(*state.config().geo_origin, {*lat, *lon});
+  }
+  const auto sigma = number("sigma_m");
+  if (!sigma || !(*sigma >= 0.01 && *sigma <= 10000)) {
+    return json_error(400, "wrong_type", "sigma_m: the fix's 1-sigma uncertainty, 0.01 to 10000 metres");
+  }
+  fix.sigma_m = *sigma;
+  if (auto refused = read_floor(doc, fix.floor)) return *refused;
+  auto session = state.session(user, true);
+  if (!session) return json_error(503, "too_many_users", "max-known-users reached");
+  session->fix(fix, [user, respond = request.answer_later](FixOutcome out, bool committed) {
+    if (!committed) return respond(json_error(503, "store_unavailable", "the store could not commit the fix"));
+    respond(ok({{"user", user},
+                {"taken", out.taken},
+                {"inconsistent", out.inconsistent},
+                {"distance_m", out.distance_m},
+                {"position",
+                 {{"east_m", out.east_north_m.x()},
+                  {"north_m", out.east_north_m.y()},
+                  {"sigma_m", std::sqrt(out.variance_m2)}}}}));
+  });
+  return {kAnsweredLater, "", "", {}};
 }
 
 HttpResponse get_track(SharedState& state, const std::string& user, const std::string& target) {
@@ -437,6 +504,7 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   if (leaf == "calibration")
     return method == "PUT" ? put_calibration(state, user, request.body) : get_calibration(state, user);
   if (leaf == "reset") return post_reset(state, user, request.body);
+  if (leaf == "fix") return post_fix(state, user, request);
   if (leaf == "calibration/magnetometer:start") return start_calibration_turn(state, user);
   if (leaf == "calibration/magnetometer:finish") return finish_calibration_turn(state, user);
   return get_track(state, user, request.target);

@@ -14,6 +14,7 @@ namespace {
 PipelineSettings load_pipeline_settings(const Config& config) {
   PipelineSettings settings;
   settings.floors.floor_height_m = config.floor_height_m;
+  settings.fixes.take_inconsistent = config.take_inconsistent_fixes;
   if (config.mode_model.empty()) return settings;
   std::ifstream in(config.mode_model, std::ios::binary);
   if (!in) throw ConfigError("mode-model: cannot read '" + config.mode_model + "'");

@@ -158,12 +158,47 @@ void UserSession::process(const Batch& batch) {
   if (batch->transport == Transport::websocket || batch->transport == Transport::udp) {  // apps: AppIngest counts
     state_.devices().accepted(batch->batch.device, user_, batch->transport, batch->batch.samples.size());
   }
-  metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
   (batch->transport == Transport::udp         ? metrics.batches_udp
    : batch->transport == Transport::websocket ? metrics.batches_websocket
                                               : metrics.batches_app)
       .fetch_add(1, std::memory_order_relaxed);
+  Store::Write write = publish_events();
+  metrics.ingest_latency.record(Clock::now() - batch->read_at);
+  write.on_commit = [&metrics, batch](bool ok) {
+    if (!ok) metrics.drop(DropReason::store_failed);
+    metrics.commit_latency.record(Clock::now() - batch->read_at);
+    answer_commit(batch, false, ok);
+  };
+  state_.store().submit(std::move(write));
+}
 
+// The admin acts on the walk: it is live from now, whatever max-users says.
+void UserSession::admin_touch() {
+  last_activity_ = Clock::now();
+  if (pipeline_) return;
+  state_.admit_live(true, "");
+  live_token_.clear();
+  activate();
+}
+
+void UserSession::fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done) {
+  net::post(strand_, [self = shared_from_this(), fix, done = std::move(done)]() mutable {
+    self->admin_touch();
+    self->events_.clear();
+    const FixOutcome outcome = self->pipeline_->apply_fix(fix);
+    self->pipeline_->poll(self->events_);
+    Store::Write write = self->publish_events();
+    write.on_commit = [outcome, done = std::move(done)](bool ok) { done(outcome, ok); };
+    self->state_.store().submit(std::move(write));
+    self->publish_status();
+  });
+}
+
+// The events in events_ to the subscribers, and a store write with their positions, the
+// snapshot when it is due, and the cursor.
+Store::Write UserSession::publish_events() {
+  auto& metrics = state_.metrics();
+  metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
   Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr, std::nullopt};
   for (const PipelineEvent& e : events_) {
     auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
@@ -178,7 +213,6 @@ void UserSession::process(const Batch& batch) {
     }
     state_.publish(user_, position != nullptr, message);
   }
-  metrics.ingest_latency.record(Clock::now() - batch->read_at);
 
   // The snapshot goes with every new position, so that after a crash the walk resumes from
   // the last position stored, not from one up to snapshot-interval-s older.
@@ -192,12 +226,7 @@ void UserSession::process(const Batch& batch) {
     last_snapshot_ = Clock::now();
   }
   write.cursor = cursor();
-  write.on_commit = [&metrics, batch](bool ok) {
-    if (!ok) metrics.drop(DropReason::store_failed);
-    metrics.commit_latency.record(Clock::now() - batch->read_at);
-    answer_commit(batch, false, ok);
-  };
-  state_.store().submit(std::move(write));
+  return write;
 }
 
 // The hard iron learnt from the gyroscope is the phone's own: the one of the phone that
@@ -346,12 +375,7 @@ void UserSession::apply_calibration(UserCalibration calibration, std::int64_t re
 
 void UserSession::reset(const StartState& start) {
   net::post(strand_, [self = shared_from_this(), start] {
-    self->last_activity_ = Clock::now();
-    if (!self->pipeline_) {
-      self->state_.admit_live(true, "");  // the admin asked: not refused by max-users
-      self->live_token_.clear();
-      self->activate();
-    }
+    self->admin_touch();
     self->pipeline_->reset(start);
     self->last_position_.reset();
     self->save_snapshot(false);

@@ -79,6 +79,9 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   void apply_calibration(UserCalibration calibration, std::int64_t revision);
   /// Any thread. Starts the walk over (saved at once).
   void reset(const StartState& start);
+  /// Any thread. Gives the walk a position fix (Pipeline::apply_fix); its position is pushed
+  /// and stored, then `done` has what the fix did and whether the store committed it.
+  void fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done);
   /// Any thread: releases held batches, saves the snapshot and the whole pipeline state (for a
   /// restart to resume the same walk), frees the pipeline; then `done`.
   void park(std::function<void()> done);
@@ -107,12 +110,14 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   /// user" of protocol/WIRE_PROTOCOL.md); answers the batch itself when not.
   bool admit_phone_session(const Batch& batch, Clock::time_point now);
   void process(const Batch& batch);
+  Store::Write publish_events();
   /// Answers the batch with an error (and counts it against its device).
   void refuse(const Batch& batch, std::string code, std::string detail);
   void ack_duplicate(const Batch& batch);
   /// The phone's answer once the store has run the batch's transaction (or given it up).
   static void answer_commit(const Batch& batch, bool duplicate, bool committed);
   void activate();
+  void admin_touch();
   bool resume_whole_state();
   void apply_stored_calibration();
   /// `whole`: with the whole pipeline state (a clean stop), not only the snapshot.

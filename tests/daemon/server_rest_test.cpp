@@ -341,6 +341,39 @@ TEST_F(ServerRestTest, AResetSetsTheFloorTheStatusReports) {
   EXPECT_EQ(floor, (json{{"number", -2}, {"source", "start"}, {"changes", 0}})) << floor;
 }
 
+// A fix is weighed against the walk, stored as a position and answered with what it did.
+TEST_F(ServerRestTest, AFixPlacesTheWalkAndIsStoredAsItsPosition) {
+  ingest(1);
+  for (const char* bad :
+       {R"({"east_m":1,"north_m":2})", R"({"east_m":1,"sigma_m":1})",
+        R"({"east_m":1,"north_m":2,"lat_deg":3,"lon_deg":4,"sigma_m":1})", R"({"east_m":1,"north_m":2,"sigma_m":0})",
+        R"({"east_m":"1","north_m":2,"sigma_m":1})", R"({"east_m":1,"north_m":2,"sigma_m":1,"floor":0.5})", "[1]"}) {
+    EXPECT_EQ(call("POST", "/v1/users/alice/fix", bad).status, 400) << bad;
+  }
+  const auto no_origin = call("POST", "/v1/users/alice/fix", R"({"lat_deg":48.8,"lon_deg":2.3,"sigma_m":1})");
+  EXPECT_EQ(no_origin.status, 409);
+  EXPECT_EQ(json::parse(no_origin.body).at("error"), "no_geo_origin");
+  EXPECT_EQ(call("POST", "/v1/users/nobody/fix", R"({"east_m":1,"north_m":2,"sigma_m":1})").status, 404);
+
+  const auto placed = call("POST", "/v1/users/alice/fix", R"({"east_m":12,"north_m":-3,"sigma_m":1.5,"floor":2})");
+  ASSERT_EQ(placed.status, 200) << placed.body;
+  const json answer = json::parse(placed.body);
+  EXPECT_EQ(answer.at("taken"), true);
+  EXPECT_EQ(answer.at("inconsistent"), false);
+  EXPECT_EQ(answer.at("position"), (json{{"east_m", 12.0}, {"north_m", -3.0}, {"sigma_m", 1.5}}));
+  const json track = json::parse(call("GET", "/v1/users/alice/track").body).at("points");
+  ASSERT_FALSE(track.empty());
+  EXPECT_EQ(track.back().at("east_m"), 12.0);
+  EXPECT_EQ(track.back().at("north_m"), -3.0);
+  EXPECT_EQ(track.back().at("floor"), 2);
+  EXPECT_EQ(track.back().at("steps"), 0);
+  // The walk has not moved since: a second fix 100 m off is beyond both uncertainties.
+  const auto far = call("POST", "/v1/users/alice/fix", R"({"east_m":112,"north_m":-3,"sigma_m":1})");
+  ASSERT_EQ(far.status, 200) << far.body;
+  EXPECT_EQ(json::parse(far.body).at("inconsistent"), true);
+  EXPECT_EQ(json::parse(far.body).at("taken"), true);
+}
+
 TEST_F(ServerRestTest, UnknownAndMalformedTargets) {
   ingest(1);
   EXPECT_EQ(call("GET", "/v1/users/nobody").status, 404);
@@ -585,6 +618,18 @@ TEST_F(ServerRestGeoTest, GeoJsonTrackIsInWgs84AroundTheSiteOrigin) {
   const auto point = line.at("coordinates")[0];
   EXPECT_NEAR(point[0].get<double>(), 100.0 / 6378137.0 * 180.0 / M_PI, 1e-8);
   EXPECT_NEAR(point[1].get<double>(), 50.0 / 6335439.0 * 180.0 / M_PI, 1e-8);
+}
+
+// A fix in WGS-84 is placed on the site frame through geo-origin.
+TEST_F(ServerRestGeoTest, AFixInDegreesLandsOnTheSiteFrame) {
+  ingest(1);
+  const double lon = 100.0 / 6378137.0 * 180.0 / M_PI, lat = 50.0 / 6335439.0 * 180.0 / M_PI;
+  const auto placed =
+      call("POST", "/v1/users/alice/fix", json{{"lat_deg", lat}, {"lon_deg", lon}, {"sigma_m", 2.0}}.dump());
+  ASSERT_EQ(placed.status, 200) << placed.body;
+  const json position = json::parse(placed.body).at("position");
+  EXPECT_NEAR(position.at("east_m").get<double>(), 100.0, 1e-3);
+  EXPECT_NEAR(position.at("north_m").get<double>(), 50.0, 1e-3);
 }
 
 namespace {

@@ -340,3 +340,69 @@ TEST(PipelineTest, ASnapshotKeepsTheFloorAndOneFromBeforeFloorsStartsOnTheGround
     EXPECT_THROW(protocol::parse_pipeline_snapshot(snap), std::invalid_argument) << bad;
   }
 }
+
+TEST(PipelineTest, TheFirstFixPlacesAWalkAndLaterOnesAreWeighedAgainstIt) {
+  Pipeline p(holding());
+  run(p, synthetic_walk(10, 2.0));
+  PositionFix fix;
+  fix.east_north_m = {100, 50};
+  fix.sigma_m = 1.0;
+  fix.floor = 3;
+  const FixOutcome placed = p.apply_fix(fix);
+  EXPECT_TRUE(placed.taken);
+  EXPECT_FALSE(placed.inconsistent);
+  std::vector<PipelineEvent> events;
+  p.poll(events);
+  const auto moved = positions(events);
+  ASSERT_EQ(moved.size(), 1u);
+  EXPECT_EQ(moved[0].east_m, 100);
+  EXPECT_EQ(moved[0].north_m, 50);
+  EXPECT_EQ(moved[0].steps, 0);
+  EXPECT_EQ(moved[0].floor, 3);
+  EXPECT_DOUBLE_EQ(moved[0].position_sigma_m, 1.0);
+  EXPECT_TRUE(has_notice(events, "fix"));
+
+  // Walk on: the next strides go on from the fix, on its floor.
+  const auto after = positions(run(p, synthetic_walk(10, 2.0, 10.0)));
+  ASSERT_FALSE(after.empty());
+  EXPECT_LT(std::hypot(after.front().east_m - 100, after.front().north_m - 50), 1.5);
+  EXPECT_EQ(after.back().floor, 3);
+  // A fix 1 m sure, 2 m from where the walk is now, more uncertain than that: the walk ends within 1 m of it.
+  fix.east_north_m = {after.back().east_m + 2, after.back().north_m};
+  fix.floor.reset();
+  const double before_sigma = after.back().position_sigma_m;
+  ASSERT_GT(before_sigma, 1.0);
+  const FixOutcome weighed = p.apply_fix(fix);
+  EXPECT_FALSE(weighed.inconsistent);
+  EXPECT_LT((weighed.east_north_m - fix.east_north_m).norm(), 1.0);
+  EXPECT_GT((weighed.east_north_m - fix.east_north_m).norm(), 0.0);
+  // One 50 m away is beyond both: reported, and taken by default.
+  fix.east_north_m.x() += 50;
+  events.clear();
+  p.poll(events);
+  EXPECT_TRUE(p.apply_fix(fix).inconsistent);
+  events.clear();
+  p.poll(events);
+  EXPECT_TRUE(has_notice(events, "fix_inconsistent"));
+  EXPECT_EQ(positions(events).back().east_m, fix.east_north_m.x());
+  EXPECT_THROW(p.apply_fix(PositionFix{{0, 0}, 0.0, std::nullopt}), std::invalid_argument);
+}
+
+TEST(PipelineTest, AKnownStartIsWeighedAgainstItsFirstFix) {
+  Pipeline p(holding());
+  StartState start;
+  start.east_m = 5;
+  start.position_known = true;
+  p.reset(start);
+  PositionFix fix;
+  fix.east_north_m = {6, 0};
+  fix.sigma_m = 1.0;
+  // A start given exactly and not walked from: the fix is weighed against it, and 1 m is within
+  // the fix's own uncertainty.
+  const FixOutcome out = p.apply_fix(fix);
+  EXPECT_FALSE(out.inconsistent);
+  EXPECT_EQ(out.east_north_m, Eigen::Vector2d(5, 0));
+  const auto snap = protocol::parse_pipeline_snapshot(protocol::to_json(p.snapshot()));
+  EXPECT_TRUE(snap.placed);
+  EXPECT_TRUE(snap.start.position_known);
+}
