@@ -177,8 +177,11 @@ TEST(ServerMqttTest, EachPositionIsPublishedRetainedAsAnOwnTracksLocation) {
   const auto deleted = pdr::client::http_request(kHost, daemon.http_port, "DELETE", "/v1/users/tess", "", kAdminToken);
   ASSERT_EQ(deleted.status, 200) << deleted.body;
   ASSERT_TRUE(wait_for([&] { return metric(daemon, "pdrd_mqtt_published_total") == track.size() + 1; }, 5s));
-  Listener after_delete(broker.port(), "pdrd/+");
-  EXPECT_FALSE(after_delete.next(1s)) << "a retained position is left after DELETE";
+  // pdrd counts the clearing message once the client library has it; the broker applies it a
+  // moment later (under a sanitizer, on a loaded machine, after a reader may have subscribed),
+  // so readers are asked again until one gets nothing.
+  EXPECT_TRUE(wait_for([&] { return !Listener(broker.port(), "pdrd/+").next(1s); }, 10s))
+      << "a retained position is left after DELETE";
 }
 
 TEST(ServerMqttTest, ABrokerThatIsDownIsCountedAndReachedOnceItIsUp) {
