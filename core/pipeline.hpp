@@ -72,6 +72,9 @@ struct PositionEvent {
   double heading_sigma_deg = 0;  // 1-sigma heading uncertainty
   double height_m = 0;           // barometric height above the start, smoothed (0 without a barometer)
   int floor = 0;                 // the start's floor, changed by the barometer (core/floor_tracker)
+  // UTC, seconds since the Unix epoch: pdrd maps the phone's clock (server/stream_clock); the
+  // pipeline, which has no wall clock, leaves it unset.
+  std::optional<double> t_unix_s{};
 };
 
 struct ModeChangeEvent {

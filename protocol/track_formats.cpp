@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "protocol/utc_time.hpp"
+#include "protocol/xml_text.hpp"
+
 namespace pdr::protocol {
 
 std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s,
@@ -18,8 +21,12 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
     if (origin) {
       // Nine decimals of a degree: a tenth of a millimetre, finer than any position here.
       const GeoPoint g = to_geographic(*origin, {e.east_m, e.north_m});
-      std::snprintf(line, sizeof line, ",%.9f,%.9f,%d", g.lat_deg, g.lon_deg, e.floor);
+      std::snprintf(line, sizeof line, ",%.9f,%.9f,%d,", g.lat_deg, g.lon_deg, e.floor);
       out += line;
+      if (e.t_unix_s) {
+        std::snprintf(line, sizeof line, "%.3f", *e.t_unix_s);
+        out += line;
+      }
     }
     out += "\n";
   }
@@ -45,12 +52,31 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
                           {"floor", e.floor},
                           {"state", to_string(e.mode.state)},
                           {"pose", to_string(e.mode.pose)}}}});
+    if (e.t_unix_s) features.back()["properties"]["t_unix_s"] = *e.t_unix_s;
   }
   nlohmann::json whole_track = {{"type", "Feature"},
                                 {"geometry", {{"type", "LineString"}, {"coordinates", line}}},
                                 {"properties", {{"name", "track"}}}};
   features.insert(features.begin(), std::move(whole_track));
   return {{"type", "FeatureCollection"}, {"features", features}};
+}
+
+std::string track_gpx(const std::vector<PositionEvent>& track, const GeoPoint& origin, std::string_view name) {
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<gpx version=\"1.1\" creator=\"pdrd\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
+      "<trk><name>" +
+      xml_text(name) + "</name><trkseg>\n";
+  char line[160];
+  for (const PositionEvent& e : track) {
+    const GeoPoint g = to_geographic(origin, {e.east_m, e.north_m});
+    std::snprintf(line, sizeof line, "<trkpt lat=\"%.9f\" lon=\"%.9f\">", g.lat_deg, g.lon_deg);
+    out += line;
+    if (const auto time = e.t_unix_s ? iso_utc(*e.t_unix_s) : std::nullopt) out += "<time>" + *time + "</time>";
+    out += "</trkpt>\n";
+  }
+  out += "</trkseg></trk>\n</gpx>\n";
+  return out;
 }
 
 nlohmann::json owntracks_location(std::string_view user, const PositionEvent& position,

@@ -15,9 +15,9 @@
 namespace pdr::protocol {
 
 inline constexpr const char* kTrackCsvHeader = "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose";
-/// The columns a track placed on the globe adds after kTrackCsvHeader's (WGS-84 degrees, and
-/// the floor number).
-inline constexpr const char* kPlacedTrackCsvColumns = "lat_deg,lon_deg,floor";
+/// The columns a track placed on the globe adds after kTrackCsvHeader's (WGS-84 degrees, the
+/// floor number, and UTC seconds where the position has them, else empty).
+inline constexpr const char* kPlacedTrackCsvColumns = "lat_deg,lon_deg,floor,t_unix_s";
 
 /// One row per step or stride under kTrackCsvHeader; t_s = event time + clock_offset_s
 /// (to put it on the recording's common clock). With an `origin` (where x_m, y_m = 0, 0 is), each
@@ -28,6 +28,10 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
 /// A FeatureCollection: one LineString of the whole track plus one Point per step or stride
 /// with its properties. East/north metres are placed around `origin` (WGS-84).
 nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin, double clock_offset_s);
+
+/// GPX 1.1 (what hiking and GIS tools open): one track of one segment, a point per step or
+/// stride placed around `origin`, with its UTC <time> where the position has one.
+std::string track_gpx(const std::vector<PositionEvent>& track, const GeoPoint& origin, std::string_view name);
 
 /// One position of `user` as OwnTracks' location message (what its apps publish and what Home
 /// Assistant's and OwnTracks Recorder's readers take): `_type` "location", `tid`, `tst` (Unix

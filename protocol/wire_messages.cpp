@@ -558,6 +558,7 @@ std::string serialize_event(std::string_view user, const PipelineEvent& event) {
            {"heading_sigma_deg", p->heading_sigma_deg},
            {"height_m", p->height_m},
            {"floor", p->floor}};
+    if (p->t_unix_s) doc["t_unix_s"] = *p->t_unix_s;
   } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
     doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
   } else {
@@ -602,7 +603,7 @@ Parsed<PushEvent> event_from(const json& doc) {
     if (!(steps >= 0 && steps <= 1000) || steps != std::floor(steps)) {
       return failure<PushEvent>(WireError::wrong_type, "position: steps must be a whole number from 0 to 1000");
     }
-    // height_m and floor are newer than the rest: a daemon from before them sends neither.
+    // height_m, floor and t_unix_s are newer than the rest: a daemon from before them sends none.
     double floor = 0;
     if (find(doc, "height_m") && !number("height_m", p.height_m)) {
       return failure<PushEvent>(WireError::wrong_type, "position: height_m must be a number");
@@ -611,6 +612,12 @@ Parsed<PushEvent> event_from(const json& doc) {
         (!number("floor", floor) || std::abs(floor) > kMaxFloorNumber || floor != std::floor(floor))) {
       return failure<PushEvent>(WireError::wrong_type,
                                 "position: floor must be a whole number within +-" + std::to_string(kMaxFloorNumber));
+    }
+    if (find(doc, "t_unix_s")) {
+      double unix_s = 0;
+      if (!number("t_unix_s", unix_s))
+        return failure<PushEvent>(WireError::wrong_type, "position: t_unix_s must be a number");
+      p.t_unix_s = unix_s;
     }
     p.mode = {*s, *ps};
     p.steps = static_cast<int>(steps);

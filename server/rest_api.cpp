@@ -12,6 +12,7 @@
 #include "protocol/magnetometer_calibration_json.hpp"
 #include "protocol/track_formats.hpp"
 #include "protocol/user_calibration_json.hpp"
+#include "protocol/utc_time.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/shared_state.hpp"
 
@@ -355,39 +356,56 @@ HttpResponse get_track(SharedState& state, const std::string& user, const std::s
     }
   }
   const std::string format = query_parameter(target, "format");
-  if (!format.empty() && format != "json" && format != "geojson") {
-    return json_error(400, "wrong_type", "format: json or geojson");
+  if (!format.empty() && format != "json" && format != "geojson" && format != "csv" && format != "gpx") {
+    return json_error(400, "wrong_type", "format: json, geojson, csv or gpx");
+  }
+  TimeRange range;
+  for (auto [name, end] : {std::pair{"from", &range.from_unix_s}, std::pair{"to", &range.to_unix_s}}) {
+    const std::string text = query_parameter(target, name);
+    if (text.empty()) continue;
+    *end = protocol::parse_utc(text);
+    if (!*end) {
+      return json_error(
+          400, "wrong_type",
+          std::string(name) + ": a UTC time, ISO 8601 with its zone (2026-12-25T13:00:00Z) or Unix seconds");
+    }
   }
   const std::size_t limit = state.config().track_page_limit;
-  const auto points = state.store().track(user, since, limit);
+  const auto points = state.store().track(user, since, limit, range);
   const std::int64_t next = points.empty() ? since : points.back().id;
   const bool complete = points.size() < limit;
-  if (format == "geojson") {
-    if (!state.config().geo_origin) {
-      return json_error(409, "no_geo_origin", "GeoJSON needs the site's position: set geo-origin in pdrd.conf");
-    }
-    std::vector<PositionEvent> track;
-    track.reserve(points.size());
+  if (format == "json" || format.empty()) {
+    json out = json::array();
     for (const auto& p : points) {
-      auto parsed = protocol::parse_event(p.event_json);
-      if (parsed && std::holds_alternative<PositionEvent>(parsed.value->event)) {
-        track.push_back(std::get<PositionEvent>(parsed.value->event));
-      }
+      json e = json::parse(p.event_json);
+      e["id"] = p.id;
+      out.push_back(std::move(e));
     }
-    json collection = protocol::track_geojson(track, *state.config().geo_origin, 0);
-    // Foreign members (RFC 7946 section 6.1): the paging cursor, as in the JSON answer.
-    collection["user"] = user;
-    collection["next_since"] = next;
-    collection["complete"] = complete;
-    return {200, "application/geo+json", collection.dump(), {}};
+    return ok({{"user", user}, {"points", std::move(out)}, {"next_since", next}, {"complete", complete}});
   }
-  json out = json::array();
+  const auto& origin = state.config().geo_origin;
+  if (!origin && format != "csv") {
+    return json_error(409, "no_geo_origin", format + " needs the site's position: set geo-origin in pdrd.conf");
+  }
+  std::vector<PositionEvent> track;
+  track.reserve(points.size());
   for (const auto& p : points) {
-    json e = json::parse(p.event_json);
-    e["id"] = p.id;
-    out.push_back(std::move(e));
+    auto parsed = protocol::parse_event(p.event_json);
+    if (parsed && std::holds_alternative<PositionEvent>(parsed.value->event)) {
+      track.push_back(std::get<PositionEvent>(parsed.value->event));
+    }
   }
-  return ok({{"user", user}, {"points", std::move(out)}, {"next_since", next}, {"complete", complete}});
+  // CSV and GPX have no room for the paging cursor: it goes in headers.
+  const std::vector<std::pair<std::string, std::string>> paging = {{"X-Next-Since", std::to_string(next)},
+                                                                   {"X-Complete", complete ? "true" : "false"}};
+  if (format == "csv") return {200, "text/csv; charset=utf-8", protocol::track_csv(track, 0, origin), paging};
+  if (format == "gpx") return {200, "application/gpx+xml", protocol::track_gpx(track, *origin, user), paging};
+  json collection = protocol::track_geojson(track, *origin, 0);
+  // Foreign members (RFC 7946 section 6.1): the paging cursor, as in the JSON answer.
+  collection["user"] = user;
+  collection["next_since"] = next;
+  collection["complete"] = complete;
+  return {200, "application/geo+json", collection.dump(), {}};
 }
 
 HttpResponse healthz(SharedState& state) {
@@ -510,6 +528,28 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
   return get_track(state, user, request.target);
 }
 
+std::string percent_decoded(const std::string& text) {
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const int hi = text[i] == '%' && i + 2 < text.size() ? hex(text[i + 1]) : -1;
+    const int lo = hi >= 0 ? hex(text[i + 2]) : -1;
+    if (lo >= 0) {
+      out += static_cast<char>(hi * 16 + lo);
+      i += 2;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string query_parameter(const std::string& target, const std::string& name) {
@@ -520,7 +560,7 @@ std::string query_parameter(const std::string& target, const std::string& name) 
     const auto end = std::min(target.find('&', begin), target.size());
     const std::string pair = target.substr(begin, end - begin);
     const auto eq = pair.find('=');
-    if (pair.substr(0, eq) == name) return eq == std::string::npos ? "" : pair.substr(eq + 1);
+    if (pair.substr(0, eq) == name) return eq == std::string::npos ? "" : percent_decoded(pair.substr(eq + 1));
     begin = end + 1;
   }
   return "";

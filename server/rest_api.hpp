@@ -49,8 +49,9 @@ HttpResponse handle_request(SharedState& state, const HttpRequest& request);
 /// and the `token` query parameter, either or both; one empty token when it has none.
 /// The request is authorized when any of them grants the role.
 std::vector<std::string> request_tokens(const std::string& authorization, const std::string& target);
-/// The value of query parameter `name` in `target` (percent-decoding not needed: ids and
-/// tokens are [A-Za-z0-9._-]); empty when absent.
+/// The value of query parameter `name` in `target`, percent-decoded (a browser sends a time's
+/// ':' as %3A and its '+' as %2B; '+' itself stays '+', as RFC 3986 gives it no meaning);
+/// empty when absent. A '%' without two hex digits after it stays as it is.
 std::string query_parameter(const std::string& target, const std::string& name);
 
 }  // namespace pdr::server

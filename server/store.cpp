@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 #include <algorithm>
 #include <iterator>
+#include <limits>
 
 #include "server/clock.hpp"
 
@@ -16,7 +17,7 @@ CREATE TABLE IF NOT EXISTS calibrations(
   user TEXT PRIMARY KEY, json TEXT NOT NULL, revision INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
 CREATE TABLE IF NOT EXISTS tracks(
   id INTEGER PRIMARY KEY, user TEXT NOT NULL, t_s REAL NOT NULL, event TEXT NOT NULL,
-  stored_unix_s REAL NOT NULL DEFAULT 0);
+  stored_unix_s REAL NOT NULL DEFAULT 0, t_unix_s REAL);
 CREATE INDEX IF NOT EXISTS tracks_by_user ON tracks(user, id);
 CREATE TABLE IF NOT EXISTS snapshots(
   user TEXT PRIMARY KEY, json TEXT NOT NULL, updated_unix_s REAL NOT NULL);
@@ -92,6 +93,7 @@ class Statement {
     return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
   }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  bool null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
 
  private:
@@ -118,13 +120,19 @@ sqlite3* open_db(const std::filesystem::path& file, int extra_flags, Durability 
 }
 
 // A database from before tracks had stored_unix_s gets it, its points dated now: retention
-// counts from the upgrade, never from 1970.
+// counts from the upgrade, never from 1970. One from before t_unix_s gets the column empty:
+// its points had no UTC.
 void migrate(sqlite3* db) {
   bool dated = false;
+  bool timed = false;
   {
     Statement columns(db, "PRAGMA table_info(tracks)");
-    while (columns.step()) dated |= columns.text(1) == "stored_unix_s";
+    while (columns.step()) {
+      dated |= columns.text(1) == "stored_unix_s";
+      timed |= columns.text(1) == "t_unix_s";
+    }
   }
+  if (!timed) exec(db, "ALTER TABLE tracks ADD COLUMN t_unix_s REAL");
   if (!dated) {
     exec(db, "ALTER TABLE tracks ADD COLUMN stored_unix_s REAL NOT NULL DEFAULT 0");
     Statement date(db, "UPDATE tracks SET stored_unix_s = ?1");
@@ -272,7 +280,8 @@ bool Store::commit(const std::vector<Write>& writes) {
   try {
     exec(writer_db_, "BEGIN IMMEDIATE");
     try {
-      Statement insert(writer_db_, "INSERT INTO tracks(user, t_s, event, stored_unix_s) VALUES(?1, ?2, ?3, ?4)");
+      Statement insert(writer_db_,
+                       "INSERT INTO tracks(user, t_s, event, stored_unix_s, t_unix_s) VALUES(?1, ?2, ?3, ?4, ?5)");
       Statement snapshot(
           writer_db_,
           "INSERT INTO snapshots(user, json, updated_unix_s) VALUES(?1, ?2, ?3) "
@@ -305,7 +314,9 @@ bool Store::commit(const std::vector<Write>& writes) {
           }
         }
         for (const TrackPoint& p : w.track) {
-          insert.bind(1, w.user).bind(2, p.t_s).bind(3, p.event_json).bind(4, now).step();
+          insert.bind(1, w.user).bind(2, p.t_s).bind(3, p.event_json).bind(4, now);
+          if (p.t_unix_s) insert.bind(5, *p.t_unix_s);  // else NULL, as reset() left it
+          insert.step();
           insert.reset();
           ++rows;
         }
@@ -453,11 +464,21 @@ std::optional<TrackPoint> Store::last_point(const std::string& user) {
   return TrackPoint{q.integer(0), q.real(1), q.text(2)};
 }
 
-std::vector<TrackPoint> Store::track(const std::string& user, std::int64_t since_id, std::size_t limit) {
-  Statement q(reader_db_, "SELECT id, t_s, event FROM tracks WHERE user = ?1 AND id > ?2 ORDER BY id LIMIT ?3");
+std::vector<TrackPoint> Store::track(const std::string& user, std::int64_t since_id, std::size_t limit,
+                                     const TimeRange& range) {
+  Statement q(reader_db_, range.bounded() ? "SELECT id, t_s, event, t_unix_s FROM tracks WHERE user = ?1 AND id > ?2 "
+                                            "AND t_unix_s >= ?4 AND t_unix_s < ?5 ORDER BY id LIMIT ?3"
+                                          : "SELECT id, t_s, event, t_unix_s FROM tracks WHERE user = ?1 AND id > ?2 "
+                                            "ORDER BY id LIMIT ?3");
   q.bind(1, user).bind(2, since_id).bind(3, static_cast<std::int64_t>(limit));
+  if (range.bounded()) {
+    q.bind(4, range.from_unix_s.value_or(-std::numeric_limits<double>::max()));
+    q.bind(5, range.to_unix_s.value_or(std::numeric_limits<double>::max()));
+  }
   std::vector<TrackPoint> out;
-  while (q.step()) out.push_back({q.integer(0), q.real(1), q.text(2)});
+  while (q.step()) {
+    out.push_back({q.integer(0), q.real(1), q.text(2), q.null(3) ? std::nullopt : std::optional<double>(q.real(3))});
+  }
   return out;
 }
 

@@ -35,6 +35,15 @@ struct TrackPoint {
   std::int64_t id = 0;  // set by the store
   double t_s = 0;       // phone's sensor clock
   std::string event_json;
+  std::optional<double> t_unix_s{};  // UTC of the position where pdrd could map the phone's clock
+};
+
+/// A span of UTC, from inclusive to `to` exclusive (so consecutive spans share no point); an
+/// unset end is open.
+struct TimeRange {
+  std::optional<double> from_unix_s;
+  std::optional<double> to_unix_s;
+  bool bounded() const { return from_unix_s || to_unix_s; }
 };
 
 struct StoredCalibration {
@@ -137,8 +146,10 @@ class Store {
   std::optional<LearntHardIron> learnt_hard_iron(const std::string& user, const std::string& device);
   /// The user's last stored point.
   std::optional<TrackPoint> last_point(const std::string& user);
-  /// The user's points with id > since_id, in the order they were stored, at most `limit`.
-  std::vector<TrackPoint> track(const std::string& user, std::int64_t since_id, std::size_t limit);
+  /// The user's points with id > since_id, in the order they were stored, at most `limit`;
+  /// with a bounded `range`, only the points whose UTC lies in it (a point without UTC never does).
+  std::vector<TrackPoint> track(const std::string& user, std::int64_t since_id, std::size_t limit,
+                                const TimeRange& range = {});
 
   struct Stats {
     std::uint64_t commits = 0;

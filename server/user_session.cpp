@@ -1,8 +1,10 @@
 #include "server/user_session.hpp"
 
 #include <spdlog/spdlog.h>
+#include <algorithm>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
+#include <limits>
 
 #include "protocol/pipeline_snapshot_json.hpp"
 #include "protocol/user_calibration_json.hpp"
@@ -137,12 +139,19 @@ bool UserSession::admit_phone_session(const Batch& batch, Clock::time_point now)
     previous_next_seq_ = sequencer_.next_seq();
   }
   phone_session_ = b.session;
+  clock_.reset();
   sequencer_ = Sequencer<Batch>(state_.config().reorder_window, state_.config().max_seq_jump);
   return true;
 }
 
 void UserSession::process(const Batch& batch) {
   events_.clear();
+  if (!batch->batch.samples.empty()) {
+    double newest_s = -std::numeric_limits<double>::infinity();
+    for (const RawSample& s : batch->batch.samples) newest_s = std::max(newest_s, s.t_s);
+    const double waited_s = std::chrono::duration<double>(Clock::now() - batch->read_at).count();
+    clock_.on_batch(newest_s, unix_now_s() - waited_s);
+  }
   for (const RawSample& s : batch->batch.samples) pipeline_->push(s);
   if (turn_active_.load(std::memory_order_relaxed)) {
     std::lock_guard lock(turn_mutex_);
@@ -200,11 +209,12 @@ Store::Write UserSession::publish_events() {
   auto& metrics = state_.metrics();
   metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
   Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr, std::nullopt};
-  for (const PipelineEvent& e : events_) {
+  for (PipelineEvent& e : events_) {
+    auto* position = std::get_if<PositionEvent>(&e);
+    if (position) position->t_unix_s = clock_.unix_s(position->t_s);
     auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
-    const auto* position = std::get_if<PositionEvent>(&e);
     if (position) {
-      write.track.push_back({0, position->t_s, *message});
+      write.track.push_back({0, position->t_s, *message, position->t_unix_s});
       last_position_ = *message;
       mode_ = position->mode;
       ++positions_;

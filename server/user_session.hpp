@@ -20,6 +20,7 @@
 #include "protocol/wire_messages.hpp"
 #include "server/sequencer.hpp"
 #include "server/store.hpp"
+#include "server/stream_clock.hpp"
 
 namespace pdr::server {
 
@@ -155,6 +156,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   bool whole_state_stored_ = false;    // the store holds this walk's whole state (not yet stale)
   std::vector<Batch> ready_;           // scratch, reused
   std::vector<PipelineEvent> events_;  // scratch, reused
+  StreamClock clock_;                  // the phone session's sensor clock to UTC
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
   std::atomic<bool> forgotten_{false};

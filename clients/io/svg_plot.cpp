@@ -5,23 +5,11 @@
 #include <cstdio>
 #include <limits>
 
+#include "protocol/xml_text.hpp"
+
 namespace pdr::io {
 
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string number(double v) {
   char buf[32];
@@ -89,7 +77,7 @@ std::string render_svg(const Plot& plot) {
                     "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + number(left + plot_w / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">" +
-         escape(plot.title) + "</text>\n";
+         protocol::xml_text(plot.title) + "</text>\n";
   const double xstep = tick_step(xr.span(), 6), ystep = tick_step(yr.span(), 6);
   for (double x = std::ceil(xr.lo / xstep) * xstep; x <= xr.hi + 1e-9; x += xstep) {
     svg += "<line x1=\"" + number(px(x)) + "\" y1=\"" + number(top) + "\" x2=\"" + number(px(x)) + "\" y2=\"" +
@@ -106,9 +94,9 @@ std::string render_svg(const Plot& plot) {
   svg += "<rect x=\"" + number(left) + "\" y=\"" + number(top) + "\" width=\"" + number(plot_w) + "\" height=\"" +
          number(plot_h) + "\" fill=\"none\" stroke=\"black\"/>\n";
   svg += "<text x=\"" + number(left + plot_w / 2) + "\" y=\"" + number(plot.height_px - 8) +
-         "\" text-anchor=\"middle\">" + escape(plot.x_label) + "</text>\n";
+         "\" text-anchor=\"middle\">" + protocol::xml_text(plot.x_label) + "</text>\n";
   svg += "<text transform=\"translate(15," + number(top + plot_h / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
-         escape(plot.y_label) + "</text>\n";
+         protocol::xml_text(plot.y_label) + "</text>\n";
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const auto& s = plot.series[i];
     std::string points;
@@ -121,8 +109,8 @@ std::string render_svg(const Plot& plot) {
     svg += "<line x1=\"" + number(left + plot_w + 10) + "\" y1=\"" + number(ly) + "\" x2=\"" +
            number(left + plot_w + 30) + "\" y2=\"" + number(ly) + "\" stroke=\"" + s.color + "\" stroke-width=\"2\"" +
            (s.dashed ? " stroke-dasharray=\"5,3\"" : "") + "/>\n";
-    svg +=
-        "<text x=\"" + number(left + plot_w + 35) + "\" y=\"" + number(ly + 4) + "\">" + escape(s.name) + "</text>\n";
+    svg += "<text x=\"" + number(left + plot_w + 35) + "\" y=\"" + number(ly + 4) + "\">" + protocol::xml_text(s.name) +
+           "</text>\n";
   }
   svg += "</svg>\n";
   return svg;

@@ -127,8 +127,13 @@ TEST(ServerReliabilityTest, AfterKillNineTheWalkGoesOnFromTheLastStoredPosition)
 TEST(ServerReliabilityTest, AfterACleanRestartMidWalkTheTrackIsTheUninterruptedOne) {
   const auto batches = make_batches("ida", walk(30));
   const std::size_t before_stop = batches.size() / 2 + 1;
+  // Ids and UTC differ between two runs (UTC is mapped from when pdrd received each batch); every
+  // point must still have its UTC.
   auto without_ids = [](std::vector<json> track) {
-    for (auto& p : track) p.erase("id");
+    for (auto& p : track) {
+      p.erase("id");
+      EXPECT_EQ(p.erase("t_unix_s"), 1u) << p;
+    }
     return track;
   };
   const auto uninterrupted_dir = fresh_dir("pdrd-uninterrupted");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,8 @@
 #include <random>
 #include <thread>
 
+#include "protocol/utc_time.hpp"
+#include "server/clock.hpp"
 #include "server/shared_state.hpp"
 
 using namespace pdr::server;
@@ -367,11 +370,56 @@ TEST_F(ServerRestTest, AFixPlacesTheWalkAndIsStoredAsItsPosition) {
   EXPECT_EQ(track.back().at("north_m"), -3.0);
   EXPECT_EQ(track.back().at("floor"), 2);
   EXPECT_EQ(track.back().at("steps"), 0);
+  // UTC from the phone's clock mapped through the stream: the fix came just now.
+  EXPECT_NEAR(track.back().at("t_unix_s").get<double>(), pdr::server::unix_now_s(), 60);
+  // Without geo-origin CSV has the frame's columns only, and GPX cannot be placed.
+  const auto csv = call("GET", "/v1/users/alice/track?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
+  EXPECT_EQ(csv.body.substr(0, csv.body.find('\n')), "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose");
+  EXPECT_EQ(call("GET", "/v1/users/alice/track?format=gpx").status, 409);
   // The walk has not moved since: a second fix 100 m off is beyond both uncertainties.
   const auto far = call("POST", "/v1/users/alice/fix", R"({"east_m":112,"north_m":-3,"sigma_m":1})");
   ASSERT_EQ(far.status, 200) << far.body;
   EXPECT_EQ(json::parse(far.body).at("inconsistent"), true);
   EXPECT_EQ(json::parse(far.body).at("taken"), true);
+}
+
+// A UTC span keeps the points whose t_unix_s lies in it, from inclusive and to exclusive, in ISO
+// 8601 (percent-encoded or not) or Unix seconds.
+TEST_F(ServerRestTest, TrackQueriesTakeAUtcSpan) {
+  // Two fixes, each stored as a position at the newest sample's time: 0.01 s and 0.05 s. The later
+  // batches come a while after: the first one's latency stays the least, and the mapping holds.
+  ingest(1);
+  ASSERT_EQ(call("POST", "/v1/users/alice/fix", R"({"east_m":1,"north_m":2,"sigma_m":1})").status, 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (std::uint64_t seq = 2; seq <= 5; ++seq) ingest(seq);
+  ASSERT_EQ(call("POST", "/v1/users/alice/fix", R"({"east_m":3,"north_m":2,"sigma_m":1})").status, 200);
+  const json all = json::parse(call("GET", "/v1/users/alice/track").body).at("points");
+  ASSERT_EQ(all.size(), 2u);
+  const double first_s = all.front().at("t_unix_s").get<double>();
+  const double last_s = all.back().at("t_unix_s").get<double>();
+  ASSERT_NEAR(last_s - first_s, 0.04, 1e-6);
+  auto points = [&](const std::string& query) {
+    const auto answer = call("GET", "/v1/users/alice/track?" + query);
+    EXPECT_EQ(answer.status, 200) << query << ": " << answer.body;
+    return json::parse(answer.body).at("points").size();
+  };
+  char between[32];
+  std::snprintf(between, sizeof between, "%.3f", (first_s + last_s) / 2);
+  EXPECT_EQ(points(std::string("to=") + between), 1u);
+  EXPECT_EQ(points(std::string("from=") + between), 1u);
+  EXPECT_EQ(points(std::string("from=") + between + "&to=" + between), 0u);
+  const std::string hour_later = *pdr::protocol::iso_utc(last_s + 3600);
+  EXPECT_EQ(points("from=" + hour_later), 0u);
+  EXPECT_EQ(points("to=" + hour_later), all.size());
+  std::string encoded = *pdr::protocol::iso_utc(last_s - 3600);
+  for (std::size_t at; (at = encoded.find(':')) != std::string::npos;) encoded.replace(at, 1, "%3A");
+  EXPECT_EQ(points("from=" + encoded + "&to=" + hour_later), all.size());
+  for (const char* bad : {"from=yesterday", "to=2026-12-25T13:00:00", "from=-5"}) {
+    const auto refused = call("GET", std::string("/v1/users/alice/track?") + bad);
+    EXPECT_EQ(refused.status, 400) << bad;
+  }
 }
 
 TEST_F(ServerRestTest, UnknownAndMalformedTargets) {
@@ -499,6 +547,9 @@ TEST(StoreRetentionTest, PointsOlderThanTheRetentionAreDeletedAndOldDatabasesAre
     Store store(dir, std::chrono::milliseconds(1), Durability::process_crash, 30);
     store.flush();
     EXPECT_TRUE(store.last_point("old"));  // dated at the upgrade, not 1970
+    // It had no UTC: read whole, and in no span of time.
+    EXPECT_EQ(store.track("old", 0, 10).size(), 1u);
+    EXPECT_TRUE(store.track("old", 0, 10, TimeRange{0.0, std::nullopt}).empty());
     store.submit({"alice",
                   {{0, 1, "{}"}, {0, 2, "{}"}},
                   std::nullopt,
@@ -630,6 +681,19 @@ TEST_F(ServerRestGeoTest, AFixInDegreesLandsOnTheSiteFrame) {
   const json position = json::parse(placed.body).at("position");
   EXPECT_NEAR(position.at("east_m").get<double>(), 100.0, 1e-3);
   EXPECT_NEAR(position.at("north_m").get<double>(), 50.0, 1e-3);
+  // The track in GPX and placed CSV, their paging cursor in headers.
+  const auto gpx = call("GET", "/v1/users/alice/track?format=gpx");
+  ASSERT_EQ(gpx.status, 200);
+  EXPECT_EQ(gpx.content_type, "application/gpx+xml");
+  EXPECT_NE(gpx.body.find("<trkpt lat=\""), std::string::npos) << gpx.body;
+  EXPECT_NE(gpx.body.find("<time>20"), std::string::npos) << gpx.body;
+  EXPECT_NE(
+      std::find(gpx.headers.begin(), gpx.headers.end(), std::pair<std::string, std::string>{"X-Complete", "true"}),
+      gpx.headers.end());
+  const auto csv = call("GET", "/v1/users/alice/track?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.body.substr(0, csv.body.find('\n')),
+            "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg,floor,t_unix_s");
 }
 
 namespace {

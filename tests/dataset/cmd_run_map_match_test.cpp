@@ -66,7 +66,7 @@ TEST(CmdRunMapMatchDatasetTest, APlacedMatchedTrackStartsOnTheFixAndStaysInTheBu
   const auto rows = matched_rows(walk, floor, "first");
   ASSERT_GT(rows.size(), 20u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"t_s", "x_m", "y_m", "heading_deg", "length_m", "steps", "state", "pose",
-                                               "lat_deg", "lon_deg", "floor"}));
+                                               "lat_deg", "lon_deg", "floor", "t_unix_s"}));
   const pdr::Recording recording = pdr::io::load_recording(walk);
   const pdr::GeoPoint fix{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
   const auto plan =

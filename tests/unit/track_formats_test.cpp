@@ -22,6 +22,7 @@ std::vector<PositionEvent> two_strides() {
   b.east_m = 1.0;
   b.north_m = 2.5;
   b.floor = -1;
+  b.t_unix_s = 1'766'620'800.25;  // 2025-12-25 00:00:00.25 UTC
   return {a, b};
 }
 
@@ -39,12 +40,16 @@ TEST(TrackFormatsTest, APlacedCsvAddsEachRowsLatitudeLongitudeAndFloor) {
   const GeoPoint origin{49.46, 11.11};
   const auto rows = protocol::track_csv(two_strides(), 0.0, origin);
   const auto second_line = rows.find('\n') + 1;
-  EXPECT_EQ(rows.substr(0, second_line), "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg,floor\n");
+  EXPECT_EQ(rows.substr(0, second_line),
+            "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg,floor,t_unix_s\n");
+  // The first position has no UTC: its field is empty.
+  const auto first = rows.substr(second_line, rows.find('\n', second_line) - second_line);
+  EXPECT_EQ(first.back(), ',') << first;
   const auto last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
   EXPECT_EQ(last.rfind("2.100,1.000,2.500,21.8,1.346,2,Walking,Pocket,", 0), 0u) << last;
   const GeoPoint g = to_geographic(origin, {1.0, 2.5});
   char expected[64];
-  std::snprintf(expected, sizeof expected, ",%.9f,%.9f,-1\n", g.lat_deg, g.lon_deg);
+  std::snprintf(expected, sizeof expected, ",%.9f,%.9f,-1,1766620800.250\n", g.lat_deg, g.lon_deg);
   EXPECT_EQ(last.substr(last.size() - std::string(expected).size()), expected);
 }
 
@@ -62,6 +67,24 @@ TEST(TrackFormatsTest, GeoJsonPlacesPointsAroundTheOrigin) {
   EXPECT_NEAR(en.y(), 2.5, 1e-6);
   EXPECT_EQ(j["features"][1]["properties"]["pose"], "Pocket");
   EXPECT_EQ(j["features"][2]["properties"]["floor"], -1);
+  EXPECT_EQ(j["features"][2]["properties"]["t_unix_s"], 1'766'620'800.25);
+  EXPECT_FALSE(j["features"][1]["properties"].contains("t_unix_s"));
+}
+
+TEST(TrackFormatsTest, GpxHasAPointPerStepWithItsUtcTime) {
+  const GeoPoint origin{49.46, 11.11};
+  const std::string gpx = protocol::track_gpx(two_strides(), origin, "a<b");
+  EXPECT_EQ(gpx.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<gpx version=\"1.1\"", 0), 0u) << gpx;
+  EXPECT_NE(gpx.find("<name>a&lt;b</name>"), std::string::npos);
+  const GeoPoint g = to_geographic(origin, {1.0, 2.5});
+  char point[128];
+  std::snprintf(point, sizeof point, "<trkpt lat=\"%.9f\" lon=\"%.9f\"><time>2025-12-25T00:00:00.250Z</time></trkpt>",
+                g.lat_deg, g.lon_deg);
+  EXPECT_NE(gpx.find(point), std::string::npos) << gpx;
+  std::size_t points = 0;
+  for (auto at = gpx.find("<trkpt"); at != std::string::npos; at = gpx.find("<trkpt", at + 1)) ++points;
+  EXPECT_EQ(points, 2u);
+  EXPECT_EQ(gpx.find("<time>"), gpx.rfind("<time>")) << "only the second position has a UTC time";
 }
 
 TEST(TrackFormatsTest, OwnTracksLocationHasLatLonOnlyWhereTheSiteIsPlaced) {

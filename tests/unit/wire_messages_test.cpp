@@ -186,6 +186,11 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   EXPECT_EQ(q.heading_sigma_deg, p.heading_sigma_deg);
   EXPECT_EQ(q.height_m, -6.1);
   EXPECT_EQ(q.floor, -2);
+  EXPECT_FALSE(q.t_unix_s);
+  p.t_unix_s = 1'766'620'800.25;
+  const auto stamped = parse_event(serialize_event("dave", p));
+  ASSERT_TRUE(stamped);
+  EXPECT_EQ(std::get<PositionEvent>(stamped.value->event).t_unix_s, p.t_unix_s);
 
   const ModeChangeEvent m{3, {MovementState::Walking, Pose::Holding}, {MovementState::Running, Pose::Pocket}};
   const auto me = parse_event(serialize_event("dave", m));
