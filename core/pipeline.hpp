@@ -39,6 +39,7 @@
 #include "core/hard_iron_refiner.hpp"
 #include "core/heading_estimator.hpp"
 #include "core/lever_arm.hpp"
+#include "core/local_frame.hpp"
 #include "core/magnetometer_calibration.hpp"
 #include "core/mode_model.hpp"
 #include "core/mode_recognizer.hpp"
@@ -75,6 +76,10 @@ struct PositionEvent {
   // UTC, seconds since the Unix epoch: pdrd maps the phone's clock (server/stream_clock); the
   // pipeline, which has no wall clock, leaves it unset.
   std::optional<double> t_unix_s{};
+  // Where the walk's site (core/site) puts the position on the globe, and the site's id: set by
+  // pdrd and `pdr run --site`, which know the site; the pipeline leaves them unset.
+  std::optional<GeoPoint> geo{};
+  std::string site{};
 };
 
 struct ModeChangeEvent {

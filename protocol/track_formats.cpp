@@ -9,19 +9,31 @@
 
 namespace pdr::protocol {
 
+std::optional<GeoPoint> placed(const PositionEvent& e, const std::optional<GeoPoint>& origin) {
+  if (e.geo) return e.geo;
+  if (origin) return to_geographic(*origin, {e.east_m, e.north_m});
+  return std::nullopt;
+}
+
 std::string track_csv(const std::vector<PositionEvent>& track, double clock_offset_s,
                       const std::optional<GeoPoint>& origin) {
-  std::string out = std::string(kTrackCsvHeader) + (origin ? std::string(",") + kPlacedTrackCsvColumns : "") + "\n";
+  const bool placed_columns =
+      origin || std::any_of(track.begin(), track.end(), [](const PositionEvent& e) { return e.geo.has_value(); });
+  std::string out =
+      std::string(kTrackCsvHeader) + (placed_columns ? std::string(",") + kPlacedTrackCsvColumns : "") + "\n";
   char line[256];
   for (const PositionEvent& e : track) {
     std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.1f,%.3f,%d,%s,%s", e.t_s + clock_offset_s, e.east_m, e.north_m,
                   e.heading_deg, e.length_m, e.steps, std::string(to_string(e.mode.state)).c_str(),
                   std::string(to_string(e.mode.pose)).c_str());
     out += line;
-    if (origin) {
+    if (placed_columns) {
       // Nine decimals of a degree: a tenth of a millimetre, finer than any position here.
-      const GeoPoint g = to_geographic(*origin, {e.east_m, e.north_m});
-      std::snprintf(line, sizeof line, ",%.9f,%.9f,%d,", g.lat_deg, g.lon_deg, e.floor);
+      if (const auto g = placed(e, origin)) {
+        std::snprintf(line, sizeof line, ",%.9f,%.9f,%d,", g->lat_deg, g->lon_deg, e.floor);
+      } else {
+        std::snprintf(line, sizeof line, ",,,%d,", e.floor);
+      }
       out += line;
       if (e.t_unix_s) {
         std::snprintf(line, sizeof line, "%.3f", *e.t_unix_s);
@@ -33,12 +45,14 @@ std::string track_csv(const std::vector<PositionEvent>& track, double clock_offs
   return out;
 }
 
-nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoPoint& origin, double clock_offset_s) {
+nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const std::optional<GeoPoint>& origin,
+                             double clock_offset_s) {
   nlohmann::json line = nlohmann::json::array();
   nlohmann::json features = nlohmann::json::array();
   for (const PositionEvent& e : track) {
-    const GeoPoint g = to_geographic(origin, {e.east_m, e.north_m});
-    const nlohmann::json coordinates = {g.lon_deg, g.lat_deg};
+    const auto g = placed(e, origin);
+    if (!g) continue;
+    const nlohmann::json coordinates = {g->lon_deg, g->lat_deg};
     line.push_back(coordinates);
     features.push_back({{"type", "Feature"},
                         {"geometry", {{"type", "Point"}, {"coordinates", coordinates}}},
@@ -53,6 +67,7 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
                           {"state", to_string(e.mode.state)},
                           {"pose", to_string(e.mode.pose)}}}});
     if (e.t_unix_s) features.back()["properties"]["t_unix_s"] = *e.t_unix_s;
+    if (!e.site.empty()) features.back()["properties"]["site"] = e.site;
   }
   nlohmann::json whole_track = {{"type", "Feature"},
                                 {"geometry", {{"type", "LineString"}, {"coordinates", line}}},
@@ -61,7 +76,8 @@ nlohmann::json track_geojson(const std::vector<PositionEvent>& track, const GeoP
   return {{"type", "FeatureCollection"}, {"features", features}};
 }
 
-std::string track_gpx(const std::vector<PositionEvent>& track, const GeoPoint& origin, std::string_view name) {
+std::string track_gpx(const std::vector<PositionEvent>& track, const std::optional<GeoPoint>& origin,
+                      std::string_view name) {
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<gpx version=\"1.1\" creator=\"pdrd\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
@@ -69,8 +85,9 @@ std::string track_gpx(const std::vector<PositionEvent>& track, const GeoPoint& o
       xml_text(name) + "</name><trkseg>\n";
   char line[160];
   for (const PositionEvent& e : track) {
-    const GeoPoint g = to_geographic(origin, {e.east_m, e.north_m});
-    std::snprintf(line, sizeof line, "<trkpt lat=\"%.9f\" lon=\"%.9f\">", g.lat_deg, g.lon_deg);
+    const auto g = placed(e, origin);
+    if (!g) continue;
+    std::snprintf(line, sizeof line, "<trkpt lat=\"%.9f\" lon=\"%.9f\">", g->lat_deg, g->lon_deg);
     out += line;
     if (const auto time = e.t_unix_s ? iso_utc(*e.t_unix_s) : std::nullopt) out += "<time>" + *time + "</time>";
     out += "</trkpt>\n";
@@ -94,10 +111,9 @@ nlohmann::json owntracks_location(std::string_view user, const PositionEvent& po
                         {"floor", position.floor},
                         {"state", to_string(position.mode.state)},
                         {"pose", to_string(position.mode.pose)}};
-  if (origin) {
-    const GeoPoint g = to_geographic(*origin, {position.east_m, position.north_m});
-    out["lat"] = g.lat_deg;
-    out["lon"] = g.lon_deg;
+  if (const auto g = placed(position, origin)) {
+    out["lat"] = g->lat_deg;
+    out["lon"] = g->lon_deg;
     // OwnTracks' acc and cog are integers; an accuracy under a metre still reads 1.
     out["acc"] = std::max<std::int64_t>(1, std::llround(position.position_sigma_m));
     out["cog"] = std::llround(std::fmod(position.heading_deg + 360.0, 360.0)) % 360;

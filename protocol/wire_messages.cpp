@@ -559,6 +559,11 @@ std::string serialize_event(std::string_view user, const PipelineEvent& event) {
            {"height_m", p->height_m},
            {"floor", p->floor}};
     if (p->t_unix_s) doc["t_unix_s"] = *p->t_unix_s;
+    if (p->geo) {
+      doc["lat_deg"] = p->geo->lat_deg;
+      doc["lon_deg"] = p->geo->lon_deg;
+    }
+    if (!p->site.empty()) doc["site"] = p->site;
   } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
     doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
   } else {
@@ -619,6 +624,16 @@ Parsed<PushEvent> event_from(const json& doc) {
         return failure<PushEvent>(WireError::wrong_type, "position: t_unix_s must be a number");
       p.t_unix_s = unix_s;
     }
+    // A position placed in a site has both degrees, within WGS-84's range, and the site's id.
+    if (find(doc, "lat_deg") || find(doc, "lon_deg")) {
+      GeoPoint g;
+      if (!number("lat_deg", g.lat_deg) || !number("lon_deg", g.lon_deg) || std::abs(g.lat_deg) > 90 ||
+          std::abs(g.lon_deg) > 180) {
+        return failure<PushEvent>(WireError::wrong_type, "position: lat_deg and lon_deg must be WGS-84 degrees");
+      }
+      p.geo = g;
+    }
+    if (auto e = read_id(doc, "site", false, p.site)) return {std::nullopt, std::move(*e)};
     p.mode = {*s, *ps};
     p.steps = static_cast<int>(steps);
     p.floor = static_cast<int>(floor);

@@ -163,6 +163,10 @@ const std::vector<Setting>& settings() {
        "latitude,longitude (degrees, WGS-84) of the site's east/north origin, for GeoJSON tracks (empty: JSON only)",
        [](Config& c, const std::string& v) { c.geo_origin = parse_geo_point(v); },
        [](const Config& c) { return format_geo_point(c.geo_origin); }},
+      {"sites", "comma-separated ID=FILE: site files (a georeference and a floor plan per floor) loaded at start",
+       PDR_LIST(sites)},
+      {"default-site", "the site every user walks in unless a fix or a reset names another (empty: none)",
+       PDR_STRING(default_site)},
       {"floor-height-m", "one storey, floor to floor, metres (1-20): the barometer's height change per floor",
        [](Config& c, const std::string& v) {
          c.floor_height_m = parse_positive(v, "metres");
@@ -454,6 +458,15 @@ void validate(const Config& config) {
   }
   if (config.store_synchronous != "normal" && config.store_synchronous != "full") {
     throw ConfigError("store-synchronous: '" + config.store_synchronous + "' is not normal or full");
+  }
+  for (const auto& entry : config.sites) {
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos || !protocol::valid_id(entry.substr(0, eq)) || eq + 1 == entry.size()) {
+      throw ConfigError("sites: '" + entry + "' is not ID=FILE (ids: 1 to 64 of A-Z a-z 0-9 . _ -)");
+    }
+  }
+  if (!config.default_site.empty() && !protocol::valid_id(config.default_site)) {
+    throw ConfigError("default-site: '" + config.default_site + "' is not an id (1 to 64 of A-Z a-z 0-9 . _ -)");
   }
   for (const auto& entry : config.device_users) {
     const auto eq = entry.find('=');

@@ -70,6 +70,11 @@ struct Config {
   // Where the site's local frame (east/north metres, the frame resets are given in) sits on
   // the globe, for GeoJSON tracks in WGS-84. Unset: tracks are served as JSON only.
   std::optional<GeoPoint> geo_origin;
+  // ID=FILE: sites (protocol/site_json.hpp's layout: a georeference and floor plans) loaded at
+  // start, replacing a stored site of that id; more come over PUT /v1/sites/{id}.
+  std::vector<std::string> sites;
+  // The site every user walks in unless a fix or a reset names another; empty: none.
+  std::string default_site;
   // One storey, floor to floor, metres: how far the barometer's height goes for the floor to
   // change (core/floor_tracker).
   double floor_height_m = 3.0;

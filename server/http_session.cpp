@@ -7,6 +7,7 @@
 #include "server/dashboard_connection.hpp"
 #include "server/phone_connection.hpp"
 #include "server/rest_api.hpp"
+#include "server/rest_sites.hpp"
 #include "server/sensor_logger_endpoint.hpp"
 #include "server/shared_state.hpp"
 #include "server/static_files.hpp"
@@ -30,8 +31,8 @@ void HttpSession::do_read() {
   parser_.emplace();
   // Beast checks a Content-Length against the limit as the header completes: the largest
   // limit here, the one of the request's path in on_header.
-  parser_->body_limit(
-      std::max<std::uint64_t>(state_.config().http_body_limit_bytes, protocol::kMaxSensorLoggerBodyBytes));
+  parser_->body_limit(std::max<std::uint64_t>(
+      {state_.config().http_body_limit_bytes, protocol::kMaxSensorLoggerBodyBytes, kMaxSiteBodyBytes}));
   parser_->header_limit(16 * 1024);
   tcp_layer(stream_).expires_after(seconds(state_.config().read_timeout_s));
   std::visit(
@@ -44,11 +45,12 @@ void HttpSession::do_read() {
 
 void HttpSession::on_header(beast::error_code ec, std::size_t bytes) {
   if (ec) return on_read(ec, bytes);
-  // Sensor Logger's pushes are larger than REST bodies: their own limit, known by the path.
+  // Sensor Logger's pushes and sites are larger than REST bodies: their own limits, known by the path.
   const std::string target(parser_->get().target());
-  const std::uint64_t limit = target.substr(0, target.find('?')) == kSensorLoggerPath
-                                  ? protocol::kMaxSensorLoggerBodyBytes
-                                  : state_.config().http_body_limit_bytes;
+  const std::string path = target.substr(0, target.find('?'));
+  const std::uint64_t limit = path == kSensorLoggerPath        ? protocol::kMaxSensorLoggerBodyBytes
+                              : path.rfind(kSitesPath, 0) == 0 ? kMaxSiteBodyBytes
+                                                               : state_.config().http_body_limit_bytes;
   if (parser_->content_length().value_or(0) > limit) return on_read(http::error::body_limit, bytes);
   parser_->body_limit(limit);  // what is left of a chunked body
   std::visit(

@@ -14,6 +14,7 @@
 #include "protocol/user_calibration_json.hpp"
 #include "protocol/utc_time.hpp"
 #include "protocol/wire_messages.hpp"
+#include "server/rest_sites.hpp"
 #include "server/shared_state.hpp"
 
 namespace pdr::server {
@@ -45,6 +46,7 @@ struct Resource {
   std::string_view allow;
   std::string user;
   std::string leaf;
+  bool site = false;  // /v1/sites...: rest_sites.hpp answers
 };
 
 std::optional<Resource> find_resource(const std::vector<std::string>& parts) {
@@ -54,8 +56,14 @@ std::optional<Resource> find_resource(const std::vector<std::string>& parts) {
       parts == std::vector<std::string>{"v1", "devices"}) {
     return Resource{get, "", ""};
   }
-  if (parts.size() < 3 || parts.size() > 5 || parts[0] != "v1" || parts[1] != "users") return std::nullopt;
   if (std::find(parts.begin(), parts.end(), "") != parts.end()) return std::nullopt;
+  if (parts.size() >= 2 && parts[0] == "v1" && parts[1] == "sites") {
+    if (parts.size() == 2) return Resource{get, "", "", true};
+    if (parts.size() == 3) return Resource{"GET, HEAD, PUT, DELETE", "", "", true};
+    if (parts.size() == 5 && parts[3] == "floors") return Resource{get, "", "", true};
+    return std::nullopt;
+  }
+  if (parts.size() < 3 || parts.size() > 5 || parts[0] != "v1" || parts[1] != "users") return std::nullopt;
   const std::string leaf = parts.size() == 3 ? "" : parts.size() == 4 ? parts[3] : parts[3] + "/" + parts[4];
   std::string_view allow;
   if (leaf.empty()) allow = "GET, HEAD, DELETE";
@@ -123,6 +131,7 @@ json status_json(const SessionStatus& s) {
               {"positions", s.positions},
               {"calibration_revision", s.calibration_revision},
               {"last_seen_unix_s", s.last_seen_unix_s}};
+  out["site"] = s.site.empty() ? json(nullptr) : json(s.site);
   out["last_position"] = s.last_position ? json::parse(*s.last_position) : json(nullptr);
   out["mode"] = s.mode ? json{{"state", to_string(s.mode->state)}, {"pose", to_string(s.mode->pose)}} : json(nullptr);
   if (s.pipeline) {
@@ -258,8 +267,27 @@ std::optional<HttpResponse> read_floor(const json& doc, std::optional<int>& floo
   return std::nullopt;
 }
 
+// A body's optional "site": a site pdrd knows, which the user walks in from then on. The 400 or
+// 404 answer where it is not.
+std::optional<HttpResponse> read_site(SharedState& state, const json& doc,
+                                      std::shared_ptr<const RegisteredSite>& site) {
+  const auto it = doc.find("site");
+  if (it == doc.end()) return std::nullopt;
+  if (!it->is_string() || !protocol::valid_id(it->get<std::string>())) {
+    return json_error(400, "bad_id", "site: 1 to 64 characters from A-Z a-z 0-9 . _ -");
+  }
+  site = state.sites().find(it->get<std::string>());
+  if (!site) return json_error(404, "unknown_site", "no site " + it->get<std::string>() + ": PUT /v1/sites/{id} first");
+  return std::nullopt;
+}
+
+std::optional<std::string> site_id(const std::shared_ptr<const RegisteredSite>& site) {
+  return site ? std::optional<std::string>(site->id) : std::nullopt;
+}
+
 HttpResponse post_reset(SharedState& state, const std::string& user, const std::string& body) {
   StartState start;
+  std::shared_ptr<const RegisteredSite> site;
   if (!body.empty()) {
     const json doc =
         protocol::json_depth_at_most(body) ? json::parse(body, nullptr, false) : json(json::value_t::discarded);
@@ -277,11 +305,12 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
     start.position_known = doc.contains("east_m") || doc.contains("north_m");
     std::optional<int> floor;
     if (auto refused = read_floor(doc, floor)) return *refused;
-    start.floor = floor.value_or(0);
+    if (auto refused = read_site(state, doc, site)) return *refused;
+    start.floor = floor.value_or(site ? site->site.default_floor : 0);
   }
   auto session = state.session(user, true);
   if (!session) return json_error(503, "too_many_users", "max-known-users reached");
-  session->reset(start);
+  session->reset(start, site_id(site));
   return ok({{"user", user},
              {"start",
               {{"east_m", start.east_m},
@@ -291,9 +320,9 @@ HttpResponse post_reset(SharedState& state, const std::string& user, const std::
                {"floor", start.floor}}}});
 }
 
-// A position fix: site metres (east_m, north_m) or, where geo-origin places the site, WGS-84
-// (lat_deg, lon_deg); sigma_m, its 1-sigma uncertainty; optionally the floor. Answered once the
-// position it gives is stored.
+// A position fix: site metres (east_m, north_m) or WGS-84 (lat_deg, lon_deg), placed by the
+// site the body names, else the user's, else geo-origin; sigma_m, its 1-sigma uncertainty;
+// optionally the floor and the site. Answered once the position it gives is stored.
 HttpResponse post_fix(SharedState& state, const std::string& user, const HttpRequest& request) {
   if (!request.answer_later) return json_error(500, "internal", "a fix needs an asynchronous answer");
   const json doc = protocol::json_depth_at_most(request.body) ? json::parse(request.body, nullptr, false)
@@ -305,6 +334,8 @@ HttpResponse post_fix(SharedState& state, const std::string& user, const HttpReq
     return it->get<double>();
   };
   PositionFix fix;
+  std::shared_ptr<const RegisteredSite> site;
+  if (auto refused = read_site(state, doc, site)) return *refused;
   const bool metres = doc.contains("east_m") || doc.contains("north_m");
   const bool degrees = doc.contains("lat_deg") || doc.contains("lon_deg");
   if (metres == degrees) {
@@ -319,11 +350,17 @@ HttpResponse post_fix(SharedState& state, const std::string& user, const HttpReq
     if (!lat || !lon || std::abs(*lat) > 90 || std::abs(*lon) > 180) {
       return json_error(400, "wrong_type", "lat_deg, lon_deg: must both be degrees (WGS-84)");
     }
-    if (!state.config().geo_origin) {
-      return json_error(409, "no_geo_origin",
-                        "a fix in degrees needs the site's position: set geo-origin in pdrd.conf");
+    auto frame = site;
+    if (!frame) {
+      const auto session = state.session(user, false);
+      if (session) frame = state.sites().find(session->status()->site);
     }
-    fix.east_north_m = to_local(*state.config().geo_origin, {*lat, *lon});
+    const auto origin = frame ? std::optional<GeoPoint>(frame->site.origin) : state.config().geo_origin;
+    if (!origin) {
+      return json_error(409, "no_geo_origin",
+                        "a fix in degrees needs the site's position: name a site, or set geo-origin in pdrd.conf");
+    }
+    fix.east_north_m = to_local(*origin, {*lat, *lon});
   }
   const auto sigma = number("sigma_m");
   if (!sigma || !(*sigma >= 0.01 && *sigma <= 10000)) {
@@ -331,9 +368,10 @@ HttpResponse post_fix(SharedState& state, const std::string& user, const HttpReq
   }
   fix.sigma_m = *sigma;
   if (auto refused = read_floor(doc, fix.floor)) return *refused;
+  if (site && !fix.floor) fix.floor = site->site.default_floor;  // a door's tag names the site, not the floor
   auto session = state.session(user, true);
   if (!session) return json_error(503, "too_many_users", "max-known-users reached");
-  session->fix(fix, [user, respond = request.answer_later](FixOutcome out, bool committed) {
+  session->fix(fix, site_id(site), [user, respond = request.answer_later](FixOutcome out, bool committed) {
     if (!committed) return respond(json_error(503, "store_unavailable", "the store could not commit the fix"));
     respond(ok({{"user", user},
                 {"taken", out.taken},
@@ -383,24 +421,29 @@ HttpResponse get_track(SharedState& state, const std::string& user, const std::s
     }
     return ok({{"user", user}, {"points", std::move(out)}, {"next_since", next}, {"complete", complete}});
   }
+  // Positions of a user in a site carry their own latitude/longitude; others are placed around
+  // geo-origin where it is set.
   const auto& origin = state.config().geo_origin;
-  if (!origin && format != "csv") {
-    return json_error(409, "no_geo_origin", format + " needs the site's position: set geo-origin in pdrd.conf");
-  }
   std::vector<PositionEvent> track;
   track.reserve(points.size());
+  bool placed = origin.has_value();
   for (const auto& p : points) {
     auto parsed = protocol::parse_event(p.event_json);
     if (parsed && std::holds_alternative<PositionEvent>(parsed.value->event)) {
       track.push_back(std::get<PositionEvent>(parsed.value->event));
+      placed |= track.back().geo.has_value();
     }
+  }
+  if (!placed && format != "csv" && !track.empty()) {
+    return json_error(409, "no_geo_origin",
+                      format + " needs the site's position: walk in a site, or set geo-origin in pdrd.conf");
   }
   // CSV and GPX have no room for the paging cursor: it goes in headers.
   const std::vector<std::pair<std::string, std::string>> paging = {{"X-Next-Since", std::to_string(next)},
                                                                    {"X-Complete", complete ? "true" : "false"}};
   if (format == "csv") return {200, "text/csv; charset=utf-8", protocol::track_csv(track, 0, origin), paging};
-  if (format == "gpx") return {200, "application/gpx+xml", protocol::track_gpx(track, *origin, user), paging};
-  json collection = protocol::track_geojson(track, *origin, 0);
+  if (format == "gpx") return {200, "application/gpx+xml", protocol::track_gpx(track, origin, user), paging};
+  json collection = protocol::track_geojson(track, origin, 0);
   // Foreign members (RFC 7946 section 6.1): the paging cursor, as in the JSON answer.
   collection["user"] = user;
   collection["next_since"] = next;
@@ -508,6 +551,7 @@ HttpResponse route(SharedState& state, const HttpRequest& request) {
     return refuse_credentials(state, tokens, is_write ? "admin token required" : "dashboard or admin token required");
   }
   if (path == "/metrics") return metrics(state);
+  if (resource->site) return site_request(state, method, parts, request.body);
   if (parts.size() == 2 && parts[1] == "devices") return devices(state);
   if (parts.size() == 2) return users(state, parts[1]);  // /v1/sessions or /v1/users
 

@@ -35,6 +35,7 @@ SharedState::SharedState(Config config, Store& store, IoContexts& io)
       pipeline_settings_(load_pipeline_settings(config_)),
       store_(store),
       io_(io),
+      sites_(store, config_),
       app_ingest_(std::make_unique<AppIngest>(*this)) {}
 
 SharedState::~SharedState() = default;

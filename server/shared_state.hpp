@@ -18,6 +18,7 @@
 #include "server/device_registry.hpp"
 #include "server/io_contexts.hpp"
 #include "server/metrics.hpp"
+#include "server/site_registry.hpp"
 #include "server/store.hpp"
 #include "server/user_session.hpp"
 
@@ -60,6 +61,8 @@ class SharedState {
   /// What each device's stream brought and what was refused, and why (GET /v1/devices).
   DeviceRegistry& devices() { return devices_; }
   IoContexts& io() { return io_; }
+  /// The sites, by id (GET/PUT /v1/sites).
+  SiteRegistry& sites() { return sites_; }
   std::chrono::steady_clock::time_point started() const { return started_; }
   /// Where the phone-app adapters hand their readings over (server/app_ingest.hpp).
   AppIngest& app_ingest() { return *app_ingest_; }
@@ -114,6 +117,7 @@ class SharedState {
   IoContexts& io_;
   Metrics metrics_;
   DeviceRegistry devices_;
+  SiteRegistry sites_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 
   std::unique_ptr<AppIngest> app_ingest_;

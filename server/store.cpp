@@ -27,6 +27,8 @@ CREATE TABLE IF NOT EXISTS cursors(
   user TEXT PRIMARY KEY, phone_session TEXT NOT NULL, device TEXT NOT NULL, next_seq INTEGER NOT NULL,
   released INTEGER NOT NULL, duplicates INTEGER NOT NULL, lost INTEGER NOT NULL, reordered INTEGER NOT NULL,
   positions INTEGER NOT NULL, updated_unix_s REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS sites(
+  id TEXT PRIMARY KEY, json TEXT NOT NULL, updated_unix_s REAL NOT NULL);
 CREATE TABLE IF NOT EXISTS learnt_hard_irons(
   user TEXT NOT NULL, device TEXT NOT NULL, x_ut REAL NOT NULL, y_ut REAL NOT NULL, z_ut REAL NOT NULL,
   updated_unix_s REAL NOT NULL, PRIMARY KEY(user, device));
@@ -391,6 +393,26 @@ std::int64_t Store::put_calibration(const std::string& user, const std::string& 
   while (upsert.step()) {
   }
   return revision;
+}
+
+void Store::put_site(const std::string& id, const std::string& json) {
+  Statement upsert(reader_db_,
+                   "INSERT INTO sites(id, json, updated_unix_s) VALUES(?1, ?2, ?3) "
+                   "ON CONFLICT(id) DO UPDATE SET json = excluded.json, updated_unix_s = excluded.updated_unix_s");
+  upsert.bind(1, id).bind(2, json).bind(3, unix_now_s()).step();
+}
+
+bool Store::delete_site(const std::string& id) {
+  Statement erase(reader_db_, "DELETE FROM sites WHERE id = ?1");
+  erase.bind(1, id).step();
+  return sqlite3_changes(reader_db_) > 0;
+}
+
+std::vector<std::pair<std::string, std::string>> Store::sites() {
+  Statement q(reader_db_, "SELECT id, json FROM sites ORDER BY id");
+  std::vector<std::pair<std::string, std::string>> out;
+  while (q.step()) out.emplace_back(q.text(0), q.text(1));
+  return out;
 }
 
 std::optional<StoredCalibration> Store::calibration(const std::string& user) {

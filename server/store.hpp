@@ -134,6 +134,11 @@ class Store {
 
   std::int64_t put_calibration(const std::string& user, const std::string& json);
   std::optional<StoredCalibration> calibration(const std::string& user);
+  /// Sites (protocol/site_json's document), by id: written at once, as calibrations are.
+  void put_site(const std::string& id, const std::string& json);
+  /// false when there was no such site.
+  bool delete_site(const std::string& id);
+  std::vector<std::pair<std::string, std::string>> sites();
   std::optional<std::string> snapshot(const std::string& user);
   /// The whole pipeline state a clean stop saved, while no snapshot has replaced it (`json`
   /// left empty: snapshot() reads that).

@@ -32,9 +32,11 @@ UserSession::UserSession(SharedState& state, std::string user, net::io_context& 
       user_(std::move(user)),
       strand_(net::make_strand(io)),
       idle_timer_(strand_),
-      sequencer_(state.config().reorder_window, state.config().max_seq_jump) {
+      sequencer_(state.config().reorder_window, state.config().max_seq_jump),
+      site_(state.config().default_site) {
   auto initial = std::make_shared<SessionStatus>();
   initial->user = user_;
+  initial->site = site_;
   status_.store(std::move(initial));
 }
 
@@ -181,6 +183,12 @@ void UserSession::process(const Batch& batch) {
   state_.store().submit(std::move(write));
 }
 
+void UserSession::enter_site(const std::optional<std::string>& site) {
+  if (!site) return;
+  site_ = *site;
+  site_known_ = true;
+}
+
 // The admin acts on the walk: it is live from now, whatever max-users says.
 void UserSession::admin_touch() {
   last_activity_ = Clock::now();
@@ -190,9 +198,13 @@ void UserSession::admin_touch() {
   activate();
 }
 
-void UserSession::fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done) {
-  net::post(strand_, [self = shared_from_this(), fix, done = std::move(done)]() mutable {
+void UserSession::fix(const PositionFix& fix, const std::optional<std::string>& site,
+                      std::function<void(FixOutcome, bool committed)> done) {
+  net::post(strand_, [self = shared_from_this(), fix, site, done = std::move(done)]() mutable {
     self->admin_touch();
+    // Another site is another frame: the walk is placed anew, on this fix.
+    if (site && *site != self->site_) self->pipeline_->reset(StartState{});
+    self->enter_site(site);
     self->events_.clear();
     const FixOutcome outcome = self->pipeline_->apply_fix(fix);
     self->pipeline_->poll(self->events_);
@@ -209,9 +221,19 @@ Store::Write UserSession::publish_events() {
   auto& metrics = state_.metrics();
   metrics.events_out.fetch_add(events_.size(), std::memory_order_relaxed);
   Store::Write write{user_, {}, std::nullopt, std::nullopt, nullptr, std::nullopt};
+  std::shared_ptr<const RegisteredSite> site;  // looked up once per batch, never per position
+  bool site_looked_up = false;
   for (PipelineEvent& e : events_) {
     auto* position = std::get_if<PositionEvent>(&e);
-    if (position) position->t_unix_s = clock_.unix_s(position->t_s);
+    if (position) {
+      position->t_unix_s = clock_.unix_s(position->t_s);
+      if (!site_looked_up && !site_.empty()) site = state_.sites().find(site_);
+      site_looked_up = true;
+      if (site) {
+        position->geo = to_geographic(site->site.origin, {position->east_m, position->north_m});
+        position->site = site_;
+      }
+    }
     auto message = std::make_shared<const std::string>(protocol::serialize_event(user_, e));
     if (position) {
       write.track.push_back({0, position->t_s, *message, position->t_unix_s});
@@ -279,14 +301,23 @@ void UserSession::activate() {
   // The cold path: what the store knows of this user from earlier sessions or runs. Each part
   // on its own, so that one that cannot be used loses nothing of the others.
   if (!resume_whole_state()) {
+    bool resumed = false;
     try {
       if (auto saved = state_.store().snapshot(user_)) {
         pipeline_->restore(protocol::parse_pipeline_snapshot(nlohmann::json::parse(*saved).at("pipeline")));
+        resumed = true;
       }
     } catch (const std::exception& e) {
       // A snapshot from an incompatible pipeline version must not lock the user out.
       spdlog::warn("session {}: walk starts afresh, stored pipeline state unusable: {}", user_, e.what());
       pipeline_ = std::make_unique<Pipeline>(state_.pipeline_settings());
+    }
+    // A new walk in a site starts on the site's default floor.
+    const auto site = resumed || site_.empty() ? nullptr : state_.sites().find(site_);
+    if (site) {
+      StartState start;
+      start.floor = site->site.default_floor;
+      pipeline_->reset(start);
     }
     apply_stored_calibration();
   }
@@ -299,6 +330,12 @@ void UserSession::activate() {
       positions_ = c->positions;
       if (!last_position_) {
         if (const auto last = state_.store().last_point(user_)) last_position_ = last->event_json;
+      }
+      if (!site_known_ && last_position_) {
+        const auto stored = protocol::parse_event(*last_position_);
+        const auto* position = stored ? std::get_if<PositionEvent>(&stored.value->event) : nullptr;
+        if (position && !position->site.empty()) site_ = position->site;
+        site_known_ = true;
       }
     }
   } catch (const std::exception& e) {
@@ -383,9 +420,10 @@ void UserSession::apply_calibration(UserCalibration calibration, std::int64_t re
   });
 }
 
-void UserSession::reset(const StartState& start) {
-  net::post(strand_, [self = shared_from_this(), start] {
+void UserSession::reset(const StartState& start, const std::optional<std::string>& site) {
+  net::post(strand_, [self = shared_from_this(), start, site] {
     self->admin_touch();
+    self->enter_site(site);
     self->pipeline_->reset(start);
     self->last_position_.reset();
     self->save_snapshot(false);
@@ -422,6 +460,8 @@ void UserSession::forget(std::function<void(bool committed)> done) {
     self->positions_ = 0;
     self->last_seen_unix_s_ = 0;
     self->whole_state_stored_ = false;
+    self->site_ = self->state_.config().default_site;
+    self->site_known_ = false;
     self->forgotten_.store(true, std::memory_order_relaxed);
     self->publish_status();
     Store::Write erase;
@@ -468,6 +508,7 @@ void UserSession::publish_status() {
   s->mode = mode_;
   s->calibration_revision = calibration_revision_;
   s->last_seen_unix_s = last_seen_unix_s_;
+  s->site = site_;
   status_.store(std::move(s));
 }
 

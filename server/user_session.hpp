@@ -58,6 +58,7 @@ struct SessionStatus {
   std::optional<MotionMode> mode;
   std::int64_t calibration_revision = 0;  // applied to the live pipeline; 0 = none
   double last_seen_unix_s = 0;
+  std::string site;  // the site the user walks in (server/site_registry.hpp); empty: none
   // The magnetometer's calibration as the live pipeline has it (core/pipeline.hpp's
   // Diagnostics); unset while the session is idle.
   std::optional<Pipeline::Diagnostics> pipeline;
@@ -78,11 +79,13 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   void ingest(ReceivedBatch batch);
   /// Any thread. `calibration` was parsed (so validated) and stored as `revision`.
   void apply_calibration(UserCalibration calibration, std::int64_t revision);
-  /// Any thread. Starts the walk over (saved at once).
-  void reset(const StartState& start);
-  /// Any thread. Gives the walk a position fix (Pipeline::apply_fix); its position is pushed
-  /// and stored, then `done` has what the fix did and whether the store committed it.
-  void fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done);
+  /// Any thread. Starts the walk over (saved at once); with a `site`, in that site from now on.
+  void reset(const StartState& start, const std::optional<std::string>& site = std::nullopt);
+  /// Any thread. Gives the walk a position fix (Pipeline::apply_fix), in `site` where one is
+  /// given (the user walks there from now on); its position is pushed and stored, then `done`
+  /// has what the fix did and whether the store committed it.
+  void fix(const PositionFix& fix, const std::optional<std::string>& site,
+           std::function<void(FixOutcome, bool committed)> done);
   /// Any thread: releases held batches, saves the snapshot and the whole pipeline state (for a
   /// restart to resume the same walk), frees the pipeline; then `done`.
   void park(std::function<void()> done);
@@ -119,6 +122,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   static void answer_commit(const Batch& batch, bool duplicate, bool committed);
   void activate();
   void admin_touch();
+  void enter_site(const std::optional<std::string>& site);
   bool resume_whole_state();
   void apply_stored_calibration();
   /// `whole`: with the whole pipeline state (a clean stop), not only the snapshot.
@@ -157,6 +161,10 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   std::vector<Batch> ready_;           // scratch, reused
   std::vector<PipelineEvent> events_;  // scratch, reused
   StreamClock clock_;                  // the phone session's sensor clock to UTC
+  // The site the user walks in: default-site, else the one a reset or fix named, or the one of
+  // the last position stored (a restart keeps it), which site_known_ says is already taken.
+  std::string site_;
+  bool site_known_ = false;
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
   std::atomic<bool> forgotten_{false};

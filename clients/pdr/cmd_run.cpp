@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 
 #include "clients/io/files.hpp"
@@ -8,6 +9,7 @@
 #include "clients/pdr/pipeline_options.hpp"
 #include "core/recording_replay.hpp"
 #include "protocol/floor_plan_geojson.hpp"
+#include "protocol/site_json.hpp"
 #include "protocol/track_formats.hpp"
 #include "protocol/user_calibration_json.hpp"
 
@@ -36,12 +38,15 @@ int cmd_run(const Words& words) {
                     {"floor-plan", "GEOJSON",
                      "the floor's plan for --map-match: first feature its outline, the "
                      "others its rooms"},
+                    {"site", "FILE",
+                     "the site the walk is in (protocol/site_json.hpp): its frame and latitude/longitude, its "
+                     "storey height, the start floor's plan for --map-match"},
                     {"map-match", "", "keep the track in the floor plan's corridors"},
                     {"json", "", "print JSON instead of text"}} +
                 kPipelineOptions);
   const std::string usage = std::string("pdr run RECORDING [--calibration FILE] ") + kPipelineOptionsUsage +
-                            " [--fixes first|every|none] [--floor-plan GEOJSON --map-match] --out TRACK.csv"
-                            " [--geojson FILE] [--json]";
+                            " [--fixes first|every|none] [--floor-plan GEOJSON | --site FILE] [--map-match]"
+                            " --out TRACK.csv [--geojson FILE] [--json]";
   args.expect_positionals(1, 1, usage);
   const auto out_path = args.option("out");
   if (!out_path) throw UsageError("usage: " + usage);
@@ -50,8 +55,19 @@ int cmd_run(const Words& words) {
     throw UsageError("--fixes takes first, every or none, not '" + fixes + "'");
   }
   const auto plan_path = args.option("floor-plan");
-  if (args.flag("map-match") != plan_path.has_value()) throw UsageError("--map-match and --floor-plan go together");
-  if (fixes == "every" && !plan_path) throw UsageError("--fixes every needs --map-match: the matcher takes the fixes");
+  const auto site_path = args.option("site");
+  if (plan_path && site_path) throw UsageError("--floor-plan or --site, not both: a site has its floors' plans");
+  if (plan_path && !args.flag("map-match")) throw UsageError("--floor-plan goes with --map-match");
+  if (args.flag("map-match") && !plan_path && !site_path) throw UsageError("--map-match needs --floor-plan or --site");
+  if (fixes == "every" && !args.flag("map-match")) {
+    throw UsageError("--fixes every needs --map-match: the matcher takes the fixes");
+  }
+  std::optional<protocol::SiteDocument> site;
+  if (site_path) {
+    const std::filesystem::path beside = std::filesystem::path(*site_path).parent_path();
+    site = protocol::parse_site(io::read_file(*site_path), *site_path,
+                                [&](const std::string& name) { return io::read_file(beside / name); });
+  }
 
   const std::string geojson_path = args.option_or("geojson", geojson_path_for(*out_path));
   io::check_writable(*out_path);
@@ -64,32 +80,50 @@ int cmd_run(const Words& words) {
       throw std::runtime_error(recording.name + ": --fixes " + fixes +
                                ": the recording has no position fix (IPIN POSI)");
     }
+    // A site's frame is its own: the recording's fixes, east/north of its own origin, are moved
+    // into it through their latitude/longitude.
+    const GeoPoint recording_origin{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
     for (const Landmark& mark : recording.landmarks) {
-      fix_list.push_back({mark.t_s - offset, {mark.east_m, mark.north_m}, kSurveyedFixSigma_m});
+      const Eigen::Vector2d en(mark.east_m, mark.north_m);
+      const Eigen::Vector2d xy = site ? to_local(site->site.origin, to_geographic(recording_origin, en)) : en;
+      fix_list.push_back({mark.t_s - offset, xy, kSurveyedFixSigma_m});
       if (fixes == "first") break;
     }
   }
-  // The frame: around the first fix, else around the plan's south-west corner, else the
-  // recording's own origin (0, 0 where it has none).
+  // The frame: the site's, else around the first fix, else around the plan's south-west corner,
+  // else the recording's own origin (0, 0 where it has none).
   std::optional<GeoPoint> placed_origin;
-  if (!fix_list.empty()) {
+  if (site) {
+    placed_origin = site->site.origin;
+  } else if (!fix_list.empty()) {
     placed_origin = GeoPoint{recording.landmark_origin_lat_deg, recording.landmark_origin_lon_deg};
   }
+  const int start_floor = !fix_list.empty() ? recording.landmarks.front().floor : site ? site->site.default_floor : 0;
   std::shared_ptr<const FloorPlan> plan;
+  if (site && args.flag("map-match")) {
+    const SiteFloor* floor = site->site.floor(start_floor);
+    if (!floor || !floor->plan) {
+      throw std::runtime_error(*site_path + ": no plan for floor " + std::to_string(start_floor) +
+                               ", where the walk starts: --map-match needs one");
+    }
+    plan = floor->plan;
+  }
   if (plan_path) {
     auto file = protocol::parse_floor_plan_geojson(io::read_file(*plan_path), placed_origin, *plan_path);
     plan = std::make_shared<const FloorPlan>(std::move(file.plan));
     placed_origin = file.origin;
   }
-  Pipeline pipeline(pipeline_settings(args));
+  PipelineSettings settings = pipeline_settings(args);
+  if (site) settings.floors.floor_height_m = site->site.floor_height_m;
+  Pipeline pipeline(settings);
   if (auto calibration = args.option("calibration")) {
     pipeline.apply_calibration(protocol::parse_user_calibration(nlohmann::json::parse(io::read_file(*calibration))));
   }
-  // The first fix's floor is the start's; the barometer, where the phone has one, counts on
-  // from it. Later fixes place the walk on the plan only.
-  if (!fix_list.empty()) {
+  // The first fix's floor is the start's (else the site's default); the barometer, where the
+  // phone has one, counts on from it. Later fixes place the walk on the plan only.
+  if (!fix_list.empty() || site) {
     StartState start;
-    start.floor = recording.landmarks.front().floor;
+    start.floor = start_floor;
     pipeline.reset(start);
   }
   std::vector<PositionEvent> track;

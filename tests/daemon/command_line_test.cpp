@@ -37,8 +37,11 @@ TEST(CommandLineTest, AMistypedOptionIsRefusedByName) {
   EXPECT_EQ(run_binary(PDR_BINARY, "info --jsn nowhere").exit_code, 2);
   const auto no_plan = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --map-match");
   EXPECT_EQ(no_plan.exit_code, 2);
-  EXPECT_NE(no_plan.out.find("--map-match and --floor-plan go together"), std::string::npos) << no_plan.out;
+  EXPECT_NE(no_plan.out.find("--map-match needs --floor-plan or --site"), std::string::npos) << no_plan.out;
   EXPECT_EQ(run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --floor-plan plan.geojson").exit_code, 2);
+  const auto both = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --floor-plan p.json --site s.json");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.out.find("--floor-plan or --site, not both"), std::string::npos) << both.out;
   const auto fixes = run_binary(PDR_BINARY, "run nowhere.csv --out /tmp/x.csv --fixes all");
   EXPECT_EQ(fixes.exit_code, 2);
   EXPECT_NE(fixes.out.find("--fixes takes first, every or none, not 'all'"), std::string::npos) << fixes.out;

@@ -8,12 +8,16 @@
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <sstream>
 
 #include "clients/io/datasets.hpp"
+#include "clients/io/files.hpp"
 #include "clients/io/load_recording.hpp"
 #include "core/recording_replay.hpp"
+#include "protocol/recording_formats.hpp"
 #include "protocol/user_calibration_json.hpp"
 #include "tests/support/daemon_fixture.hpp"
+#include "tests/support/run_binary.hpp"
 
 using namespace std::chrono_literals;
 using namespace pdr::test;
@@ -290,6 +294,88 @@ TEST(ServerDaemonTest, ADashboardBehindGetsTheLatestPositionsAndTheRestAreCounte
   EXPECT_EQ(got.back().t_s, want.back().t_s);
   EXPECT_EQ(dashboard.malformed(), 0u);
   EXPECT_EQ(dashboard.array_messages(), dashboard.messages());
+  std::filesystem::remove_all(dir);
+}
+
+// Two users walk in one site (pdrd.conf's sites and default-site): each of their positions is
+// the same, to the bit, in the WebSocket push, the REST track and the GeoJSON export, with the
+// site's latitude/longitude and default floor; and `pdr run --site` on the same samples gives
+// the same track (to TRACK.csv's nine decimals of a degree).
+TEST(ServerDaemonTest, TwoUsersInOneSiteAgreeInPushRestGeoJsonAndPdrRunSite) {
+  const auto dir = fresh_dir("pdrd-site");
+  const auto site_file = dir / "square.json";
+  pdr::io::write_file(site_file, R"({"name":"Square","origin":{"lat_deg":48.0,"lon_deg":11.0},"default_floor":1,
+                                    "floors":[{"number":1}]})");
+  Daemon daemon(dir, {"--sites=square=" + site_file.string(), "--default-site=square"});
+  Dashboard dashboard(daemon, "alice,bob", true);
+  std::this_thread::sleep_for(100ms);  // the subscription is registered after the handshake
+  const std::map<std::string, std::vector<pdr::RawSample>> walks = {{"alice", walk(20)}, {"bob", walk(15, 40)}};
+  {
+    Phone phone(daemon);
+    for (const auto& [user, samples] : walks) {
+      for (const auto& b : make_batches(user, samples)) phone.send(b);
+    }
+  }
+  for (const auto& [user, samples] : walks) wait_for_seq(daemon, user, make_batches(user, samples).size());
+  std::this_thread::sleep_for(300ms);  // the last pushes in flight
+
+  const pdr::GeoPoint origin{48.0, 11.0};
+  for (const auto& [user, samples] : walks) {
+    const json points = daemon.get_json("/v1/users/" + user + "/track").at("points");
+    const json features = daemon.get_json("/v1/users/" + user + "/track?format=geojson").at("features");
+    const auto pushed = dashboard.positions(user);
+    ASSERT_GT(points.size(), 10u) << user;
+    ASSERT_EQ(pushed.size(), points.size()) << user;
+    ASSERT_EQ(features.size(), points.size() + 1) << user;  // the LineString first
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const json& p = points[i];
+      EXPECT_EQ(p.at("site"), "square");
+      EXPECT_EQ(p.at("floor"), 1) << "the site's default floor";
+      const pdr::GeoPoint want =
+          pdr::to_geographic(origin, {p.at("east_m").get<double>(), p.at("north_m").get<double>()});
+      EXPECT_EQ(p.at("lat_deg").get<double>(), want.lat_deg) << user << " #" << i;
+      EXPECT_EQ(p.at("lon_deg").get<double>(), want.lon_deg) << user << " #" << i;
+      ASSERT_TRUE(pushed[i].geo) << user << " #" << i;
+      EXPECT_EQ(pushed[i].geo->lat_deg, want.lat_deg) << user << " #" << i;
+      EXPECT_EQ(pushed[i].geo->lon_deg, want.lon_deg) << user << " #" << i;
+      EXPECT_EQ(pushed[i].floor, 1);
+      EXPECT_EQ(features[i + 1].at("geometry").at("coordinates"), (json{want.lon_deg, want.lat_deg}))
+          << user << " #" << i;
+    }
+
+    // Offline, the same samples in the same site.
+    pdr::Recording recording;
+    recording.name = user;
+    recording.format = "pdr-recording";
+    for (const auto& sample : samples) {
+      auto& stream = sample.sensor == pdr::SensorType::Accelerometer ? recording.accelerometer
+                     : sample.sensor == pdr::SensorType::Gyroscope   ? recording.gyroscope
+                                                                     : recording.magnetometer;
+      stream.push_back({sample.t_s, sample.value});
+    }
+    const auto recording_file = dir / (user + ".pdrrec");
+    const auto track_file = dir / (user + ".csv");
+    pdr::io::write_file(recording_file, pdr::protocol::serialize_pdr_recording(recording));
+    const auto run = run_binary(PDR_BINARY, "run " + recording_file.string() + " --model none --site " +
+                                                site_file.string() + " --out " + track_file.string());
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    std::istringstream rows(pdr::io::read_file(track_file));
+    std::string row;
+    std::getline(rows, row);
+    EXPECT_EQ(row, "t_s,x_m,y_m,heading_deg,length_m,steps,state,pose,lat_deg,lon_deg,floor,t_unix_s");
+    std::size_t i = 0;
+    for (; std::getline(rows, row) && i < points.size(); ++i) {
+      std::vector<std::string> fields;
+      std::istringstream cells(row);
+      for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+      ASSERT_GE(fields.size(), 11u) << row;
+      EXPECT_NEAR(std::stod(fields[8]), points[i].at("lat_deg").get<double>(), 1e-9) << user << " #" << i;
+      EXPECT_NEAR(std::stod(fields[9]), points[i].at("lon_deg").get<double>(), 1e-9) << user << " #" << i;
+      EXPECT_EQ(fields[10], "1") << user << " #" << i;
+    }
+    // The offline run also flushes the filters at the end (Pipeline::finish): a step more at most.
+    EXPECT_EQ(i, points.size()) << user;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -85,6 +86,13 @@ class ServerRestTest : public ::testing::Test {
   IoContexts io_{1};
   std::unique_ptr<Store> store_;
   std::unique_ptr<SharedState> state_;
+};
+
+// The fixture with the settings `make` returns.
+template <Config (*make)()>
+class ServerRestWith : public ServerRestTest {
+ protected:
+  ServerRestWith() : ServerRestTest(make()) {}
 };
 
 }  // namespace
@@ -222,10 +230,7 @@ Config quick_takeover() {
 }
 
 // Phones that take a user over from each other within a test's time.
-class ServerRestPhonesTest : public ServerRestTest {
- protected:
-  ServerRestPhonesTest() : ServerRestTest(quick_takeover()) {}
-};
+using ServerRestPhonesTest = ServerRestWith<quick_takeover>;
 
 }  // namespace
 
@@ -636,10 +641,7 @@ Config at_the_equator() {
   return c;
 }
 
-class ServerRestGeoTest : public ServerRestTest {
- protected:
-  ServerRestGeoTest() : ServerRestTest(at_the_equator()) {}
-};
+using ServerRestGeoTest = ServerRestWith<at_the_equator>;
 
 }  // namespace
 
@@ -706,10 +708,7 @@ Config with_tokens() {
   return c;
 }
 
-class ServerRestAuthTest : public ServerRestTest {
- protected:
-  ServerRestAuthTest() : ServerRestTest(with_tokens()) {}
-};
+using ServerRestAuthTest = ServerRestWith<with_tokens>;
 
 }  // namespace
 
@@ -757,4 +756,159 @@ TEST_F(ServerRestAuthTest, AnyCaseOfBearerAndEitherCredentialWill) {
   EXPECT_EQ(get("/v1/sessions?token=phone1", "Bearer wrong"), 403);
   EXPECT_EQ(get("/v1/sessions", "Basic dash1"), 401);
   EXPECT_EQ(request_tokens("", "/v1/sessions"), std::vector<std::string>{""});
+}
+
+namespace {
+
+// A 100 m square floor at 48 N 11 E with one shop in its south-west corner; the site says where
+// it is, so the floor's frame is the site's.
+std::string square_site(int floor = 0) {
+  const json plan = {
+      {"type", "FeatureCollection"},
+      {"features",
+       {{{"type", "Feature"},
+         {"geometry",
+          {{"type", "Polygon"},
+           {"coordinates", {{{11.0, 48.0}, {11.00134, 48.0}, {11.00134, 48.0009}, {11.0, 48.0009}}}}}}},
+        {{"type", "Feature"},
+         {"geometry",
+          {{"type", "Polygon"},
+           {"coordinates", {{{11.0001, 48.0001}, {11.0002, 48.0001}, {11.0002, 48.0002}, {11.0001, 48.0002}}}}}}}}}};
+  return json{{"name", "Square"},
+              {"origin", {{"lat_deg", 48.0}, {"lon_deg", 11.0}}},
+              {"default_floor", floor},
+              {"floors", {{{"number", floor}, {"name", "Ground"}, {"plan", plan}}, {{"number", floor + 1}}}}}
+      .dump();
+}
+
+}  // namespace
+
+TEST_F(ServerRestTest, SitesArePutListedServedAndDeleted) {
+  EXPECT_EQ(call("GET", "/v1/sites").body, R"({"sites":[]})");
+  const auto put = call("PUT", "/v1/sites/square", square_site());
+  ASSERT_EQ(put.status, 200) << put.body;
+  const json summary = json::parse(put.body);
+  EXPECT_EQ(summary.at("id"), "square");
+  EXPECT_EQ(summary.at("floors"), json::parse(R"([{"number":0,"name":"Ground","plan":true,"rooms":1},
+                                                  {"number":1,"name":"","plan":false,"rooms":0}])"));
+  EXPECT_EQ(json::parse(call("GET", "/v1/sites").body).at("sites"), json::array({summary}));
+  const json doc = json::parse(call("GET", "/v1/sites/square").body);
+  EXPECT_EQ(doc.at("origin"), (json{{"lat_deg", 48.0}, {"lon_deg", 11.0}}));
+  EXPECT_EQ(doc.at("floors")[0].at("plan").at("type"), "FeatureCollection");
+  // The floor as the dashboard draws it: metres east/north of the origin.
+  const auto floor = call("GET", "/v1/sites/square/floors/0");
+  ASSERT_EQ(floor.status, 200) << floor.body;
+  const json drawn = json::parse(floor.body);
+  EXPECT_EQ(drawn.at("outline")[0][0], (json{0.0, 0.0}));
+  EXPECT_NEAR(drawn.at("outline")[0][1][0].get<double>(), 100.0, 0.5);
+  EXPECT_EQ(drawn.at("rooms").size(), 1u);
+  EXPECT_EQ(call("GET", "/v1/sites/square/floors/1").status, 200);  // a floor without a plan: nothing drawn
+  for (const char* missing : {"/v1/sites/square/floors/7", "/v1/sites/square/floors/x", "/v1/sites/nowhere"}) {
+    EXPECT_EQ(call("GET", missing).status, 404) << missing;
+  }
+  EXPECT_EQ(call("GET", "/v1/sites/a%20b").status, 400);
+  const auto bad = call("PUT", "/v1/sites/square", R"({"origin":{"lat_deg":95,"lon_deg":0}})");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(json::parse(bad.body).at("error"), "bad_site");
+  EXPECT_EQ(json::parse(call("GET", "/v1/sites/square").body).at("origin").at("lat_deg"), 48.0) << "kept";
+  EXPECT_EQ(call("POST", "/v1/sites/square").status, 405);
+
+  // Stored: a restarted pdrd has it.
+  state_->drop_sessions();
+  state_ = std::make_unique<SharedState>(config_, *store_, io_);
+  EXPECT_EQ(call("GET", "/v1/sites/square").status, 200);
+  EXPECT_EQ(call("DELETE", "/v1/sites/square").status, 200);
+  EXPECT_EQ(call("DELETE", "/v1/sites/square").status, 404);
+  state_ = std::make_unique<SharedState>(config_, *store_, io_);
+  EXPECT_EQ(call("GET", "/v1/sites/square").status, 404);
+}
+
+// A fix at the site's door places the user in it: every position then carries the site and its
+// latitude/longitude, and the exports place the track by them, without geo-origin.
+TEST_F(ServerRestTest, AUserInASiteHasLatLonInEveryPositionAndExport) {
+  ingest(1);
+  ASSERT_EQ(call("PUT", "/v1/sites/square", square_site(2)).status, 200);
+  EXPECT_EQ(call("POST", "/v1/users/alice/fix", R"({"east_m":1,"north_m":2,"sigma_m":1,"site":"nowhere"})").status,
+            404);
+  EXPECT_EQ(call("POST", "/v1/users/alice/reset", R"({"site":"a b"})").status, 400);
+  const pdr::GeoPoint door = pdr::to_geographic({48.0, 11.0}, {60.0, 30.0});
+  const auto fixed =
+      call("POST", "/v1/users/alice/fix",
+           json{{"lat_deg", door.lat_deg}, {"lon_deg", door.lon_deg}, {"sigma_m", 1}, {"site", "square"}}.dump());
+  ASSERT_EQ(fixed.status, 200) << fixed.body;
+  EXPECT_NEAR(json::parse(fixed.body).at("position").at("east_m").get<double>(), 60.0, 1e-6);
+  const json user = json::parse(call("GET", "/v1/users/alice").body);
+  EXPECT_EQ(user.at("site"), "square");
+  EXPECT_EQ(user.at("floor").at("number"), 2) << "the site's default floor, as the fix named none";
+  const json point = json::parse(call("GET", "/v1/users/alice/track").body).at("points").back();
+  EXPECT_EQ(point.at("site"), "square");
+  EXPECT_NEAR(point.at("lat_deg").get<double>(), door.lat_deg, 1e-9);
+  EXPECT_NEAR(point.at("lon_deg").get<double>(), door.lon_deg, 1e-9);
+  EXPECT_EQ(point.at("floor"), 2);
+  // The exports place it exactly where the stored point says.
+  const auto geo = call("GET", "/v1/users/alice/track?format=geojson");
+  ASSERT_EQ(geo.status, 200) << geo.body;
+  const json feature = json::parse(geo.body).at("features").back();
+  EXPECT_EQ(feature.at("geometry").at("coordinates"), (json{point.at("lon_deg"), point.at("lat_deg")}));
+  EXPECT_EQ(feature.at("properties").at("site"), "square");
+  const auto csv = call("GET", "/v1/users/alice/track?format=csv");
+  EXPECT_NE(csv.body.find("lat_deg,lon_deg,floor,t_unix_s"), std::string::npos) << csv.body;
+  EXPECT_EQ(call("GET", "/v1/users/alice/track?format=gpx").status, 200);
+  // A later fix in degrees without a site is in the user's site.
+  const pdr::GeoPoint shop = pdr::to_geographic({48.0, 11.0}, {62.0, 30.0});
+  const auto again = call("POST", "/v1/users/alice/fix",
+                          json{{"lat_deg", shop.lat_deg}, {"lon_deg", shop.lon_deg}, {"sigma_m", 1}}.dump());
+  ASSERT_EQ(again.status, 200) << again.body;
+  EXPECT_FALSE(json::parse(again.body).at("inconsistent").get<bool>());
+}
+
+namespace {
+
+// pdrd.conf's sites and default-site: every user walks in the site from the start.
+Config with_site_file() {
+  const auto dir = temp_dir();
+  json site = json::parse(square_site());
+  const json plan = site["floors"][0]["plan"];
+  site["floors"][0].erase("plan");
+  site["floors"][0]["plan_file"] = "plans/ground.geojson";
+  std::filesystem::create_directories(dir / "plans");
+  std::ofstream(dir / "plans" / "ground.geojson") << plan.dump();
+  std::ofstream(dir / "square.json") << site.dump();
+  Config config;
+  config.sites = {"square=" + (dir / "square.json").string()};
+  config.default_site = "square";
+  return config;
+}
+
+using ServerRestSiteFileTest = ServerRestWith<with_site_file>;
+
+}  // namespace
+
+TEST_F(ServerRestSiteFileTest, TheDefaultSitePlacesEveryUserFromTheStart) {
+  const json summary = json::parse(call("GET", "/v1/sites").body).at("sites");
+  ASSERT_EQ(summary.size(), 1u);
+  EXPECT_EQ(summary[0].at("floors")[0].at("rooms"), 1);
+  ingest(1);
+  EXPECT_EQ(json::parse(call("GET", "/v1/users/alice").body).at("site"), "square");
+  ASSERT_EQ(call("POST", "/v1/users/alice/fix", R"({"east_m":10,"north_m":20,"sigma_m":1})").status, 200);
+  const json point = json::parse(call("GET", "/v1/users/alice/track").body).at("points").back();
+  const pdr::GeoPoint want = pdr::to_geographic({48.0, 11.0}, {10.0, 20.0});
+  EXPECT_NEAR(point.at("lat_deg").get<double>(), want.lat_deg, 1e-9);
+  EXPECT_EQ(point.at("site"), "square");
+}
+
+TEST(ServerSiteConfigTest, ASiteFileThatIsNotASiteStopsPdrdNamingIt) {
+  const auto dir = temp_dir();
+  std::ofstream(dir / "bad.json") << R"({"floors":[{"number":0,"plan_file":"missing.geojson"}]})";
+  Config config;
+  config.sites = {"bad=" + (dir / "bad.json").string()};
+  Store store(dir, std::chrono::milliseconds(1));
+  IoContexts io(1);
+  try {
+    SharedState state(config, store, io);
+    ADD_FAILURE() << "started with a site whose plan is missing";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.geojson"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

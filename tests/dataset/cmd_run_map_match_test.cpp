@@ -43,13 +43,16 @@ std::pair<fs::path, fs::path> mall_walk() {
 }
 
 // `pdr run WALK --fixes FIXES --floor-plan PLAN --map-match`: TRACK.csv's rows, header first.
+// With `plan_option` "--site", `floor` is a site file instead of a floor's folder.
 std::vector<std::vector<std::string>> matched_rows(const fs::path& walk, const fs::path& floor,
-                                                   const std::string& fixes) {
+                                                   const std::string& fixes,
+                                                   const std::string& plan_option = "--floor-plan") {
   const fs::path out = fs::temp_directory_path() / "pdr_map_match_test.csv";
   {
     pdr::test::CaptureStdout quiet;
-    EXPECT_EQ(pdr::cli::cmd_run({walk.string(), "--fixes", fixes, "--floor-plan", (floor / "geojson_map.json").string(),
-                                 "--map-match", "--out", out.string()}),
+    const fs::path plan = plan_option == "--site" ? floor : floor / "geojson_map.json";
+    EXPECT_EQ(pdr::cli::cmd_run(
+                  {walk.string(), "--fixes", fixes, plan_option, plan.string(), "--map-match", "--out", out.string()}),
               0);
   }
   auto rows = csv_rows(pdr::io::read_file(out));
@@ -108,4 +111,40 @@ TEST(CmdRunMapMatchDatasetTest, EveryFixPullsTheWalkBackOntoIt) {
   const double every = after_each_fix_m("every");
   EXPECT_LT(every, 2.0);
   EXPECT_LT(every, after_each_fix_m("first"));
+}
+
+// The mall as one site, its five floors' plans beside it (B1 is -1, F1 0, ...): the walk is
+// matched on its first waypoint's floor and placed on the globe as with that floor's plan alone,
+// only in the site's frame.
+TEST(CmdRunMapMatchDatasetTest, TheMallAsASiteGivesTheSameTrackOnTheGlobe) {
+  const auto [walk, floor] = mall_walk();
+  if (walk.empty()) GTEST_SKIP() << "no ../shared/datasets (set PDR_DATASETS): map matching not checked";
+  const fs::path site = fs::temp_directory_path() / "pdr_mall_site.json";
+  std::string floors;
+  int number = -1;
+  for (const char* name : {"B1", "F1", "F2", "F3", "F4"}) {
+    if (!floors.empty()) floors += ",";
+    floors += "{\"number\":" + std::to_string(number++) + ",\"name\":\"" + name + "\",\"plan_file\":\"" +
+              (floor.parent_path() / name / "geojson_map.json").string() + "\"}";
+  }
+  pdr::io::write_file(site, R"({"floor_height_m":5,"floors":[)" + floors + "]}");
+  const auto alone = matched_rows(walk, floor, "first");
+  const auto in_site = matched_rows(walk, site, "first", "--site");
+  fs::remove(site);
+  ASSERT_EQ(in_site.size(), alone.size());
+  EXPECT_EQ(in_site[0], alone[0]);
+  std::vector<double> apart_m;
+  for (std::size_t i = 1; i < alone.size(); ++i) {
+    const pdr::GeoPoint a{std::stod(alone[i][8]), std::stod(alone[i][9])};
+    const pdr::GeoPoint b{std::stod(in_site[i][8]), std::stod(in_site[i][9])};
+    apart_m.push_back(pdr::to_local(a, b).norm());
+    EXPECT_EQ(in_site[i][10], alone[i][10]) << "row " << i;
+  }
+  std::sort(apart_m.begin(), apart_m.end());
+  // The particles' random draws meet other rounding in another frame: the same track, to centimetres
+  // mostly, never to more than a couple of metres.
+  EXPECT_LT(apart_m[apart_m.size() / 2], 0.2);
+  EXPECT_LT(apart_m.back(), 3.0);
+  // The site's frame is not the floor's: x/y differ where lat/lon agree.
+  EXPECT_NE(in_site[1][1], alone[1][1]);
 }

@@ -111,3 +111,27 @@ TEST(TrackFormatsTest, OwnTracksLocationHasLatLonOnlyWhereTheSiteIsPlaced) {
   for (const char* key : {"lat", "lon", "acc", "cog"}) EXPECT_FALSE(relative.contains(key)) << key;
   EXPECT_EQ(relative["north_m"], 2.5);
 }
+
+// A position its site placed keeps its own latitude/longitude in every format; one placed by
+// nothing is left out of GeoJSON and GPX, and has empty degrees in CSV.
+TEST(TrackFormatsTest, PositionsPlacedByTheirSiteKeepTheirOwnDegrees) {
+  auto track = two_strides();
+  track[1].geo = GeoPoint{30.5, 120.25};
+  track[1].site = "mall";
+  const auto rows = protocol::track_csv(track, 0.0);
+  EXPECT_NE(rows.find("Walking,Pocket,,,0,\n"), std::string::npos) << rows;
+  EXPECT_NE(rows.find(",30.500000000,120.250000000,-1,1766620800.250\n"), std::string::npos) << rows;
+  const auto j = protocol::track_geojson(track, std::nullopt, 0.0);
+  ASSERT_EQ(j["features"].size(), 2u);
+  EXPECT_EQ(j["features"][1]["geometry"]["coordinates"], (nlohmann::json{120.25, 30.5}));
+  EXPECT_EQ(j["features"][1]["properties"]["site"], "mall");
+  // With an origin too, the site's degrees win for the position it placed.
+  const auto both = protocol::track_geojson(track, GeoPoint{49.46, 11.11}, 0.0);
+  ASSERT_EQ(both["features"].size(), 3u);
+  EXPECT_EQ(both["features"][2]["geometry"]["coordinates"], (nlohmann::json{120.25, 30.5}));
+  const std::string gpx = protocol::track_gpx(track, std::nullopt, "a");
+  EXPECT_NE(gpx.find("<trkpt lat=\"30.500000000\" lon=\"120.250000000\">"), std::string::npos) << gpx;
+  EXPECT_EQ(gpx.find("<trkpt"), gpx.rfind("<trkpt"));
+  const auto location = protocol::owntracks_location("alice", track[1], std::nullopt, 1766000000);
+  EXPECT_EQ(location["lat"], 30.5);
+}

@@ -191,6 +191,25 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   const auto stamped = parse_event(serialize_event("dave", p));
   ASSERT_TRUE(stamped);
   EXPECT_EQ(std::get<PositionEvent>(stamped.value->event).t_unix_s, p.t_unix_s);
+  EXPECT_FALSE(q.geo);
+  EXPECT_EQ(q.site, "");
+  p.geo = GeoPoint{30.293096384, 120.07574388};
+  p.site = "mall";
+  const auto sited = parse_event(serialize_event("dave", p));
+  ASSERT_TRUE(sited) << sited.error.detail;
+  const auto& placed = std::get<PositionEvent>(sited.value->event);
+  ASSERT_TRUE(placed.geo);
+  EXPECT_EQ(placed.geo->lat_deg, p.geo->lat_deg);
+  EXPECT_EQ(placed.geo->lon_deg, p.geo->lon_deg);
+  EXPECT_EQ(placed.site, "mall");
+  for (const char* bad : {R"("lat_deg":91,"lon_deg":0)", R"("lat_deg":1)", R"("lat_deg":1,"lon_deg":"2")",
+                          R"("lat_deg":1,"lon_deg":2,"site":"a b")", R"("site":7)"}) {
+    const std::string text = R"({"type":"position","user":"a","t_s":1,"east_m":1,"north_m":2,"heading_deg":3,)"
+                             R"("length_m":0.7,"steps":1,"state":"Walking","pose":"Holding","position_sigma_m":0.9,)"
+                             R"("heading_sigma_deg":6,)" +
+                             std::string(bad) + "}";
+    EXPECT_FALSE(parse_event(text)) << bad;
+  }
 
   const ModeChangeEvent m{3, {MovementState::Walking, Pose::Holding}, {MovementState::Running, Pose::Pocket}};
   const auto me = parse_event(serialize_event("dave", m));
