@@ -1,5 +1,7 @@
 // pdrd live dashboard: every user's track (REST history, then WebSocket pushes), their
-// movement state and pose, steps and distance, and a calibration upload form.
+// movement state and pose, steps and distance, and a calibration upload form. Where pdrd has
+// sites (GET /v1/sites), the map is a site's: its floor plan under the tracks, one floor at a
+// time (?site=ID&floor=N, or the floor most of its users are on).
 // No build step and no dependencies: the daemon serves this file as it is.
 // Events are described in protocol/WIRE_PROTOCOL.md, section 5.
 "use strict";
@@ -58,6 +60,7 @@ function makeUser(name) {
     steps: 0, distance_m: 0,
     state: null, pose: null, heading_deg: null, sigma_m: null,
     floor: null,         // the floor number of the newest position (a daemon before floors: none)
+    site: null,          // the site of the newest position or of the session, where it walks in one
     sessionMode: null,   // {state, pose} from /v1/sessions: newer than the stored track's last step
     lastT: -Infinity,    // sensor time of the newest event applied
     lastSeenMs: 0,       // wall clock of the newest event (browser's clock)
@@ -93,6 +96,7 @@ function applyPosition(u, e) {
   u.heading_deg = e.heading_deg;
   u.sigma_m = e.position_sigma_m;
   if (Number.isInteger(e.floor)) u.floor = e.floor;
+  if (typeof e.site === "string") u.site = e.site;
   u.lastT = e.t_s;
   addHistory(u, e.t_s, e.state, e.pose);
 }
@@ -198,7 +202,9 @@ async function connect() {
     const u = userFor(s.user, gen);
     u.lastSeenMs = s.last_seen_unix_s * 1000;
     u.sessionMode = s.mode;
+    if (typeof s.site === "string") u.site = s.site;
   }
+  loadSites(gen);
   subscribe(gen, only);
 }
 
@@ -224,6 +230,90 @@ function retry(gen) {
   reconnectDelayMs = Math.min(reconnectDelayMs * 2, 30000);
 }
 
+// ---------------------------------------------------------------- sites
+
+// The site shown ({id, name, floors: [{number, name, plan}]}, GET /v1/sites's summary), the floor
+// shown, and each floor's drawing once fetched (GET /v1/sites/{id}/floors/{n}: rings in metres).
+let sites = [];
+let site = null;
+let shownFloor = null;    // null: every floor (no site)
+let floorChosen = params.has("floor");
+const plans = new Map();  // "site/floor" -> {outline, rooms}
+
+async function loadSites(gen) {
+  try {
+    sites = (await getJson("/v1/sites")).sites;
+  } catch {
+    sites = [];  // a daemon before sites, or none readable: the map is metres as before
+  }
+  if (gen !== generation) return;
+  const wanted = params.get("site");
+  const inUse = (s) => [...users.values()].filter((u) => u.site === s.id).length;
+  site = sites.find((s) => s.id === wanted) || [...sites].sort((a, b) => inUse(b) - inUse(a))[0] || null;
+  shownFloor = null;
+  if (site) shownFloor = floorChosen ? Number(params.get("floor")) : busiestFloor();
+  syncFloors();
+  await loadPlan(gen);
+  changed();
+}
+
+// The floor most of the site's users are on; the site's default floor when none is.
+function busiestFloor() {
+  const count = new Map();
+  for (const u of users.values()) if (u.site === site.id && u.floor !== null) count.set(u.floor, (count.get(u.floor) || 0) + 1);
+  let best = site.default_floor, most = 0;
+  for (const [floor, n] of count) if (n > most || (n === most && floor === site.default_floor)) { best = floor; most = n; }
+  return best;
+}
+
+async function loadPlan(gen) {
+  if (!site || shownFloor === null) return;
+  const key = `${site.id}/${shownFloor}`;
+  if (plans.has(key) || !site.floors.some((f) => f.number === shownFloor && f.plan)) return;
+  try {
+    const drawn = await getJson(`/v1/sites/${encodeURIComponent(site.id)}/floors/${shownFloor}`);
+    plans.set(key, { outline: drawn.outline, rooms: drawn.rooms });
+  } catch {
+    plans.set(key, { outline: [], rooms: [] });
+  }
+  if (gen === generation) changed();
+}
+
+// The floor selector: each floor of the site with how many of its users are on it now. Until
+// someone picks a floor, the map follows the busiest one, as the users' tracks come in.
+function syncFloors() {
+  const select = $("floor");
+  $("floor-tool").hidden = !site;
+  if (!site) return;
+  if (!floorChosen && busiestFloor() !== shownFloor) {
+    shownFloor = busiestFloor();
+    loadPlan(generation);
+  }
+  const onFloor = (n) => [...users.values()].filter((u) => u.site === site.id && u.floor === n).length;
+  const labels = site.floors.map((f) => `${f.name || "floor " + f.number} (${onFloor(f.number)})`);
+  const have = [...select.options].map((o) => o.textContent);
+  if (have.join("|") !== labels.join("|")) {
+    select.replaceChildren(...site.floors.map((f, i) => {
+      const o = el("option", "", labels[i]);
+      o.value = f.number;
+      o.dataset.users = onFloor(f.number);
+      return o;
+    }));
+  }
+  select.value = String(shownFloor);
+}
+
+$("floor").addEventListener("change", (ev) => {
+  shownFloor = Number(ev.target.value);
+  floorChosen = true;
+  view.auto = true;
+  loadPlan(generation);
+  changed();
+});
+
+// On the map shown: every user when no site is, else the site's users on the floor shown.
+function onShownFloor(u) { return !site || (u.site === site.id && u.floor === shownFloor); }
+
 // ---------------------------------------------------------------- the map
 
 const canvas = $("map");
@@ -240,12 +330,13 @@ function changed() {
 
 function fitAll() {
   let minE = Infinity, maxE = -Infinity, minN = Infinity, maxN = -Infinity;
-  for (const u of users.values()) {
-    for (const [e, n] of u.points) {
-      minE = Math.min(minE, e); maxE = Math.max(maxE, e);
-      minN = Math.min(minN, n); maxN = Math.max(maxN, n);
-    }
-  }
+  const take = ([e, n]) => {
+    minE = Math.min(minE, e); maxE = Math.max(maxE, e);
+    minN = Math.min(minN, n); maxN = Math.max(maxN, n);
+  };
+  const plan = shownPlan();
+  if (plan) for (const ring of plan.outline) ring.forEach(take);
+  for (const u of users.values()) if (onShownFloor(u)) u.points.forEach(take);
   if (minE > maxE) { view.east = 0; view.north = 0; view.scale = 20; return; }
   const w = canvas.clientWidth, h = canvas.clientHeight;
   view.east = (minE + maxE) / 2;
@@ -282,6 +373,20 @@ function drawGrid(w, h) {
     ctx.beginPath(); ctx.moveTo(0, Math.round(y) + 0.5); ctx.lineTo(w, Math.round(y) + 0.5); ctx.stroke();
     ctx.fillText(`${+n.toFixed(3)} m`, 4, y - 3);
   }
+}
+
+// Drawn last, over the plan and the tracks: the scale bar and the north arrow.
+function drawScaleAndNorth(w, h) {
+  ctx.font = "11px system-ui, sans-serif";
+  // Scale bar: a round length of about a hundred pixels.
+  const bar = niceStep(100 / view.scale), px = bar * view.scale;
+  ctx.strokeStyle = "#343a40";
+  ctx.lineWidth = 2;
+  ctx.beginPath(); ctx.moveTo(14, h - 40); ctx.lineTo(14, h - 34); ctx.lineTo(14 + px, h - 34); ctx.lineTo(14 + px, h - 40);
+  ctx.stroke();
+  ctx.fillStyle = "#343a40";
+  ctx.fillText(bar >= 1000 ? `${bar / 1000} km` : `${+bar.toFixed(3)} m`, 18, h - 44);
+  canvas.dataset.scaleBar = `${+bar.toFixed(3)} m`;
   // North arrow.
   ctx.fillStyle = "#495057";
   ctx.beginPath(); ctx.moveTo(w - 24, 14); ctx.lineTo(w - 30, 32); ctx.lineTo(w - 18, 32); ctx.fill();
@@ -289,12 +394,51 @@ function drawGrid(w, h) {
   ctx.fillText("N", w - 28, 46);
 }
 
+function shownPlan() { return site && shownFloor !== null ? plans.get(`${site.id}/${shownFloor}`) : null; }
+
+// The floor's outline (its holes left open) and its rooms, under the tracks; the rings drawn
+// are counted on the canvas for the browser test.
+function drawPlan() {
+  const plan = shownPlan();
+  let rings = 0;
+  const path = (ringList) => {
+    ctx.beginPath();
+    for (const ring of ringList) {
+      ring.forEach(([e, n], i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, ...toScreen(e, n)));
+      ctx.closePath();
+      ++rings;
+    }
+  };
+  if (plan) {
+    ctx.lineWidth = 1;
+    path(plan.outline);
+    ctx.fillStyle = "#fbfcfd";
+    ctx.fill("evenodd");
+    ctx.strokeStyle = "#868e96";
+    ctx.stroke();
+    for (const room of plan.rooms) {
+      path(room);
+      ctx.fillStyle = "#e9ecef";
+      ctx.fill("evenodd");
+      ctx.strokeStyle = "#adb5bd";
+      ctx.stroke();
+    }
+  }
+  canvas.dataset.site = site ? site.id : "";
+  canvas.dataset.floor = shownFloor === null ? "" : shownFloor;
+  canvas.dataset.planRings = rings;
+}
+
+// Someone elsewhere (another floor, another site) is drawn faintly where they last were; a
+// stale user half as strong.
+function alphaOf(u) { return !onShownFloor(u) ? 0.15 : isStale(u) ? 0.45 : 1; }
+
 function drawUser(u) {
   if (u.points.length === 0) return 0;
   ctx.strokeStyle = u.color;
   ctx.lineWidth = 2;
   ctx.lineJoin = "round";
-  ctx.globalAlpha = isStale(u) ? 0.45 : 1;
+  ctx.globalAlpha = alphaOf(u);
   ctx.beginPath();
   const [sx, sy] = toScreen(u.points[0][0], u.points[0][1]);
   ctx.moveTo(sx, sy);
@@ -309,7 +453,7 @@ function drawUser(u) {
     ctx.globalAlpha *= 0.15;
     ctx.fillStyle = u.color;
     ctx.beginPath(); ctx.arc(x, y, Math.max(u.sigma_m * view.scale, 6), 0, 2 * Math.PI); ctx.fill();
-    ctx.globalAlpha = isStale(u) ? 0.45 : 1;
+    ctx.globalAlpha /= 0.15;
   }
   ctx.fillStyle = u.color;
   ctx.beginPath(); ctx.arc(x, y, 5, 0, 2 * Math.PI); ctx.fill();
@@ -340,7 +484,7 @@ function drawLabels() {
     }
     if (!box) { box = { x: spots[0][0], y: spots[0][1], w, h }; ++overprints; }
     placed.push(box);
-    ctx.globalAlpha = isStale(u) ? 0.45 : 1;
+    ctx.globalAlpha = alphaOf(u);
     ctx.fillStyle = u.color;
     ctx.fillText(u.name, box.x, box.y + h - 3);
   }
@@ -362,9 +506,11 @@ function drawMap() {
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   ctx.clearRect(0, 0, w, h);
   drawGrid(w, h);
+  drawPlan();
   let drawn = 0;
   for (const u of users.values()) drawn += drawUser(u);
   drawLabels();
+  drawScaleAndNorth(w, h);
   const counter = $("points-drawn");
   counter.textContent = drawn;
   counter.dataset.count = drawn;
@@ -530,6 +676,7 @@ function renderLegend() {
 function render() {
   drawMap();
   renderTable();
+  syncFloors();
 }
 
 // ---------------------------------------------------------------- calibration upload

@@ -136,7 +136,27 @@ TEST(DashboardBrowserDatasetTest, ShowsTracksModesAndStepsOfReplayedWalks) {
 
   const auto dir = fresh_dir("pdrd-dashboard");
   const auto model = pdr::io::source_dir() / "deploy" / "models" / "modes-default.json";
-  Daemon daemon(dir, {"--mode-model=" + model.string()});
+  // Everyone walks in the hall: its ground floor has a plan (an outline 200 m square about the
+  // origin, and a shop), its second floor none.
+  Daemon daemon(dir, {"--mode-model=" + model.string(), "--default-site=hall"});
+  const json ground = {
+      {"type", "FeatureCollection"},
+      {"features",
+       {{{"type", "Feature"},
+         {"geometry",
+          {{"type", "Polygon"},
+           {"coordinates", {{{10.99866, 47.9991}, {11.00134, 47.9991}, {11.00134, 48.0009}, {10.99866, 48.0009}}}}}}},
+        {{"type", "Feature"},
+         {"geometry",
+          {{"type", "Polygon"},
+           {"coordinates", {{{11.0003, 48.0003}, {11.0006, 48.0003}, {11.0006, 48.0006}, {11.0003, 48.0006}}}}}}}}}};
+  const json hall = {
+      {"name", "Hall"},
+      {"origin", {{"lat_deg", 48.0}, {"lon_deg", 11.0}}},
+      {"floors", {{{"number", 0}, {"name", "Ground"}, {"plan", ground}}, {{"number", 2}, {"name", "Second"}}}}};
+  const auto put =
+      pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/sites/hall", hall.dump(), kAdminToken);
+  ASSERT_EQ(put.status, 200) << put.body;
 
   // The page is served by the daemon itself, without a token.
   const auto page = pdr::client::http_request(kHost, daemon.http_port, "GET", "/");
@@ -219,6 +239,13 @@ TEST(DashboardBrowserDatasetTest, ShowsTracksModesAndStepsOfReplayedWalks) {
     EXPECT_GE(std::stoi(size.substr(0, x)), 300) << size;
     EXPECT_GE(std::stoi(size.substr(x + 1)), 250) << size;
     EXPECT_EQ(element_attribute(run.dom, "map", "data-label-overprints"), "0");
+    // The hall's ground floor, where alice and carol are, under the tracks; bob is on the second.
+    EXPECT_EQ(element_attribute(run.dom, "map", "data-site"), "hall");
+    EXPECT_EQ(element_attribute(run.dom, "map", "data-floor"), "0");
+    EXPECT_EQ(element_attribute(run.dom, "map", "data-plan-rings"), "2") << "the outline and the shop";
+    EXPECT_NE(run.dom.find("data-users=\"2\">Ground (2)</option>"), std::string::npos) << run.dom;
+    EXPECT_NE(run.dom.find("data-users=\"1\">Second (1)</option>"), std::string::npos);
+    EXPECT_NE(element_attribute(run.dom, "map", "data-scale-bar"), "");
     EXPECT_GT(fs::exists(screenshot) ? fs::file_size(screenshot) : 0, 10000u) << "no screenshot; log:\n" << run.log;
   }
   fs::remove_all(dir);
