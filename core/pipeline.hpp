@@ -80,6 +80,9 @@ struct PositionEvent {
   // pdrd and `pdr run --site`, which know the site; the pipeline leaves them unset.
   std::optional<GeoPoint> geo{};
   std::string site{};
+  // Where map matching (core/matched_walk) moved the position from: the pipeline's own
+  // east/north. Unset where the position was not matched.
+  std::optional<Eigen::Vector2d> unmatched_en{};
 };
 
 struct ModeChangeEvent {
@@ -263,6 +266,8 @@ class Pipeline {
     }
   };
   Diagnostics diagnostics() const;
+  /// A known start or a fix has placed the walk in its frame (a site's, where it walks in one).
+  bool placed() const { return placed_; }
 
  private:
   void drain_conditioner();

@@ -564,6 +564,10 @@ std::string serialize_event(std::string_view user, const PipelineEvent& event) {
       doc["lon_deg"] = p->geo->lon_deg;
     }
     if (!p->site.empty()) doc["site"] = p->site;
+    if (p->unmatched_en) {
+      doc["raw_east_m"] = p->unmatched_en->x();
+      doc["raw_north_m"] = p->unmatched_en->y();
+    }
   } else if (const auto* m = std::get_if<ModeChangeEvent>(&event)) {
     doc = {{"type", "mode"}, {"t_s", m->t_s}, {"from", mode_json(m->from)}, {"to", mode_json(m->to)}};
   } else {
@@ -634,6 +638,14 @@ Parsed<PushEvent> event_from(const json& doc) {
       p.geo = g;
     }
     if (auto e = read_id(doc, "site", false, p.site)) return {std::nullopt, std::move(*e)};
+    // A matched position has the pipeline's own beside it.
+    if (find(doc, "raw_east_m") || find(doc, "raw_north_m")) {
+      Eigen::Vector2d raw;
+      if (!number("raw_east_m", raw.x()) || !number("raw_north_m", raw.y())) {
+        return failure<PushEvent>(WireError::wrong_type, "position: raw_east_m and raw_north_m must both be numbers");
+      }
+      p.unmatched_en = raw;
+    }
     p.mode = {*s, *ps};
     p.steps = static_cast<int>(steps);
     p.floor = static_cast<int>(floor);

@@ -98,6 +98,12 @@ std::string format_geo_point(const std::optional<GeoPoint>& p) {
   [](Config& c, const std::string& v) { c.field = parse_positive(v, "seconds"); }, \
       [](const Config& c) { return format_number(c.field); }
 #define PDR_STRING(field) [](Config& c, const std::string& v) { c.field = v; }, [](const Config& c) { return c.field; }
+#define PDR_BOOL(field)                                                                                      \
+  [](Config& c, const std::string& v) {                                                                      \
+    if (v != "true" && v != "false") throw std::invalid_argument("expected true or false, got '" + v + "'"); \
+    c.field = v == "true";                                                                                   \
+  },                                                                                                         \
+      [](const Config& c) { return std::string(c.field ? "true" : "false"); }
 #define PDR_LIST(field) \
   [](Config& c, const std::string& v) { c.field = split_list(v); }, [](const Config& c) { return join_list(c.field); }
 
@@ -167,6 +173,10 @@ const std::vector<Setting>& settings() {
        PDR_LIST(sites)},
       {"default-site", "the site every user walks in unless a fix or a reset names another (empty: none)",
        PDR_STRING(default_site)},
+      {"map-match",
+       "true or false: users in a site are kept in their floor's plan (a particle filter); the pipeline's own "
+       "position goes beside the matched one",
+       PDR_BOOL(map_match)},
       {"floor-height-m", "one storey, floor to floor, metres (1-20): the barometer's height change per floor",
        [](Config& c, const std::string& v) {
          c.floor_height_m = parse_positive(v, "metres");
@@ -178,11 +188,7 @@ const std::vector<Setting>& settings() {
       {"take-inconsistent-fixes",
        "true or false: a position fix beyond both its and the walk's uncertainty is taken (the walk starts again on "
        "it), or left",
-       [](Config& c, const std::string& v) {
-         if (v != "true" && v != "false") throw std::invalid_argument("expected true or false, got '" + v + "'");
-         c.take_inconsistent_fixes = v == "true";
-       },
-       [](const Config& c) { return std::string(c.take_inconsistent_fixes ? "true" : "false"); }},
+       PDR_BOOL(take_inconsistent_fixes)},
       {"device-users", "comma-separated DEVICE=USER: the user a phone app's device walks as (default: its device id)",
        PDR_LIST(device_users)},
       {"hyperimu-port",
@@ -223,6 +229,7 @@ const std::vector<Setting>& settings() {
 #undef PDR_SECONDS
 #undef PDR_STRING
 #undef PDR_LIST
+#undef PDR_BOOL
 
 const Setting& find_setting(const std::string& name, const std::string& source) {
   for (const auto& s : settings()) {

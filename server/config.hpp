@@ -75,6 +75,9 @@ struct Config {
   std::vector<std::string> sites;
   // The site every user walks in unless a fix or a reset names another; empty: none.
   std::string default_site;
+  // Users in a site are kept in the plan of their floor (core/matched_walk): what is pushed and
+  // stored is the matched position, the pipeline's own beside it.
+  bool map_match = true;
   // One storey, floor to floor, metres: how far the barometer's height goes for the floor to
   // change (core/floor_tracker).
   double floor_height_m = 3.0;

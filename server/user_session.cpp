@@ -27,13 +27,24 @@ std::string_view to_string(Transport transport) {
   return "websocket";
 }
 
+namespace {
+
+MapMatcherSettings matcher_settings(const Config& config) {
+  MapMatcherSettings settings;
+  settings.take_inconsistent_fixes = config.take_inconsistent_fixes;
+  return settings;
+}
+
+}  // namespace
+
 UserSession::UserSession(SharedState& state, std::string user, net::io_context& io)
     : state_(state),
       user_(std::move(user)),
       strand_(net::make_strand(io)),
       idle_timer_(strand_),
       sequencer_(state.config().reorder_window, state.config().max_seq_jump),
-      site_(state.config().default_site) {
+      site_(state.config().default_site),
+      matched_(matcher_settings(state.config())) {
   auto initial = std::make_shared<SessionStatus>();
   initial->user = user_;
   initial->site = site_;
@@ -185,6 +196,7 @@ void UserSession::process(const Batch& batch) {
 
 void UserSession::enter_site(const std::optional<std::string>& site) {
   if (!site) return;
+  if (*site != site_) matched_.restart();  // another frame, other plans
   site_ = *site;
   site_known_ = true;
 }
@@ -230,6 +242,11 @@ Store::Write UserSession::publish_events() {
       if (!site_looked_up && !site_.empty()) site = state_.sites().find(site_);
       site_looked_up = true;
       if (site) {
+        if (state_.config().map_match) {
+          const SiteFloor* floor = site->site.floor(position->floor);
+          matched_.set_plan(floor ? floor->plan : nullptr);
+          matched_.match(*position, pipeline_->placed());
+        }
         position->geo = to_geographic(site->site.origin, {position->east_m, position->north_m});
         position->site = site_;
       }
@@ -335,6 +352,10 @@ void UserSession::activate() {
         const auto stored = protocol::parse_event(*last_position_);
         const auto* position = stored ? std::get_if<PositionEvent>(&stored.value->event) : nullptr;
         if (position && !position->site.empty()) site_ = position->site;
+        // A matched walk goes on where it was matched to.
+        if (position && position->unmatched_en) {
+          matched_.resume_at({position->east_m, position->north_m}, position->position_sigma_m);
+        }
         site_known_ = true;
       }
     }
@@ -385,6 +406,7 @@ void UserSession::deactivate(bool whole) {
   for (const auto& b : leftover) process(b);
   save_snapshot(whole);
   pipeline_.reset();
+  matched_.park();
   idle_timer_.cancel();
   state_.release_live(live_token_);
   publish_status();
@@ -425,6 +447,7 @@ void UserSession::reset(const StartState& start, const std::optional<std::string
     self->admin_touch();
     self->enter_site(site);
     self->pipeline_->reset(start);
+    self->matched_.restart();
     self->last_position_.reset();
     self->save_snapshot(false);
     self->publish_status();
@@ -462,6 +485,7 @@ void UserSession::forget(std::function<void(bool committed)> done) {
     self->whole_state_stored_ = false;
     self->site_ = self->state_.config().default_site;
     self->site_known_ = false;
+    self->matched_.restart();
     self->forgotten_.store(true, std::memory_order_relaxed);
     self->publish_status();
     Store::Write erase;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/matched_walk.hpp"
 #include "core/pipeline.hpp"
 #include "protocol/wire_messages.hpp"
 #include "server/sequencer.hpp"
@@ -165,6 +166,9 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   // the last position stored (a restart keeps it), which site_known_ says is already taken.
   std::string site_;
   bool site_known_ = false;
+  // Map matching on the plan of the user's floor in their site (map-match); its particles are
+  // freed while the session is idle, and a restart starts them at the last stored position.
+  MatchedWalk matched_;
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
   std::atomic<bool> forgotten_{false};

@@ -6,27 +6,27 @@ namespace pdr::cli {
 
 MatchedTrack map_match(const std::vector<PositionEvent>& track, std::shared_ptr<const FloorPlan> plan,
                        std::span<const Fix> fixes, const MapMatcherSettings& settings) {
-  MapMatcher matcher(std::move(plan), settings);
+  MatchedWalk walk(settings);  // what pdrd runs for a user in a site with plans
+  walk.set_plan(std::move(plan));
   MatchedTrack matched;
   std::size_t next_fix = 0;
   if (!fixes.empty()) {
-    matcher.start_at(fixes[0].xy, fixes[0].sigma_m);
-    matched.points.push_back({fixes[0].t_s, matcher.estimate()});
+    walk.on_fix(fixes[0].xy, fixes[0].sigma_m);
+    matched.points.push_back({fixes[0].t_s, *walk.estimate()});
     next_fix = 1;
   }
   for (const PositionEvent& p : track) {
-    if (!fixes.empty() && p.t_s <= fixes[0].t_s) continue;
+    if (p.steps == 0 || (!fixes.empty() && p.t_s <= fixes[0].t_s)) continue;
     for (; next_fix < fixes.size() && fixes[next_fix].t_s < p.t_s; ++next_fix) {
-      if (matcher.on_fix(fixes[next_fix].xy, fixes[next_fix].sigma_m) != FixVerdict::taken) {
+      if (walk.on_fix(fixes[next_fix].xy, fixes[next_fix].sigma_m) != FixVerdict::taken) {
         ++matched.inconsistent_fixes;
       }
     }
-    if (!matcher.started()) {
-      matcher.start_anywhere();
-      if (!matcher.started()) break;  // a plan with no corridor
-    }
-    matcher.on_stride(p.length_m, p.heading_deg);
-    matched.points.push_back({p.t_s, matcher.estimate()});
+    PositionEvent stride = p;
+    walk.match(stride, false);
+    const auto m = walk.estimate();
+    if (!m) break;  // a plan with no corridor
+    matched.points.push_back({p.t_s, *m});
   }
   return matched;
 }

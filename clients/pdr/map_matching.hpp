@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/map_matcher.hpp"
+#include "core/matched_walk.hpp"
 #include "core/pipeline.hpp"
 
 namespace pdr::cli {

@@ -379,6 +379,72 @@ TEST(ServerDaemonTest, TwoUsersInOneSiteAgreeInPushRestGeoJsonAndPdrRunSite) {
   std::filesystem::remove_all(dir);
 }
 
+// A user in a site whose floor has a plan is map-matched live: a corridor 3 m wide laid 12 degrees
+// off the walk's own heading. Dead reckoning leaves it within the walk; what pdrd pushes and
+// stores stays in it, the pipeline's own position beside it (raw_east_m, raw_north_m).
+TEST(ServerDaemonTest, AUserInASiteWithAPlanIsKeptInItsCorridorsLive) {
+  const auto samples = walk(30);
+  pdr::Pipeline offline;  // pdrd without --mode-model
+  for (const auto& s : samples) offline.push(s);
+  std::vector<pdr::PipelineEvent> events;
+  offline.poll(events);
+  const auto raw = positions_of(events);
+  ASSERT_GT(raw.size(), 30u);
+  const double walk_deg = std::atan2(raw.back().east_m, raw.back().north_m) * 180 / std::numbers::pi;
+  // The corridor: from 2 m behind the start to 60 m ahead, along walk_deg + 12.
+  const double a = (walk_deg + 12) * std::numbers::pi / 180;
+  const Eigen::Vector2d along(std::sin(a), std::cos(a)), across(std::cos(a), -std::sin(a));
+  const pdr::GeoPoint origin{48.0, 11.0};
+  json ring = json::array();
+  for (const auto& [s_m, c_m] : std::vector<std::pair<double, double>>{{-2, -1.5}, {60, -1.5}, {60, 1.5}, {-2, 1.5}}) {
+    const pdr::GeoPoint g = pdr::to_geographic(origin, s_m * along + c_m * across);
+    ring.push_back({g.lon_deg, g.lat_deg});
+  }
+  const json plan = {
+      {"type", "FeatureCollection"},
+      {"features", {{{"type", "Feature"}, {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}}}}};
+  const json site = {{"origin", {{"lat_deg", 48.0}, {"lon_deg", 11.0}}}, {"floors", {{{"number", 0}, {"plan", plan}}}}};
+
+  const auto dir = fresh_dir("pdrd-matched");
+  Daemon daemon(dir, {"--default-site=hall"});
+  ASSERT_EQ(
+      pdr::client::http_request(kHost, daemon.http_port, "PUT", "/v1/sites/hall", site.dump(), kAdminToken).status,
+      200);
+  Dashboard dashboard(daemon, "walker", true);
+  std::this_thread::sleep_for(100ms);
+  const auto batches = make_batches("walker", samples);
+  Phone phone(daemon);
+  phone.send(batches[0]);
+  // Placed at the corridor's start: the matcher starts on the fix.
+  const auto fix = pdr::client::http_request(kHost, daemon.http_port, "POST", "/v1/users/walker/fix",
+                                             R"({"east_m":0,"north_m":0,"sigma_m":0.5})", kAdminToken);
+  ASSERT_EQ(fix.status, 200) << fix.body;
+  for (std::size_t i = 1; i < batches.size(); ++i) phone.send(batches[i]);
+  wait_for_seq(daemon, "walker", batches.size());
+  std::this_thread::sleep_for(300ms);
+
+  const json points = daemon.get_json("/v1/users/walker/track").at("points");
+  ASSERT_GT(points.size(), 30u);
+  double raw_off_m = 0, matched_off_m = 0;
+  for (const auto& p : points) {
+    if (p.at("steps").get<int>() == 0) continue;  // the fix
+    ASSERT_TRUE(p.contains("raw_east_m")) << p;
+    const Eigen::Vector2d matched(p.at("east_m").get<double>(), p.at("north_m").get<double>());
+    const Eigen::Vector2d unmatched(p.at("raw_east_m").get<double>(), p.at("raw_north_m").get<double>());
+    matched_off_m = std::max(matched_off_m, std::abs(matched.dot(across)));
+    raw_off_m = std::max(raw_off_m, std::abs(unmatched.dot(across)));
+  }
+  EXPECT_GT(raw_off_m, 3.0) << "the walk alone leaves the corridor";
+  EXPECT_LT(matched_off_m, 1.5) << "matched, it stays inside";
+  // The push is the stored position, matched.
+  const auto pushed = dashboard.positions("walker");
+  ASSERT_EQ(pushed.size(), points.size());
+  EXPECT_EQ(pushed.back().east_m, points.back().at("east_m").get<double>());
+  ASSERT_TRUE(pushed.back().unmatched_en);
+  EXPECT_EQ(pushed.back().unmatched_en->x(), points.back().at("raw_east_m").get<double>());
+  std::filesystem::remove_all(dir);
+}
+
 // Hostile input while a good phone streams: each is refused with its reason or counted,
 // the good session is untouched, and the daemon stays up.
 TEST(ServerDaemonTest, RejectsHostileInputWhileAGoodSessionGoesOn) {

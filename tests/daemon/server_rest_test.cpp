@@ -842,8 +842,14 @@ TEST_F(ServerRestTest, AUserInASiteHasLatLonInEveryPositionAndExport) {
   EXPECT_EQ(user.at("floor").at("number"), 2) << "the site's default floor, as the fix named none";
   const json point = json::parse(call("GET", "/v1/users/alice/track").body).at("points").back();
   EXPECT_EQ(point.at("site"), "square");
-  EXPECT_NEAR(point.at("lat_deg").get<double>(), door.lat_deg, 1e-9);
-  EXPECT_NEAR(point.at("lon_deg").get<double>(), door.lon_deg, 1e-9);
+  // Floor 2 has a plan: the position is the map matcher's, started on the fix, the pipeline's
+  // own beside it; its degrees are its site-frame metres placed.
+  EXPECT_NEAR(point.at("raw_east_m").get<double>(), 60.0, 1e-6);
+  const pdr::GeoPoint placed =
+      pdr::to_geographic({48.0, 11.0}, {point.at("east_m").get<double>(), point.at("north_m").get<double>()});
+  EXPECT_EQ(point.at("lat_deg").get<double>(), placed.lat_deg);
+  EXPECT_EQ(point.at("lon_deg").get<double>(), placed.lon_deg);
+  EXPECT_LT(pdr::to_local(door, placed).norm(), 0.3);
   EXPECT_EQ(point.at("floor"), 2);
   // The exports place it exactly where the stored point says.
   const auto geo = call("GET", "/v1/users/alice/track?format=geojson");
@@ -893,7 +899,8 @@ TEST_F(ServerRestSiteFileTest, TheDefaultSitePlacesEveryUserFromTheStart) {
   ASSERT_EQ(call("POST", "/v1/users/alice/fix", R"({"east_m":10,"north_m":20,"sigma_m":1})").status, 200);
   const json point = json::parse(call("GET", "/v1/users/alice/track").body).at("points").back();
   const pdr::GeoPoint want = pdr::to_geographic({48.0, 11.0}, {10.0, 20.0});
-  EXPECT_NEAR(point.at("lat_deg").get<double>(), want.lat_deg, 1e-9);
+  const pdr::GeoPoint got{point.at("lat_deg").get<double>(), point.at("lon_deg").get<double>()};
+  EXPECT_LT(pdr::to_local(want, got).norm(), 0.3) << "matched on the ground floor's plan, around the fix";
   EXPECT_EQ(point.at("site"), "square");
 }
 

@@ -202,8 +202,14 @@ TEST(WireMessagesTest, EventsRoundTrip) {
   EXPECT_EQ(placed.geo->lat_deg, p.geo->lat_deg);
   EXPECT_EQ(placed.geo->lon_deg, p.geo->lon_deg);
   EXPECT_EQ(placed.site, "mall");
+  EXPECT_FALSE(placed.unmatched_en);
+  p.unmatched_en = Eigen::Vector2d(12.75, -3.5);
+  const auto matched = parse_event(serialize_event("dave", p));
+  ASSERT_TRUE(matched);
+  EXPECT_EQ(std::get<PositionEvent>(matched.value->event).unmatched_en, p.unmatched_en);
   for (const char* bad : {R"("lat_deg":91,"lon_deg":0)", R"("lat_deg":1)", R"("lat_deg":1,"lon_deg":"2")",
-                          R"("lat_deg":1,"lon_deg":2,"site":"a b")", R"("site":7)"}) {
+                          R"("lat_deg":1,"lon_deg":2,"site":"a b")", R"("site":7)", R"("raw_east_m":1)",
+                          R"("raw_east_m":1,"raw_north_m":null)"}) {
     const std::string text = R"({"type":"position","user":"a","t_s":1,"east_m":1,"north_m":2,"heading_deg":3,)"
                              R"("length_m":0.7,"steps":1,"state":"Walking","pose":"Holding","position_sigma_m":0.9,)"
                              R"("heading_sigma_deg":6,)" +
