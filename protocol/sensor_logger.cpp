@@ -20,7 +20,7 @@ using nlohmann::json;
 // The entries of one push, by the sensor names pdrd reads (lower case, as the app sends them).
 struct Entries {
   std::vector<const json*> total_acceleration, accelerometer, gravity, gyroscope, gyroscope_uncalibrated, magnetometer,
-      magnetometer_uncalibrated, barometer;
+      magnetometer_uncalibrated, barometer, location;
   std::vector<const json*>* of(std::string name) {
     std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
     if (name == "totalacceleration") return &total_acceleration;
@@ -31,6 +31,7 @@ struct Entries {
     if (name == "magnetometer") return &magnetometer;
     if (name == "magnetometeruncalibrated") return &magnetometer_uncalibrated;
     if (name == "barometer") return &barometer;
+    if (name == "location") return &location;
     return nullptr;
   }
 };
@@ -218,6 +219,15 @@ Parsed<SensorLoggerPush> parse_sensor_logger(std::string_view body) {
       continue;
     }
     push.readings.push_back({SensorType::Pressure, *t, *v});
+  }
+  for (const json* e : entries.location) {
+    const auto t = time_ns(*e);
+    const auto v = values(*e, {"latitude", "longitude", "horizontalAccuracy"});
+    if (!t || !v || std::abs(v->x()) > 90 || std::abs(v->y()) > 180 || !(v->z() > 0)) {
+      ++push.dropped;
+      continue;
+    }
+    push.locations.push_back({*t, {v->x(), v->y()}, v->z()});
   }
   return {std::move(push), {}};
 }

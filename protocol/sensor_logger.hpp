@@ -11,10 +11,18 @@
 #include <vector>
 
 #include "core/gravity_sign.hpp"
+#include "core/local_frame.hpp"
 #include "protocol/sample_assembler.hpp"
 #include "protocol/wire_messages.hpp"
 
 namespace pdr::protocol {
+
+/// The phone's own location (GNSS, Wi-Fi, cell), as the app's `location` sensor gives it.
+struct AppLocation {
+  std::int64_t time_ns = 0;  // UTC
+  GeoPoint where;
+  double accuracy_m = 0;  // the app's horizontalAccuracy: about a 68 % radius
+};
 
 /// Larger bodies are refused unparsed: 10 s of 6 sensors at 100 Hz is about 700 KB.
 inline constexpr std::size_t kMaxSensorLoggerBodyBytes = 2 << 20;
@@ -26,8 +34,9 @@ struct SensorLoggerPush {
   /// The readings pdrd uses, each stream in the app's order: acceleration with gravity,
   /// gyroscope (rad/s), magnetometer (uT), barometer (hPa).
   std::vector<AppReading> readings;
-  std::size_t ignored = 0;  // entries of sensors pdrd does not use (location, battery, ...)
-  std::size_t dropped = 0;  // entries of used sensors with a missing, mistyped or non-finite field
+  std::vector<AppLocation> locations;  // in the app's order
+  std::size_t ignored = 0;             // entries of sensors pdrd does not use (battery, ...)
+  std::size_t dropped = 0;             // entries of used sensors with a missing, mistyped or non-finite field
   /// The acceleration came as `accelerometer` + `gravity` (iOS; Android phones without total
   /// acceleration). On iOS both are turned round (gravity reads down) unless the app's
   /// "Standardise Units & Frames" is on, and nothing in the push says which: `gravity_sign`

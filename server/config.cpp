@@ -185,6 +185,11 @@ const std::vector<Setting>& settings() {
          }
        },
        [](const Config& c) { return format_number(c.floor_height_m); }},
+      {"location-fix-accuracy-m",
+       "a phone app's own location (Sensor Logger's GNSS) is taken as a position fix when its accuracy is this "
+       "many metres or better, at most every 10 s; 0: never",
+       [](Config& c, const std::string& v) { c.location_fix_accuracy_m = v == "0" ? 0 : parse_positive(v, "metres"); },
+       [](const Config& c) { return format_number(c.location_fix_accuracy_m); }},
       {"take-inconsistent-fixes",
        "true or false: a position fix beyond both its and the walk's uncertainty is taken (the walk starts again on "
        "it), or left",

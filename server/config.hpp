@@ -81,6 +81,9 @@ struct Config {
   // One storey, floor to floor, metres: how far the barometer's height goes for the floor to
   // change (core/floor_tracker).
   double floor_height_m = 3.0;
+  // Metres: a phone app's own location (Sensor Logger's location sensor: GNSS outdoors) is
+  // taken as a position fix when its accuracy is this or better; 0: never.
+  double location_fix_accuracy_m = 10;
   // A position fix beyond both its own and the walk's uncertainty (POST /v1/users/{id}/fix):
   // taken (the walk starts again on it), or left (core/position_fix).
   bool take_inconsistent_fixes = true;

@@ -1,5 +1,6 @@
 #include "server/sensor_logger_endpoint.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "protocol/sensor_logger.hpp"
@@ -53,6 +54,14 @@ HttpResponse handle_sensor_logger_push(SharedState& state, const HttpRequest& re
         std::to_string(push.dropped) + " entries of a used sensor with a missing, mistyped or non-finite field");
   }
   const bool duplicate = outcome == AppIngest::Outcome::duplicate;
+  // The push's newest location good enough to be a fix (GNSS outdoors; indoors the phone's own
+  // accuracy is seldom this good, and a worse one is left).
+  const double good_m = state.config().location_fix_accuracy_m;
+  const auto good = std::find_if(push.locations.rbegin(), push.locations.rend(),
+                                 [&](const protocol::AppLocation& l) { return l.accuracy_m <= good_m; });
+  if (!duplicate && good != push.locations.rend()) {
+    if (auto session = state.session(user, false)) session->phone_location(good->where, good->accuracy_m);
+  }
   return {200,
           "application/json",
           nlohmann::json{{"user", user},

@@ -217,13 +217,33 @@ void UserSession::fix(const PositionFix& fix, const std::optional<std::string>& 
     // Another site is another frame: the walk is placed anew, on this fix.
     if (site && *site != self->site_) self->pipeline_->reset(StartState{});
     self->enter_site(site);
-    self->events_.clear();
-    const FixOutcome outcome = self->pipeline_->apply_fix(fix);
-    self->pipeline_->poll(self->events_);
-    Store::Write write = self->publish_events();
-    write.on_commit = [outcome, done = std::move(done)](bool ok) { done(outcome, ok); };
-    self->state_.store().submit(std::move(write));
-    self->publish_status();
+    self->take_fix(fix, std::move(done));
+  });
+}
+
+void UserSession::take_fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done) {
+  events_.clear();
+  const FixOutcome outcome = pipeline_->apply_fix(fix);
+  pipeline_->poll(events_);
+  Store::Write write = publish_events();
+  if (done) write.on_commit = [outcome, done = std::move(done)](bool ok) { done(outcome, ok); };
+  state_.store().submit(std::move(write));
+  publish_status();
+}
+
+void UserSession::phone_location(const GeoPoint& where, double accuracy_m) {
+  net::post(strand_, [self = shared_from_this(), where, accuracy_m] {
+    if (!self->pipeline_) return;  // only while the phone streams
+    const auto now = Clock::now();
+    if (self->last_location_fix_ && now - *self->last_location_fix_ < kLocationFixInterval) return;
+    const auto site = self->site_.empty() ? nullptr : self->state_.sites().find(self->site_);
+    const auto origin = site ? std::optional<GeoPoint>(site->site.origin) : self->state_.config().geo_origin;
+    if (!origin) return;  // nowhere to put degrees
+    PositionFix fix;
+    fix.east_north_m = to_local(*origin, where);
+    fix.sigma_m = accuracy_m;
+    self->last_location_fix_ = now;
+    self->take_fix(fix, nullptr);
   });
 }
 

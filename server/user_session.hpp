@@ -87,6 +87,13 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   /// has what the fix did and whether the store committed it.
   void fix(const PositionFix& fix, const std::optional<std::string>& site,
            std::function<void(FixOutcome, bool committed)> done);
+  /// Any thread. The phone's own location (an app's GNSS or network fix, WGS-84, its accuracy
+  /// a 1-sigma radius in metres), taken as a fix in the user's site (else geo-origin) at most
+  /// once per kLocationFixInterval, while the phone streams; left where nothing places degrees.
+  void phone_location(const GeoPoint& where, double accuracy_m);
+  /// A phone reports its location about once a second; a fix that often would flood the
+  /// track with fixes that say the same.
+  static constexpr std::chrono::seconds kLocationFixInterval{10};
   /// Any thread: releases held batches, saves the snapshot and the whole pipeline state (for a
   /// restart to resume the same walk), frees the pipeline; then `done`.
   void park(std::function<void()> done);
@@ -123,6 +130,8 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   static void answer_commit(const Batch& batch, bool duplicate, bool committed);
   void activate();
   void admin_touch();
+  /// On the strand, the pipeline live: applies the fix, publishes and stores its position.
+  void take_fix(const PositionFix& fix, std::function<void(FixOutcome, bool committed)> done);
   void enter_site(const std::optional<std::string>& site);
   bool resume_whole_state();
   void apply_stored_calibration();
@@ -169,6 +178,7 @@ class UserSession : public std::enable_shared_from_this<UserSession> {
   // Map matching on the plan of the user's floor in their site (map-match); its particles are
   // freed while the session is idle, and a restart starts them at the last stored position.
   MatchedWalk matched_;
+  std::optional<Clock::time_point> last_location_fix_;  // of phone_location()
 
   std::atomic<std::shared_ptr<const SessionStatus>> status_;
   std::atomic<bool> forgotten_{false};

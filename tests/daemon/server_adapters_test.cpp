@@ -401,6 +401,66 @@ TEST(ServerAdaptersTest, SensorLoggerOnIosGivesOneTrackWhateverItsFramesSwitch) 
   std::filesystem::remove_all(dir);
 }
 
+// Sensor Logger's location sensor: a location as good as location-fix-accuracy-m is a position
+// fix (at most one every 10 s: the pushes here come within a second), a worse one is left.
+TEST(ServerAdaptersTest, SensorLoggerLocationsGoodEnoughArePositionFixes) {
+  const auto samples = walk(20);
+  const pdr::GeoPoint origin{48.0, 11.0};
+  const pdr::GeoPoint outside = pdr::to_geographic(origin, {10.0, 20.0});
+  const auto pushes = [&](double accuracy_m) {
+    std::vector<std::string> out;
+    const auto xyz = [](const Eigen::Vector3d& v) { return json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; };
+    json payload = json::array();
+    const double t0 = samples.front().t_s;
+    for (std::size_t i = 0; i <= samples.size(); ++i) {
+      if (i == samples.size() || samples[i].t_s >= t0 + static_cast<double>(out.size() + 1)) {
+        const std::int64_t t = kUtcBaseNs + ns_of(t0 + static_cast<double>(out.size()) + 0.5);
+        payload.push_back(
+            {{"name", "location"},
+             {"time", t},
+             {"values",
+              {{"latitude", outside.lat_deg}, {"longitude", outside.lon_deg}, {"horizontalAccuracy", accuracy_m}}}});
+        out.push_back(
+            json{{"messageId", out.size()}, {"sessionId", "s1"}, {"deviceId", "phone"}, {"payload", payload}}.dump());
+        payload = json::array();
+        if (i == samples.size()) break;
+      }
+      const auto& s = samples[i];
+      const std::int64_t t = kUtcBaseNs + ns_of(s.t_s);
+      const char* name = s.sensor == SensorType::Accelerometer ? "totalacceleration"
+                         : s.sensor == SensorType::Gyroscope   ? "gyroscope"
+                                                               : "magnetometeruncalibrated";
+      payload.push_back({{"name", name}, {"time", t}, {"values", xyz(s.value)}, {"accuracy", 3}});
+    }
+    return out;
+  };
+  const auto dir = fresh_dir("pdrd-sensorlogger-location");
+  Daemon daemon(dir, {"--geo-origin=48,11"});
+  for (const auto& [user, accuracy_m] : std::vector<std::pair<std::string, double>>{{"gina", 4.0}, {"bill", 50.0}}) {
+    const std::string target = std::string("/v1/ingest/sensorlogger?token=") + kPhoneToken + "&user=" + user;
+    for (auto body : pushes(accuracy_m)) {
+      body.replace(body.find("\"phone\""), 7, "\"phone-" + user + "\"");
+      const auto r = pdr::client::http_request(kHost, daemon.http_port, "POST", target, body);
+      ASSERT_EQ(r.status, 200) << r.body;
+    }
+    wait_for_samples(daemon, user, samples.size());
+  }
+  const auto fixes_of = [&](const std::string& user) {
+    std::vector<json> fixes;
+    const json track = daemon.get_json("/v1/users/" + user + "/track");  // kept: the loop reads into it
+    for (const auto& p : track.at("points")) {
+      if (p.at("steps").get<int>() == 0) fixes.push_back(p);
+    }
+    return fixes;
+  };
+  const auto gina = fixes_of("gina");
+  ASSERT_EQ(gina.size(), 1u) << "one fix within 10 s";
+  EXPECT_LT(std::hypot(gina[0].at("east_m").get<double>() - 10.0, gina[0].at("north_m").get<double>() - 20.0), 1.0)
+      << gina[0];
+  EXPECT_TRUE(fixes_of("bill").empty()) << "50 m is no fix";
+  std::filesystem::remove_all(dir);
+}
+
 // SensorServer: the test is the phone's WebSocket server; pdrd connects to it (listed in
 // sensorserver-phones), gets one message per reading with ns-since-boot timestamps, and
 // after the phone closes, uses every sample and reconnects.

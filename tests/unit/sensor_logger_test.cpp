@@ -12,7 +12,7 @@ using namespace pdr::protocol;
 namespace {
 
 // Android: total acceleration (with gravity) and acceleration without it, both magnetometer
-// variants, a location fix pdrd does not use.
+// variants, the phone's location.
 const char* const kAndroidPush = R"({"messageId": 7, "sessionId": "3f2b9c1e-0d1a-4f7e-9a55-1c2d3e4f5a6b",
   "deviceId": "ad7e4997-ac64-4072-94f4-ebfbf84118ca", "payload": [
   {"name": "accelerometer", "time": 1698501144401773000, "values": {"z": 0.1, "y": 0.0, "x": 0.06}},
@@ -23,7 +23,8 @@ const char* const kAndroidPush = R"({"messageId": 7, "sessionId": "3f2b9c1e-0d1a
   {"name": "magnetometer", "time": 1698501144405000000, "values": {"x": 20.0, "y": -31.0, "z": -40.0}},
   {"name": "magnetometeruncalibrated", "time": 1698501144405000000, "values": {"x": 25.5, "y": -35.0, "z": -41.2}},
   {"name": "barometer", "time": 1698501144400000000, "values": {"relativeAltitude": 0.0, "pressure": 1013.25}},
-  {"name": "location", "time": 1698501145514000000, "values": {"latitude": 0.0, "longitude": 0.0}}]})";
+  {"name": "location", "time": 1698501145514000000, "values": {"latitude": 48.1, "longitude": -11.5,
+   "altitude": 520.0, "horizontalAccuracy": 4.5, "verticalAccuracy": 6.0, "speed": 1.2, "bearing": 90.0}}]})";
 
 // iOS: acceleration without gravity and gravity at the same times; no total acceleration.
 const char* const kIosPush = R"({"messageId": 0, "sessionId": "s", "deviceId": "iphone", "payload": [
@@ -67,8 +68,25 @@ TEST(SensorLoggerTest, AndroidTakesTotalAccelerationRawMagnetometerAndCalibrated
   ASSERT_EQ(pre.size(), 1u);
   EXPECT_EQ(pre[0].value.x(), 1013.25);
   EXPECT_EQ(push.dropped, 0u);
-  // accelerometer (no gravity), gyroscopeuncalibrated, magnetometer, location
-  EXPECT_EQ(push.ignored, 4u);
+  // accelerometer (no gravity), gyroscopeuncalibrated, magnetometer
+  EXPECT_EQ(push.ignored, 3u);
+  ASSERT_EQ(push.locations.size(), 1u);
+  EXPECT_EQ(push.locations[0].time_ns, 1698501145514000000);
+  EXPECT_EQ(push.locations[0].where.lat_deg, 48.1);
+  EXPECT_EQ(push.locations[0].where.lon_deg, -11.5);
+  EXPECT_EQ(push.locations[0].accuracy_m, 4.5);
+  // A location without its accuracy, or off the globe, cannot be weighed: dropped and counted.
+  for (const char* bad :
+       {R"({"latitude": 1, "longitude": 2})", R"({"latitude": 91, "longitude": 2, "horizontalAccuracy": 3})",
+        R"({"latitude": 1, "longitude": 2, "horizontalAccuracy": 0})"}) {
+    const auto odd =
+        parse_sensor_logger(std::string(R"({"messageId": 1, "sessionId": "s", "deviceId": "d", "payload": [)"
+                                        R"({"name": "location", "time": 5, "values": )") +
+                            bad + "}]}");
+    ASSERT_TRUE(odd) << bad;
+    EXPECT_EQ(odd.value->dropped, 1u) << bad;
+    EXPECT_TRUE(odd.value->locations.empty()) << bad;
+  }
 }
 
 TEST(SensorLoggerTest, IosAddsGravityToTheAccelerationAtOrBeforeItsTime) {
