@@ -67,10 +67,16 @@ class Broker {
     }
     throw std::runtime_error("mosquitto did not listen within 5 s");
   }
+  // SIGTERM, then SIGKILL: mosquitto now and then takes a SIGTERM that comes just after it
+  // starts listening and goes on serving, which would hang the test for good.
   void stop() {
     if (pid_ <= 0) return;
     ::kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
+    for (int i = 0; i < 300 && waitpid(pid_, nullptr, WNOHANG) == 0; ++i) std::this_thread::sleep_for(10ms);
+    if (waitpid(pid_, nullptr, WNOHANG) == 0) {
+      ::kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
     pid_ = -1;
   }
   std::string url() const { return "mqtt://127.0.0.1:" + std::to_string(port_); }
